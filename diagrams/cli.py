@@ -1,0 +1,196 @@
+"""The ``ffsm`` command (also ``python -m ffsm.diagrams``).
+
+Exit codes: 0 success, 2 bad input (one line naming the field), 3 simulation failed,
+130 interrupted. A command that runs several scenarios returns 3 if any failed, after
+writing what the others produced.
+"""
+
+import argparse
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+EXIT_OK, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED = 0, 2, 3, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _overrides(args) -> dict:
+    from ffsm.systems.params import ParameterError
+    out = {}
+    for item in args.set or []:
+        if "=" not in item:
+            raise ParameterError("--set", "must be key=value with a dotted key, e.g. controller.proposed.gamma1=1.0", item)
+        key, value = item.split("=", 1)
+        out[key.strip()] = value
+    if getattr(args, "horizon", None) is not None:
+        out["horizon"] = str(args.horizon)
+    return out
+
+
+class Progress:
+    """A progress bar on a terminal; plain lines (every 10 % of the horizon) otherwise."""
+
+    def __init__(self, name, stream=sys.stderr):
+        self.name, self.stream = name, stream
+        self.tty = stream.isatty()
+        self._next_frac = 0.1
+
+    def __call__(self, t, horizon, wall):
+        frac = min(t / horizon, 1.0) if horizon > 0 else 1.0
+        rtf = t / wall if wall > 0 else 0.0
+        if self.tty:
+            bar = "#" * int(30 * frac) + "." * (30 - int(30 * frac))
+            self.stream.write(f"\r{self.name} [{bar}] t = {t:6.3f}/{horizon:g} s  wall {wall:6.1f} s  "
+                              f"{rtf:5.2f}x real time")
+            self.stream.flush()
+        elif frac >= self._next_frac:
+            self._next_frac = (int(frac * 10) + 1) / 10
+            print(f"{self.name}: t = {t:.3f}/{horizon:g} s, wall {wall:.1f} s, {rtf:.2f}x real time",
+                  file=self.stream, flush=True)
+
+    def done(self):
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def cmd_run(args) -> int:
+    from ffsm.diagrams.scenario import load_scenario
+    from ffsm.diagrams.simulate import simulate
+
+    scenario = load_scenario(args.scenario, _overrides(args))
+    out = Path(args.out) if args.out else Path("results") / scenario.name
+    progress = Progress(scenario.name)
+    try:
+        result = simulate(scenario, out, progress=progress, plots=not args.no_plots)
+    finally:
+        progress.done()
+    m = result.metrics
+    print(f"{scenario.name}: t_end = {m['t_end_s']:.4g} s, wall {m['wall_time_s']:.1f} s "
+          f"({m['realtime_factor'] or 0:.2f}x real time), bound held: {m['bound_held']}, "
+          f"max |z| = {max(m['max_abs_z'] or [0]):.4g}; wrote {result.out}")
+    if result.failure is not None:
+        f = result.failure
+        print(f"{scenario.name}: simulation failed at t = {f['t']:.6g} s: {f['cause']} "
+              f"(partial log kept in {result.out})", file=sys.stderr)
+        return EXIT_INTERRUPTED if f.get("interrupted") else EXIT_FAILED
+    return EXIT_OK
+
+
+def cmd_list(args) -> int:
+    from ffsm.diagrams.scenario import load_scenario, shipped_scenarios
+    for name in shipped_scenarios():
+        s = load_scenario(name)
+        print(f"{name:28s} {s.description}")
+    return EXIT_OK
+
+
+def cmd_graph(args) -> int:
+    from ffsm.diagrams.build import build_diagram
+    from ffsm.diagrams.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, _overrides(args))
+    diagram, _ = build_diagram(scenario)
+    if args.ports:
+        for system in diagram.GetSystems():
+            print(f"{system.get_name()} ({type(system).__name__})")
+            for i in range(system.num_input_ports()):
+                p = system.get_input_port(i)
+                print(f"    in  {p.get_name():24s} {p.size()}")
+            for i in range(system.num_output_ports()):
+                p = system.get_output_port(i)
+                print(f"    out {p.get_name():24s} {p.size()}")
+        if not args.out:
+            return EXIT_OK
+    out = Path(args.out) if args.out else Path("results") / f"{scenario.name}.dot"
+    if out.suffix != ".dot":
+        out = out.with_suffix(".dot")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_text(diagram.GetGraphvizString(max_depth=1))
+    tmp.replace(out)
+    print(f"wrote {out}")
+    dot = shutil.which("dot")
+    if dot:
+        for fmt in ("svg", "png"):
+            target = out.with_suffix(f".{fmt}")
+            subprocess.run([dot, f"-T{fmt}", str(out), "-o", str(target)], check=True)
+            print(f"wrote {target}")
+    else:
+        print("hint: install Graphviz (`dot`) to also get .svg and .png, e.g. apt-get install graphviz")
+    return EXIT_OK
+
+
+def cmd_reproduce(args) -> int:
+    from ffsm.diagrams.report import reproduce
+    return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon)
+
+
+def cmd_bench(args) -> int:
+    from ffsm.diagrams.bench import bench
+    return bench(args.scenarios, horizon=args.horizon, json_path=args.json,
+                 check_accuracy=args.check_accuracy)
+
+
+def make_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="ffsm", description="Free-floating space manipulator under adaptive "
+                     "fixed-time prescribed-performance control (Yan, Cui and Han), in Drake.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("run", help="simulate one scenario, write log, metrics and plots")
+    p.add_argument("scenario", help="a shipped scenario name (see `ffsm list`) or a YAML file")
+    p.add_argument("--out", help="output folder (default results/<name>/)")
+    p.add_argument("--horizon", type=float, help="simulated time in s (overrides the scenario)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override one scenario field, dotted key (repeatable)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("graph", help="write the diagram as Graphviz (.dot, and .svg/.png with dot)")
+    p.add_argument("scenario")
+    p.add_argument("--out", help="output .dot file (default results/<name>.dot)")
+    p.add_argument("--ports", action="store_true", help="print every system with its ports and sizes")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE")
+    p.set_defaults(func=cmd_graph)
+
+    p = sub.add_parser("list", help="the shipped scenarios")
+    p.set_defaults(func=cmd_list)
+
+    p = sub.add_parser("reproduce", help="run every Section-4 scenario and write report.md/.html")
+    p.add_argument("--out", default="results/reproduce")
+    p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: one per core)")
+    p.add_argument("--horizon", type=float, default=None)
+    p.set_defaults(func=cmd_reproduce)
+
+    p = sub.add_parser("bench", help="time scenarios in fresh processes (a benchmark, not a test)")
+    p.add_argument("scenarios", nargs="*")
+    p.add_argument("--horizon", type=float, default=None)
+    p.add_argument("--json", default=None, help="also write the table as JSON here")
+    p.add_argument("--check-accuracy", action="store_true",
+                   help="compare each scenario against a 10x tighter-accuracy reference run")
+    p.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv=None) -> int:
+    from ffsm.systems.params import ParameterError
+
+    args = make_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ParameterError as err:
+        print(f"ffsm: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("ffsm: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,149 @@
+"""Run metrics (``metrics.json``). Units SI; per-joint entries are lists of 7.
+
+Error indices (Section 4.2.2, Tables 4-6), per joint i, on the log grid t_j (period Δ):
+
+* ``IAE_paper``, ``ITAE_paper``, ``EC_paper``: the paper's definitions taken literally,
+  (1/N) Σ_j |e1i(t_j)|, (1/N) Σ_j t_j |e1i(t_j)|, (1/N) Σ_j |u_i(t_j)|;
+* ``IAE``, ``ITAE``, ``EC``: integrals ∫|e1i| dt (rad·s), ∫ t|e1i| dt (rad·s²), ∫|u_i| dt (N·m·s)
+  by the trapezoidal rule;
+* ``IAE_sum1ms`` etc.: the integrals divided by 1 ms, i.e. sums over 1 ms samples — the
+  scale the paper's tables appear to use (see the README: it fits IAE and ITAE, it cannot
+  fit EC, which exceeds what the torque limits allow).
+
+Settling time (``settling_time_s``): the last log time at which |e1i| exceeds its final
+band, the band being 2 % of max_t |e1i| (or ρ∞ if larger); 0 if it never leaves it.
+"""
+
+import math
+
+import numpy as np
+
+from ffsm.systems.bound import rho as bound_rho
+
+SAMPLE_1MS = 1e-3
+
+
+def _trapz(y, t):
+    if len(t) < 2:
+        return np.zeros(y.shape[1:])
+    return np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)[:, None], axis=0)
+
+
+def error_indices(t, e1, u) -> dict:
+    """IAE, ITAE and EC per joint in the three forms documented above."""
+    n = max(len(t), 1)
+    ae, au = np.abs(e1), np.abs(u)
+    iae, itae, ec = _trapz(ae, t), _trapz(t[:, None] * ae, t), _trapz(au, t)
+    return {
+        "IAE": iae, "ITAE": itae, "EC": ec,
+        "IAE_paper": ae.sum(axis=0) / n, "ITAE_paper": (t[:, None] * ae).sum(axis=0) / n,
+        "EC_paper": au.sum(axis=0) / n,
+        "IAE_sum1ms": iae / SAMPLE_1MS, "ITAE_sum1ms": itae / SAMPLE_1MS, "EC_sum1ms": ec / SAMPLE_1MS,
+    }
+
+
+def settling_times(t, e1, rho_inf) -> np.ndarray:
+    out = np.zeros(e1.shape[1])
+    for i in range(e1.shape[1]):
+        a = np.abs(e1[:, i])
+        band = max(0.02 * float(a.max(initial=0.0)), rho_inf)
+        idx = np.flatnonzero(a > band)
+        out[i] = float(t[idx[-1]]) if idx.size else 0.0
+    return out
+
+
+def invariants(plant, x: np.ndarray) -> dict:
+    """Momentum, centre-of-mass, quaternion and base drift along the logged states."""
+    ctx = plant.CreateDefaultContext()
+    bodies = [plant.GetBodyByName(f"B{i}") for i in range(8)]
+    masses = [b.default_mass() for b in bodies]
+    L, P, com, scale = [], [], [], []
+    for xi in x:
+        plant.SetPositionsAndVelocities(ctx, xi)
+        p = plant.CalcCenterOfMassPositionInWorld(ctx)
+        h = plant.CalcSpatialMomentumInWorldAboutPoint(ctx, np.zeros(3))
+        L.append(h.rotational())
+        P.append(h.translational())
+        com.append(p)
+        scale.append(sum(m * np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(ctx, b).translational())
+                         for m, b in zip(masses, bodies)))
+    L, P, com = np.array(L), np.array(P), np.array(com)
+    peak = float(max(scale)) if scale else 0.0
+    dL = float(np.max(np.linalg.norm(L - L[0], axis=1))) if len(L) else 0.0
+    dP = float(np.max(np.linalg.norm(P - P[0], axis=1))) if len(P) else 0.0
+    quat = x[:, :4]
+    qn = np.abs(np.linalg.norm(quat, axis=1) - 1.0)
+    q0 = quat[0] / np.linalg.norm(quat[0])
+    dots = np.clip(np.abs(quat @ q0) / np.linalg.norm(quat, axis=1), 0.0, 1.0)
+    att = 2.0 * np.arccos(dots)
+    pos = np.linalg.norm(x[:, 4:7] - x[0, 4:7], axis=1)
+    return {
+        "angular_momentum_drift": dL, "linear_momentum_drift": dP,
+        "momentum_scale": peak,
+        "angular_momentum_drift_rel": dL / peak if peak > 0 else None,
+        "linear_momentum_drift_rel": dP / peak if peak > 0 else None,
+        "com_drift_m": float(np.max(np.linalg.norm(com - com[0], axis=1))) if len(com) else 0.0,
+        "quaternion_norm_drift": float(qn.max(initial=0.0)),
+        "base_attitude_drift_rad": float(att.max(initial=0.0)),
+        "base_attitude_final_rad": float(att[-1]) if len(att) else 0.0,
+        "base_position_drift_m": float(pos.max(initial=0.0)),
+    }
+
+
+def compute(scenario, logs, plant, watch, sim_stats, wall) -> dict:
+    t, e1, z = logs["t"], logs["e1"], logs["z"]
+    u_c, u = logs["u_c"], logs["u"]
+    abs_z = np.abs(z)
+    outside = np.any(abs_z >= 1.0, axis=1)
+    dt = scenario.log_period
+    first_log = float(t[np.argmax(outside)]) if outside.any() else None
+    firsts = [v for v in (first_log, watch.first_crossing_t) if v is not None]
+    sat_frac = np.mean(np.abs(logs["delta_c"]) > 0.0, axis=0) if len(t) else np.zeros(7)
+    u_max = scenario.actuators.u_max
+    m = {
+        "scenario": scenario.name,
+        "controller": scenario.controller.kind,
+        "horizon_s": scenario.horizon,
+        "t_end_s": float(t[-1]) if len(t) else 0.0,
+        "samples": int(len(t)),
+        "bound_held": bool(not outside.any() and watch.max_abs_z < 1.0),
+        "first_violation_t": min(firsts) if firsts else None,
+        "time_outside_s": float(outside.sum() * dt),
+        "time_outside_per_joint_s": (np.sum(abs_z >= 1.0, axis=0) * dt),
+        "max_abs_z": abs_z.max(axis=0) if len(t) else np.zeros(7),
+        "max_abs_z_any_step": watch.max_abs_z,
+        "max_abs_z_after_1s": (abs_z[t > 1.0].max(axis=0) if np.any(t > 1.0) else None),
+        "peak_abs_u_c": np.abs(u_c).max(axis=0) if len(t) else np.zeros(7),
+        "peak_abs_u_c_any_step": watch.peak_abs_u_c,
+        "peak_abs_u": np.abs(u).max(axis=0) if len(t) else np.zeros(7),
+        "u_max": u_max,
+        "saturated_fraction": sat_frac,
+        "settling_time_s": settling_times(t, e1, scenario.bound.rho_inf),
+        "final_abs_e1": np.abs(e1[-1]) if len(t) else None,
+        "partial": watch.failure is not None,
+        "failure": None if watch.failure is None else {k: v for k, v in watch.failure.items()},
+        "simulator": sim_stats,
+        "wall_time_s": wall,
+        "realtime_factor": (float(t[-1]) / wall) if len(t) and wall > 0 else None,
+    }
+    m.update(error_indices(t, e1, u))
+    m["invariants"] = invariants(plant, logs["x"])
+    return _clean(m)
+
+
+def _clean(value):
+    """JSON-safe: arrays to lists, NaN/inf to None."""
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _clean(value.tolist())
+    if isinstance(value, (np.bool_, bool)):
+        return bool(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        return v if math.isfinite(v) else None
+    return value

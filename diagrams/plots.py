@@ -1,0 +1,99 @@
+"""Plots of one run (matplotlib, PNG): errors with ±ρ(t), velocity errors, torques with
+limits, controller states, base drift."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+JOINT_COLORS = plt.cm.tab10(np.arange(7))
+
+
+def _joints(ax, t, y, label):
+    for i in range(y.shape[1]):
+        ax.plot(t, y[:, i], color=JOINT_COLORS[i], lw=0.9, label=f"{label}{i + 1}")
+
+
+def plot_run(scenario, logs, out: Path) -> list[Path]:
+    out = Path(out)
+    t = logs["t"]
+    files = []
+    if len(t) < 2:
+        return files
+
+    fig, axes = plt.subplots(7, 2, figsize=(11, 13), sharex=True)
+    for i in range(7):
+        ax = axes[i, 0]
+        ax.plot(t, logs["e1"][:, i], color=JOINT_COLORS[i], lw=0.9)
+        ax.plot(t, logs["rho"][:, i], "k--", lw=0.7)
+        ax.plot(t, -logs["rho"][:, i], "k--", lw=0.7)
+        ax.set_ylabel(f"e1{i + 1} (rad)")
+        ax = axes[i, 1]
+        ax.semilogy(t, np.abs(logs["e1"][:, i]) + 1e-16, color=JOINT_COLORS[i], lw=0.9)
+        ax.semilogy(t, logs["rho"][:, i], "k--", lw=0.7)
+        ax.set_ylabel(f"|e1{i + 1}|")
+    axes[0, 0].set_title("position error and ±ρ(t)")
+    axes[0, 1].set_title("|position error| and ρ(t), log scale")
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[-1, 1].set_xlabel("t (s)")
+    files.append(_save(fig, out / "position_errors.png"))
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    _joints(ax, t, logs["x"][:, 20:27] - logs["dqd"], "e2")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("e2 (rad/s)")
+    ax.set_title("velocity errors")
+    ax.legend(ncol=7, fontsize=7)
+    files.append(_save(fig, out / "velocity_errors.png"))
+
+    fig, axes = plt.subplots(7, 1, figsize=(9, 13), sharex=True)
+    u_max = scenario.actuators.u_max
+    for i in range(7):
+        ax = axes[i]
+        ax.plot(t, logs["u_c"][:, i], color="0.6", lw=0.7, label="u_c (command)")
+        ax.plot(t, logs["u"][:, i], color=JOINT_COLORS[i], lw=0.9, label="u (applied)")
+        if u_max is not None:
+            ax.axhline(u_max[i], color="r", ls=":", lw=0.8)
+            ax.axhline(-u_max[i], color="r", ls=":", lw=0.8)
+        ax.set_ylabel(f"u{i + 1} (N·m)")
+    axes[0].legend(fontsize=7)
+    axes[0].set_title("torques (limits dotted)")
+    axes[-1].set_xlabel("t (s)")
+    files.append(_save(fig, out / "torques.png"))
+
+    states = [k for k in ("chat", "Omega", "c_hat") if k in logs]
+    if states:
+        fig, axes = plt.subplots(len(states), 1, figsize=(9, 3 * len(states)), sharex=True, squeeze=False)
+        for ax, k in zip(axes[:, 0], states):
+            _joints(ax, t, logs[k], k)
+            ax.set_ylabel(k)
+            ax.legend(ncol=7, fontsize=7)
+        axes[-1, 0].set_xlabel("t (s)")
+        axes[0, 0].set_title("controller states")
+        files.append(_save(fig, out / "controller_states.png"))
+
+    x = logs["x"]
+    quat = x[:, :4]
+    q0 = quat[0] / np.linalg.norm(quat[0])
+    att = 2 * np.arccos(np.clip(np.abs(quat @ q0) / np.linalg.norm(quat, axis=1), 0, 1))
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    axes[0].plot(t, np.degrees(att), "k", lw=0.9)
+    axes[0].set_ylabel("base attitude change (deg)")
+    for j, name in enumerate("xyz"):
+        axes[1].plot(t, x[:, 4 + j] - x[0, 4 + j], lw=0.9, label=name)
+    axes[1].set_ylabel("base position change (m)")
+    axes[1].legend(fontsize=7)
+    axes[1].set_xlabel("t (s)")
+    axes[0].set_title("base drift (free-floating)")
+    files.append(_save(fig, out / "base_drift.png"))
+    return files
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,266 @@
+"""Scenarios: dataclasses loaded from YAML with ``yaml_load_typed`` (Drake's convention).
+
+A scenario file holds any subset of the fields below; what it omits keeps the default,
+and the defaults reproduce the paper (Section 4, Table 2, healthy actuators). Before the
+typed load, the raw YAML is walked against the schema so that an unknown key or a wrong
+type gets a one-line message naming the dotted field. After it, ``Scenario.validate``
+applies the parameter rules of ``ffsm.systems.params`` (written once, shared with the
+LeafSystems). Every failure is a ``ParameterError`` (a ``ValueError``).
+"""
+
+
+import dataclasses as dc
+import math
+import typing
+from pathlib import Path
+from typing import Any, Optional
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
+
+from ffsm.models.plant import BASE_POSE0, MODEL_URL, Q0_JOINTS
+from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
+from ffsm.systems.bound import rho as bound_rho
+from ffsm.systems.params import (ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
+                                 PPCParams, finite, positive, vector)
+from ffsm.systems.trajectory import ExponentialTrajectory
+
+SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
+CONTROLLER_KINDS = ("proposed", "ftsmc", "anftsmc")
+ON_BOUND_VIOLATION = ("record", "stop")
+
+
+@dc.dataclass
+class ModelConfig:
+    url: str = MODEL_URL             # URDF: package://ffsm_models/... or a file path
+    nominal_mass_scale: float = 0.9  # controller's masses = scale × true (Section 4: 0.9)
+
+
+@dc.dataclass
+class ControllerConfig:
+    kind: str = "proposed"           # proposed | ftsmc | anftsmc
+    proposed: PPCParams = dc.field(default_factory=PPCParams)        # Table 2 + options
+    ftsmc: FTSMCParams = dc.field(default_factory=FTSMCParams)       # Table 3, eqs. (56)-(57)
+    anftsmc: ANFTSMCParams = dc.field(default_factory=ANFTSMCParams)  # Table 3, eq. (58)
+
+
+@dc.dataclass
+class InitialConfig:
+    q: list[float] = dc.field(default_factory=lambda: list(Q0_JOINTS))   # joint angles (rad)
+    v: list[float] = dc.field(default_factory=lambda: [0.0] * 7)         # joint rates (rad/s)
+    base_pose: list[float] = dc.field(default_factory=lambda: list(BASE_POSE0))  # [qw qx qy qz x y z]
+    base_velocity: list[float] = dc.field(default_factory=lambda: [0.0] * 6)     # [w (rad/s), v (m/s)] in World
+
+
+@dc.dataclass
+class StallGuard:
+    """Ends a run as failed (log kept, exit 3) when ``steps`` consecutive integrator steps
+    advance simulated time by less than ``min_advance_s`` (an error-controlled step that
+    has collapsed). Deterministic: counts steps, not wall time. ``steps: 0`` disables it."""
+    steps: int = 20000
+    min_advance_s: float = 0.1
+
+
+def _default_simulator_config() -> SimulatorConfig:
+    return SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-6, max_step_size=1e-3,
+                           use_error_control=True)
+
+
+@dc.dataclass
+class Scenario:
+    name: str = "custom"
+    description: str = ""
+    model: ModelConfig = dc.field(default_factory=ModelConfig)
+    controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
+    trajectory: ExponentialTrajectory = dc.field(default_factory=ExponentialTrajectory)
+    bound: BoundParams = dc.field(default_factory=BoundParams)
+    disturbance: DisturbanceParams = dc.field(default_factory=DisturbanceParams)
+    actuators: ActuatorParams = dc.field(default_factory=ActuatorParams)
+    initial: InitialConfig = dc.field(default_factory=InitialConfig)
+    horizon: float = 10.0            # s (the paper does not state it)
+    log_period: float = 1e-3         # s, logging and metrics sample period
+    on_bound_violation: str = "record"   # record | stop (exit 3) when some |z_i| >= 1
+    stall_guard: StallGuard = dc.field(default_factory=StallGuard)
+    simulator_config: SimulatorConfig = dc.field(default_factory=_default_simulator_config)
+
+    # ------------------------------------------------------------------ rules
+    def validate(self) -> "Scenario":
+        if not isinstance(self.name, str) or not self.name.replace("-", "").replace("_", "").isalnum():
+            raise ParameterError("name", "must be letters, digits, '-' or '_'", self.name)
+        positive("model.nominal_mass_scale", self.model.nominal_mass_scale)
+        if self.controller.kind not in CONTROLLER_KINDS:
+            raise ParameterError("controller.kind", f"must be one of {', '.join(CONTROLLER_KINDS)}",
+                                 self.controller.kind)
+        getattr(self.controller, self.controller.kind).validate(f"controller.{self.controller.kind}.")
+        self.trajectory.validate("trajectory.")
+        self.bound.validate("bound.")
+        self.disturbance.validate("disturbance.")
+        self.actuators.validate("actuators.")
+        vector("initial.q", self.initial.q, 7)
+        vector("initial.v", self.initial.v, 7)
+        pose = vector("initial.base_pose", self.initial.base_pose, 7)
+        if abs(np.linalg.norm(pose[:4]) - 1.0) > 1e-9:
+            raise ParameterError("initial.base_pose", "first four entries must be a unit quaternion",
+                                 self.initial.base_pose)
+        vector("initial.base_velocity", self.initial.base_velocity, 6)
+        positive("horizon", self.horizon)
+        positive("log_period", self.log_period)
+        if self.log_period > self.horizon:
+            raise ParameterError("log_period", f"must be <= horizon = {self.horizon:g}", self.log_period)
+        if self.on_bound_violation not in ON_BOUND_VIOLATION:
+            raise ParameterError("on_bound_violation", "must be 'record' or 'stop'", self.on_bound_violation)
+        if isinstance(self.stall_guard.steps, bool) or not isinstance(self.stall_guard.steps, int) \
+                or self.stall_guard.steps < 0:
+            raise ParameterError("stall_guard.steps", "must be an integer >= 0 (0 disables the guard)",
+                                 self.stall_guard.steps)
+        positive("stall_guard.min_advance_s", self.stall_guard.min_advance_s)
+        cfg = self.simulator_config
+        if cfg.integration_scheme not in GetIntegrationSchemes():
+            raise ParameterError("simulator_config.integration_scheme",
+                                 f"must be one of {', '.join(GetIntegrationSchemes())}", cfg.integration_scheme)
+        positive("simulator_config.accuracy", cfg.accuracy)
+        positive("simulator_config.max_step_size", cfg.max_step_size)
+        finite("simulator_config.start_time", cfg.start_time)
+        if cfg.start_time != 0.0:
+            raise ParameterError("simulator_config.start_time", "must be 0 (the trajectory and bound start at t = 0)",
+                                 cfg.start_time)
+        if cfg.target_realtime_rate != 0.0:
+            raise ParameterError("simulator_config.target_realtime_rate", "must be 0 (run as fast as possible)",
+                                 cfg.target_realtime_rate)
+        if self.controller.kind == "proposed" and self.controller.proposed.ppc_term:
+            qd0 = self.trajectory.evaluate(0.0)[0]
+            e1_0 = np.asarray(self.initial.q, float) - qd0
+            from ffsm.systems.params import check_initial_error
+            check_initial_error("initial.q", e1_0, np.full(7, float(bound_rho(self.bound, 0.0))))
+        return self
+
+    def to_yaml(self) -> str:
+        return yaml_dump_typed(self)
+
+
+# ---------------------------------------------------------------------- loading
+
+def shipped_scenarios() -> dict[str, Path]:
+    return {p.stem: p for p in sorted(SCENARIO_DIR.glob("*.yaml"))}
+
+
+def resolve(name_or_path: str | Path) -> Path:
+    shipped = shipped_scenarios()
+    if str(name_or_path) in shipped:
+        return shipped[str(name_or_path)]
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml") and path.is_file():
+        return path
+    raise ParameterError("scenario", f"unknown scenario name or file; shipped: {', '.join(shipped)}",
+                         str(name_or_path))
+
+
+def _is_dataclass_type(t) -> bool:
+    return isinstance(t, type) and (dc.is_dataclass(t) or hasattr(t, "__fields__"))
+
+
+def _fields(t) -> dict[str, Any]:
+    if dc.is_dataclass(t):
+        return typing.get_type_hints(t)
+    return {f.name: f.type for f in t.__fields__}
+
+
+def _check(path: str, value, t) -> None:
+    """Walks raw YAML ``value`` against type ``t``; raises ParameterError naming ``path``."""
+    origin = typing.get_origin(t)
+    if origin is typing.Union:  # Optional[X]
+        if value is None:
+            return
+        (t,) = [a for a in typing.get_args(t) if a is not type(None)]
+        origin = typing.get_origin(t)
+    if _is_dataclass_type(t):
+        if not isinstance(value, dict):
+            raise ParameterError(path, "must be a mapping of fields", value)
+        fields = _fields(t)
+        for key, sub in value.items():
+            if key not in fields:
+                raise ParameterError(f"{path}.{key}".lstrip("."), "unknown key; allowed: " + ", ".join(fields))
+            _check(f"{path}.{key}".lstrip("."), sub, fields[key])
+        return
+    if origin is list:
+        (item,) = typing.get_args(t)
+        if not isinstance(value, list):
+            raise ParameterError(path, "must be a list", value)
+        for i, sub in enumerate(value):
+            _check(f"{path}[{i}]", sub, item)
+        return
+    if t is bool:
+        if not isinstance(value, bool):
+            raise ParameterError(path, "must be true or false", value)
+    elif t is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParameterError(path, "must be an integer", value)
+    elif t is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(path, "must be a number", value)
+        if not math.isfinite(value):
+            raise ParameterError(path, "must be a finite number (no NaN or inf; no limit is `null`)", value)
+    elif t is str:
+        if not isinstance(value, str):
+            raise ParameterError(path, "must be a string", value)
+
+
+def _parse_override(text: str):
+    try:
+        return yaml_load(data=f"value: {text}")["value"]
+    except Exception:
+        return text
+
+
+def apply_overrides(raw: dict, overrides: dict[str, Any]) -> dict:
+    """Sets dotted keys (``controller.proposed.K1``) in the raw mapping. String values are
+    parsed as YAML (``--set horizon=2`` gives 2.0, ``--set actuators.u_max=null`` None)."""
+    for key, value in (overrides or {}).items():
+        if isinstance(value, str):
+            value = _parse_override(value)
+        parts = key.split(".")
+        t = Scenario
+        node = raw
+        for i, part in enumerate(parts):
+            if not _is_dataclass_type(t) or part not in _fields(t):
+                raise ParameterError(".".join(parts[:i + 1]), "unknown key")
+            t = _fields(t)[part]
+            if typing.get_origin(t) is typing.Union:
+                t = [a for a in typing.get_args(t) if a is not type(None)][0]
+            if i == len(parts) - 1:
+                node[part] = value
+            else:
+                if not isinstance(node.get(part), dict):
+                    node[part] = {}
+                node = node[part]
+    return raw
+
+
+def load_scenario(name_or_path: str | Path = "healthy-proposed", overrides: dict[str, Any] | None = None) -> Scenario:
+    """Loads and validates a scenario (a shipped name or a YAML path) with dotted overrides."""
+    path = resolve(name_or_path)
+    try:
+        raw = yaml_load(filename=str(path)) or {}
+    except Exception as err:
+        raise ParameterError("scenario", f"{path} is not valid YAML: {str(err).splitlines()[0]}") from None
+    if not isinstance(raw, dict):
+        raise ParameterError("scenario", f"{path} must hold a mapping of fields")
+    raw.setdefault("name", path.stem)
+    apply_overrides(raw, overrides or {})
+    return scenario_from_dict(raw)
+
+
+def scenario_from_dict(raw: dict) -> Scenario:
+    _check("", raw, Scenario)
+    try:
+        scenario = yaml_load_typed(schema=Scenario, data=yaml_dump_typed(Scenario()) if not raw else _dump(raw),
+                                   defaults=Scenario())
+    except Exception as err:  # the walk above should have caught it; keep one line anyway
+        raise ParameterError("scenario", str(err).splitlines()[0]) from None
+    return scenario.validate()
+
+
+def _dump(raw: dict) -> str:
+    from pydrake.common.yaml import yaml_dump
+    return yaml_dump(raw)

@@ -1,0 +1,19 @@
+# Section 4.1: the proposed controller with healthy actuators (no saturation).
+# Every field not written here keeps its default (ffsm.diagrams.scenario), and the defaults
+# are the paper's: Table 1 model with 90 % nominal masses, Table 2 gains, the Section-4
+# trajectory, bound (rho0 0.15, rho_inf 5e-6, l0 2.5) and disturbance, 10 s horizon, 1 ms log.
+description: "4.1 proposed controller, healthy actuators"
+controller:
+  kind: proposed
+actuators:
+  u_max: null            # healthy: no saturation
+# Integrator: runge_kutta3 with error control, accuracy 1e-6, max step 1 ms (the 1 ms log
+# bounds the step anyway). Measured (see README, Performance): ~62k steps, ~20k step
+# shrinkages over 10 s: after t ~ 2 s the error rides the shrinking bound and the tan
+# barrier makes the loop stiff (effective gain ~1e4 1/s). Implicit schemes (radau3,
+# implicit_euler) were ~10x slower (finite-difference Jacobians of Python systems).
+simulator_config:
+  integration_scheme: runge_kutta3
+  accuracy: 1.0e-6
+  max_step_size: 1.0e-3
+  use_error_control: true

@@ -1,0 +1,14 @@
+# Section 4.2.1: the proposed controller without the saturation compensator: u_s of
+# eq. (29) removed as a whole (its -B^-1 s/2 term too) and Omega frozen.
+description: "4.2.1 proposed controller without compensator, paper torque limits"
+controller:
+  kind: proposed
+  proposed:
+    compensator: false
+actuators:
+  u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
+# Integrator: as saturated-proposed.
+simulator_config:
+  integration_scheme: runge_kutta3
+  accuracy: 1.0e-6
+  max_step_size: 1.0e-3

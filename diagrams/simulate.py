@@ -1,0 +1,221 @@
+"""One run function: scenario → diagram → Simulator → logs, metrics and files.
+
+Nothing is written before the scenario has been validated and the diagram built. Output
+files go to a temporary sibling folder that replaces ``out`` in one rename at the end, so
+a killed run never leaves a half-written ``log.npz`` nor a folder that mixes two runs.
+A failed run (integrator failure, NaN/inf, the bound crossed under ``on_bound_violation:
+stop``, SIGINT) keeps its log up to that moment and ``metrics.json`` says ``partial``.
+"""
+
+import dataclasses as dc
+import json
+import math
+import os
+import shutil
+import signal
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import EventStatus
+
+from ffsm.diagrams.build import build_diagram
+from ffsm.diagrams.scenario import Scenario
+from ffsm.models.plant import initial_state
+from ffsm.systems.params import ParameterError
+
+
+@dc.dataclass
+class RunResult:
+    scenario: Scenario
+    logs: dict            # name -> time-major array; "t" is (N,)
+    metrics: dict
+    failure: Optional[dict]   # None, or {"cause": ..., "t": ..., "last_state": [...]}
+    out: Optional[Path] = None
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is None
+
+
+class _Watch:
+    """Simulator monitor: every step checks for NaN/inf and the bound, reports progress,
+    and honours SIGINT. Ends the run by returning ReachedTermination (logs kept)."""
+
+    def __init__(self, diagram, handles, scenario, progress):
+        self.diagram, self.h, self.scenario, self.progress = diagram, handles, scenario, progress
+        self.stop_on_bound = scenario.on_bound_violation == "stop"
+        self.failure = None
+        self.interrupted = False
+        self.max_abs_z = 0.0
+        self.peak_abs_u_c = np.zeros(7)
+        self.first_crossing_t = None
+        self.steps = 0
+        self.wall0 = time.perf_counter()
+        self._next_report = 0.0
+        self._guard = scenario.stall_guard
+        self._window_t0 = 0.0
+
+    def __call__(self, root):
+        self.steps += 1
+        t = root.get_time()
+        ctx_p = self.h.plant.GetMyContextFromRoot(root)
+        x = self.h.plant.get_state_output_port().Eval(ctx_p)
+        if not np.all(np.isfinite(x)):
+            return self._fail(root, "non-finite plant state (NaN or inf)", t, x)
+        law = self.h.controller.law(self.h.controller.GetMyContextFromRoot(root))
+        if not np.all(np.isfinite(law.u_c)):
+            return self._fail(root, "non-finite torque command u_c (NaN or inf)", t, x)
+        np.maximum(self.peak_abs_u_c, np.abs(law.u_c), out=self.peak_abs_u_c)
+        mz = float(np.max(np.abs(law.z)))
+        if mz > self.max_abs_z:
+            self.max_abs_z = mz
+        if mz >= 1.0 and self.first_crossing_t is None:
+            self.first_crossing_t = t
+            if self.stop_on_bound:
+                joint = int(np.argmax(np.abs(law.z))) + 1
+                return self._fail(root, f"prescribed bound crossed: |z_{joint}| = {mz:.6g} >= 1", t, x)
+        if self.interrupted:
+            return self._fail(root, "interrupted (SIGINT)", t, x)
+        if self._guard.steps and self.steps % self._guard.steps == 0:
+            if t - self._window_t0 < self._guard.min_advance_s:
+                return self._fail(root, f"integrator stalled: {self._guard.steps} steps advanced only "
+                                  f"{t - self._window_t0:.3g} s (stall_guard)", t, x)
+            self._window_t0 = t
+        if self.progress is not None:
+            wall = time.perf_counter() - self.wall0
+            if wall >= self._next_report:
+                self._next_report = wall + 0.5
+                self.progress(t, self.scenario.horizon, wall)
+        return EventStatus.DidNothing()
+
+    def _fail(self, root, cause, t, x):
+        self.failure = {"cause": cause, "t": float(t), "last_state": [float(v) for v in x]}
+        return EventStatus.ReachedTermination(self.diagram, cause)
+
+
+def _collect_logs(diagram, handles, root) -> dict:
+    logs = {}
+    for name, logger in handles.loggers.items():
+        log = logger.FindLog(root)
+        if "t" not in logs:
+            logs["t"] = np.array(log.sample_times())
+        logs[name] = np.array(log.data()).T
+    n = min(len(v) for v in logs.values())
+    return {k: v[:n] for k, v in logs.items()}
+
+
+def check_writable(out: Path) -> None:
+    """Raises ParameterError('out', ...) unless ``out`` can be created or replaced."""
+    out = Path(out)
+    parent = out.resolve().parent
+    if out.exists() and not out.is_dir():
+        raise ParameterError("out", "must be a folder, not a file", str(out))
+    probe_dir = parent
+    while not probe_dir.exists():
+        probe_dir = probe_dir.parent
+    if not os.access(probe_dir, os.W_OK | os.X_OK) or (out.exists() and not os.access(out, os.W_OK)):
+        raise ParameterError("out", "folder cannot be written", str(out))
+
+
+def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
+             plots: bool = True, handle_sigint: bool = True) -> RunResult:
+    """Runs ``scenario`` to its horizon (or to its failure). With ``out``, writes
+    ``log.npz``, ``scenario.yaml``, ``metrics.json`` and plots there. Returns a RunResult."""
+    from ffsm.diagrams import metrics as metrics_mod
+
+    scenario.validate()
+    if out is not None:
+        check_writable(Path(out))
+    diagram, handles = build_diagram(scenario)
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator_config, simulator)
+    root = simulator.get_mutable_context()
+    plant_ctx = handles.plant.GetMyMutableContextFromRoot(root)
+    ini = scenario.initial
+    handles.plant.SetPositionsAndVelocities(
+        plant_ctx, initial_state(ini.q, ini.v, ini.base_pose, ini.base_velocity))
+    watch = _Watch(diagram, handles, scenario, progress)
+    simulator.set_monitor(watch)
+
+    old_handler = None
+    if handle_sigint and threading.current_thread() is threading.main_thread():
+        def on_sigint(signum, frame):
+            watch.interrupted = True
+        old_handler = signal.signal(signal.SIGINT, on_sigint)
+    wall0 = time.perf_counter()
+    try:
+        simulator.Initialize()
+        simulator.AdvanceTo(scenario.horizon)
+    except Exception as err:  # integrator failure (minimum step, ...) or an error inside a system
+        x = handles.plant.GetPositionsAndVelocities(handles.plant.GetMyContextFromRoot(root))
+        kind = "integrator failed" if isinstance(err, RuntimeError) else type(err).__name__
+        watch.failure = {"cause": f"{kind}: " + " ".join(str(err).split())[:300],
+                         "t": float(root.get_time()), "last_state": [float(v) for v in x]}
+    finally:
+        if old_handler is not None:
+            signal.signal(signal.SIGINT, old_handler)
+    wall = time.perf_counter() - wall0
+    if watch.interrupted and watch.failure is not None:
+        watch.failure["interrupted"] = True
+
+    logs = _collect_logs(diagram, handles, root)
+    integ = simulator.get_integrator()
+    sim_stats = {
+        "integrator": scenario.simulator_config.integration_scheme,
+        "accuracy": scenario.simulator_config.accuracy,
+        "max_step_size": scenario.simulator_config.max_step_size,
+        "steps": int(integ.get_num_steps_taken()),
+        "step_shrinkages": int(integ.get_num_step_shrinkages_from_error_control()
+                               + integ.get_num_step_shrinkages_from_substep_failures()),
+        "derivative_evaluations": int(integ.get_num_derivative_evaluations()),
+        "law_evaluations": int(handles.controller.evaluations),
+        "smallest_step_s": float(integ.get_smallest_adapted_step_size_taken())
+        if integ.get_num_steps_taken() else None,
+        "largest_step_s": float(integ.get_largest_step_size_taken()) if integ.get_num_steps_taken() else None,
+    }
+    metrics = metrics_mod.compute(scenario, logs, handles.plant, watch, sim_stats, wall)
+    result = RunResult(scenario, logs, metrics, watch.failure)
+    if out is not None:
+        result.out = write_run(result, Path(out), plots=plots)
+    return result
+
+
+def write_run(result: RunResult, out: Path, *, plots: bool = True) -> Path:
+    """Writes every file of a run into ``out`` atomically (temporary folder, then rename)."""
+    from ffsm.diagrams import plots as plots_mod
+
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    try:
+        np.savez(tmp / "log.npz", **result.logs)
+        (tmp / "scenario.yaml").write_text(result.scenario.to_yaml())
+        (tmp / "metrics.json").write_text(json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
+        if plots:
+            plots_mod.plot_run(result.scenario, result.logs, tmp)
+        old = None
+        if out.exists():
+            old = out.parent / f".{out.name}.old-{os.getpid()}"
+            os.replace(out, old)
+        os.replace(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
+
+
+def _json_default(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, np.bool_):
+        return bool(value)
+    raise TypeError(type(value))

@@ -1,0 +1,48 @@
+"""Reduced free-floating joint-space dynamics, paper eq. (3).
+
+With zero base wrench, the 13-DOF equations M(q) v̇ + C(q, v) v = [0; u + d] eliminate the
+base acceleration exactly: with M = [[Mb, Mbm], [Mbmᵀ, Mm]] and bias C v = [cb; cm],
+
+    H* = Mm − Mbmᵀ Mb⁻¹ Mbm,     c* = cm − Mbmᵀ Mb⁻¹ cb,     H* q̈ + c* = u + d.
+
+This holds for any base state (the base velocity enters c*).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+
+
+def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray]:
+    """Returns ``(H*, c*)`` (7×7, 7) at the state stored in ``context``."""
+    M = plant.CalcMassMatrix(context)
+    bias = plant.CalcBiasTerm(context)
+    Mbm = M[:6, 6:]
+    rhs = np.empty((6, 8))
+    rhs[:, :7] = Mbm
+    rhs[:, 7] = bias[:6]
+    X = np.linalg.solve(M[:6, :6], rhs)
+    H = M[6:, 6:] - Mbm.T @ X[:, :7]
+    c = bias[6:] - Mbm.T @ X[:, 7]
+    return H, c
+
+
+class ReducedDynamics:
+    """(H*, c*) of a plant at a given full state, reusing one context (no per-call plant or
+    context construction). ``plant`` may be the nominal plant with its scaled context."""
+
+    def __init__(self, plant: MultibodyPlant, context=None):
+        self.plant = plant
+        self.context = plant.CreateDefaultContext() if context is None else context
+
+    def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        self.plant.SetPositionsAndVelocities(self.context, x)
+        return reduced_dynamics(self.plant, self.context)
+
+
+def system_momentum(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Total (angular about the system CoM, linear) momentum in World, and the CoM position."""
+    p_com = plant.CalcCenterOfMassPositionInWorld(context)
+    L = plant.CalcSpatialMomentumInWorldAboutPoint(context, p_com)
+    return L.rotational(), L.translational(), p_com

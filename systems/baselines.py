@@ -1,0 +1,204 @@
+"""Comparison controllers of Section 4.2.2, on the common controller interface.
+
+Both are typeset badly in the extracted text; the readings below are the ones that give a
+well-defined, integrable law. Each choice is a parameter where it changes results.
+
+FTSMC (eqs. 56-57, after Zuo 2015), per joint i, a = q1/p1, γ = m1/n1 − p1/q1 (46/45):
+    σ_i = 1/(α1i |e1i|^γ + β1i)   (β misplaced into the exponent by the extraction)
+    Φ_i = σ̇_i = −α1i γ |e1i|^(γ−1) sign(e1i) σ_i² e2i
+    s = e1 + sig^a(σ e2)
+    u1 = c0 + H0 q̈_d − H0 σ⁻¹ Φ e2 − (p1/q1) H0 σ⁻² sig^(2−a)(σ e2)
+         (σ⁻¹ diag(|σe2|^(1−a)) e2 = σ⁻² sig^(2−a)(σe2): the same where e2 ≠ 0 and its
+         limit 0 at e2 = 0, where the printed form is 0·∞ — e2(0) = 0 exactly)
+    u2 = −(p1/q1) H0 σ⁻¹ diag(|σe2|^(2−a)) μ_τ (α2 sig^(m2/n2)(s) + β2 sig^(p2/q2)(s))
+         (|·| instead of the printed sig^(2−a): with sig, ṡ_i = −(σe2)_i μ_i(...) has no
+         fixed sign and does not stabilise; with |·|, ṡ_i = −|σ_i e2i| μ_i(...))
+    μ_τi = sin(π/2 · |e2i|^(a−1)/τ) if |e2i|^(a−1) ≤ τ, else 1  (eq. 57 as printed; τ is not in
+         Table 3, default 0.01; the text's "μ = 1 at e2 = 0" contradicts the formula)
+    u3 = −H0 (c1 + c2‖q‖ + c3‖q̇‖²) s/max(‖s‖, boundary_layer)  (boundary_layer = 0 is s/‖s‖
+         as printed, with u3 = 0 at s = 0)
+
+ANFTSMC (eq. 58, after Zhang et al. 2018), k1 = 1 if ‖e1‖ < 1 else m1/n1 (and (1+m1/n1)/2 on
+‖e1‖ = 1), k2 likewise from ‖s‖ and m2/n2:
+    s = e2 + Ka sig^k1(e1) + Kb s_ρ(e1)   (s_ρ of eq. 14 with p1/q1 and ε0, not stated in
+         the paper; defaults p1/q1 = 11/13 of Table 3 and ε0 = 0.001 of Table 2)
+    u1 = c0 + H0 q̈_d − H0 (k1 Ka diag(|e1|^(k1−1)) e2 + Kb ṡ_ρ)
+    u2 = −H0 (α2 sig^k2(s) + β2 sig^(p2/q2)(s))
+    u3 = −H0 (ĉ1 + ĉ2‖q‖ + ĉ3‖q̇‖²) tanh(s/ε)
+    ĉ̇1 = η11 (sᵀtanh(s/ε) − η21 ĉ1), ĉ̇2 = η12 (‖q‖ sᵀtanh(s/ε) − η22 ĉ2),
+    ĉ̇3 = η13 (‖q̇‖² sᵀtanh(s/ε) − η23 ĉ3)
+"""
+
+
+import dataclasses as dc
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from ffsm.systems.controller_base import JOINT_Q, JOINT_V, JointSpaceController
+from ffsm.systems.params import (N_JOINTS, ParameterError, nonnegative, odd_ratio, positive,
+                                 vector)
+from ffsm.systems.sliding_surface import rho_switch_constants, s_rho_terms, sig, switch_power
+
+
+@dc.dataclass
+class FTSMCParams:
+    """FTSMC gains (Table 3) and reading choices."""
+    alpha1: list[float] = dc.field(default_factory=lambda: [0.5, 0.6, 0.5, 0.6, 1.2, 0.8, 0.8])
+    beta1: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2])
+    m1: int = 9
+    n1: int = 5
+    p1: int = 7
+    q1: int = 9
+    m2: int = 5
+    n2: int = 3
+    p2: int = 5
+    q2: int = 9
+    alpha2: float = 2.0
+    beta2: float = 2.0
+    c1: float = 0.2
+    c2: float = 0.1
+    c3: float = 0.1
+    tau: float = 0.01            # μ_τ threshold of eq. (57), not in Table 3
+    boundary_layer: float = 1e-3  # u3 uses s/max(‖s‖, width); 0 = s/‖s‖ as printed
+
+    def validate(self, prefix: str = "controller.ftsmc.") -> "FTSMCParams":
+        vector(prefix + "alpha1", self.alpha1, N_JOINTS, rule="positive")
+        vector(prefix + "beta1", self.beta1, N_JOINTS, rule="positive")
+        r1 = odd_ratio(prefix, "m1", self.m1, "n1", self.n1, relation=">")
+        r2 = odd_ratio(prefix, "p1", self.p1, "q1", self.q1, relation="<")
+        if not self.q1 < 2 * self.p1:
+            raise ParameterError(prefix + "q1", f"must be < 2 p1 = {2 * self.p1}", self.q1)
+        if not r1 - r2 > 1:
+            raise ParameterError(prefix + "m1", "m1/n1 - p1/q1 must be > 1", self.m1)
+        odd_ratio(prefix, "m2", self.m2, "n2", self.n2, relation=">")
+        odd_ratio(prefix, "p2", self.p2, "q2", self.q2, relation="<")
+        for name in ("alpha2", "beta2", "c1", "c2", "c3", "tau"):
+            positive(prefix + name, getattr(self, name))
+        nonnegative(prefix + "boundary_layer", self.boundary_layer)
+        return self
+
+
+@dc.dataclass
+class ANFTSMCParams:
+    """ANFTSMC gains (Table 3) and reading choices."""
+    Ka: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 1.0, 0.8, 1.6, 0.8, 1.2])
+    Kb: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 0.8, 0.6, 1.0, 0.8, 1.2])
+    m1: int = 9
+    n1: int = 7
+    p1: int = 11
+    q1: int = 13
+    m2: int = 9
+    n2: int = 7
+    p2: int = 9
+    q2: int = 13
+    alpha2: float = 0.8
+    beta2: float = 0.5
+    eta1: list[float] = dc.field(default_factory=lambda: [1.8, 1.5, 5.0])     # η11, η12, η13
+    eta2: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])  # η21, η22, η23
+    epsilon: float = 0.01
+    eps0: float = 0.001          # s_ρ switch width (not stated for ANFTSMC; Table 2's ε0)
+    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+    def validate(self, prefix: str = "controller.anftsmc.") -> "ANFTSMCParams":
+        vector(prefix + "Ka", self.Ka, N_JOINTS, rule="positive")
+        vector(prefix + "Kb", self.Kb, N_JOINTS, rule="positive")
+        odd_ratio(prefix, "m1", self.m1, "n1", self.n1, relation=">")
+        odd_ratio(prefix, "p1", self.p1, "q1", self.q1, relation="<")
+        odd_ratio(prefix, "m2", self.m2, "n2", self.n2, relation=">")
+        odd_ratio(prefix, "p2", self.p2, "q2", self.q2, relation="<")
+        for name in ("alpha2", "beta2", "epsilon", "eps0"):
+            positive(prefix + name, getattr(self, name))
+        vector(prefix + "eta1", self.eta1, 3, rule="positive")
+        vector(prefix + "eta2", self.eta2, 3, rule="positive")
+        vector(prefix + "chat_init", self.chat_init, 3, rule="nonnegative")
+        return self
+
+
+def _common(x, q_d, qdot_d, rho):
+    q, v = x[JOINT_Q], x[JOINT_V]
+    e1 = q - q_d
+    z = e1 / rho
+    return q, v, e1, v - qdot_d, z, np.array([float(np.max(np.abs(z)) >= 1.0)])
+
+
+class FTSMCController(JointSpaceController):
+    """Fixed-time terminal sliding-mode controller, eqs. (56)-(57) (no states).
+    Outputs ``u_c``, ``s``, ``e1``, ``z``, ``u1``, ``u2``, ``u3``, ``bound_crossed``."""
+
+    OUTPUTS = {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u1": 7, "u2": 7, "u3": 7, "bound_crossed": 1}
+
+    def __init__(self, params: FTSMCParams | None = None, **kwargs):
+        self.params = p = (params or FTSMCParams()).validate()
+        self._alpha1 = np.array(p.alpha1, float)
+        self._beta1 = np.array(p.beta1, float)
+        self._gamma = p.m1 / p.n1 - p.p1 / p.q1
+        self._a = p.q1 / p.p1
+        super().__init__(**kwargs)
+        self.set_name("ftsmc_controller")
+
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        p = self.params
+        q, v, e1, e2, z, crossed = _common(x, q_d, qdot_d, rho)
+        H0, c0 = self.nominal_dynamics(x)
+        abs_e = np.abs(e1)
+        sigma = 1.0 / (self._alpha1 * abs_e ** self._gamma + self._beta1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            grad = np.where(abs_e > 0, abs_e ** (self._gamma - 1.0), 0.0) * np.sign(e1)
+        Phi = -self._alpha1 * self._gamma * grad * sigma ** 2 * e2
+        se2 = sigma * e2
+        s = e1 + sig(se2, self._a)
+        u1 = c0 + H0 @ (qddot_d - Phi / sigma * e2 - (p.p1 / p.q1) * sig(se2, 2.0 - self._a) / sigma ** 2)
+        g = np.abs(e2) ** (self._a - 1.0)
+        mu = np.where(g <= p.tau, np.sin(0.5 * math.pi * g / p.tau), 1.0)
+        reach = p.alpha2 * sig(s, p.m2 / p.n2) + p.beta2 * sig(s, p.p2 / p.q2)
+        u2 = -(p.p1 / p.q1) * (H0 @ (np.abs(se2) ** (2.0 - self._a) / sigma * mu * reach))
+        ns = math.sqrt(float(s @ s))
+        width = max(ns, p.boundary_layer)
+        gain = p.c1 + p.c2 * math.sqrt(float(q @ q)) + p.c3 * float(v @ v)
+        u3 = -(H0 @ (gain * s / width)) if width > 0 else np.zeros(N_JOINTS)
+        return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3,
+                               bound_crossed=crossed)
+
+
+class ANFTSMCController(JointSpaceController):
+    """Adaptive non-singular fast terminal sliding-mode controller, eq. (58), states ĉ1-ĉ3.
+    Outputs ``u_c``, ``s``, ``e1``, ``z``, ``u1``, ``u2``, ``u3``, ``c_hat`` (3, ĉ1-ĉ3), ``bound_crossed``."""
+
+    OUTPUTS = {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u1": 7, "u2": 7, "u3": 7, "c_hat": 3,
+               "bound_crossed": 1}
+
+    def __init__(self, params: ANFTSMCParams | None = None, **kwargs):
+        self.params = p = (params or ANFTSMCParams()).validate()
+        self._Ka = np.array(p.Ka, float)
+        self._Kb = np.array(p.Kb, float)
+        self._rho_sw = SimpleNamespace(**dict(zip(("a", "eps0", "l1", "l2"),
+                                                  rho_switch_constants(p.p1 / p.q1, p.eps0))))
+        self._eta1 = np.array(p.eta1, float)
+        self._eta2 = np.array(p.eta2, float)
+        super().__init__(initial_state=list(p.chat_init), **kwargs)
+        self.set_name("anftsmc_controller")
+
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        p = self.params
+        q, v, e1, e2, z, crossed = _common(x, q_d, qdot_d, rho)
+        H0, c0 = self.nominal_dynamics(x)
+        abs_e = np.abs(e1)
+        k1 = 1.0 + switch_power(math.sqrt(float(e1 @ e1)), 0.5 * (p.m1 / p.n1 - 1.0))
+        sig_a = sig(e1, self._rho_sw.a)
+        s_bar = e2 + self._Ka * sig(e1, k1) + self._Kb * sig_a
+        s_rho, s_rho_dot = s_rho_terms(self._rho_sw, e1, abs_e, sig_a, e2, s_bar)
+        s = e2 + self._Ka * sig(e1, k1) + self._Kb * s_rho
+        u1 = c0 + H0 @ (qddot_d - (k1 * self._Ka * abs_e ** (k1 - 1.0) * e2 + self._Kb * s_rho_dot))
+        ns = math.sqrt(float(s @ s))
+        k2 = 1.0 + switch_power(ns, 0.5 * (p.m2 / p.n2 - 1.0))
+        u2 = -(H0 @ (p.alpha2 * sig(s, k2) + p.beta2 * sig(s, p.p2 / p.q2)))
+        th = np.tanh(s / p.epsilon)
+        nq, nv2 = math.sqrt(float(q @ q)), float(v @ v)
+        u3 = -(H0 @ ((xc[0] + xc[1] * nq + xc[2] * nv2) * th))
+        return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3, c_hat=xc.copy(),
+                               bound_crossed=crossed, regressor=np.array([1.0, nq, nv2]) * float(s @ th))
+
+    def state_derivative(self, law, xc, delta_c):
+        return self._eta1 * (law.regressor - self._eta2 * xc)

@@ -1,0 +1,99 @@
+"""The common controller interface shared by the PPC controller and the baselines.
+
+Inputs: ``x`` (27, the plant state), ``q_d``, ``qdot_d``, ``qddot_d``, ``rho`` (7 each),
+``delta_c`` (7, saturation degree δc of eq. 10). Outputs: ``u_c`` and ``s`` (7 each), plus
+each controller's own diagnostics. The law is computed once per context in one cache
+entry that depends on every input but ``delta_c`` and on the continuous state; every
+output reads that entry, so no output feeds through from ``delta_c`` (the saturation
+feedback is no algebraic loop). Only the state derivatives read ``delta_c``.
+
+The controller holds its own *nominal* plant (masses scaled, by default to 90 %) and
+evaluates H0, c0 there at the measured full state; it never sees the true plant.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from ffsm.models.dynamics import ReducedDynamics
+from ffsm.models.plant import NQ, NV, make_nominal_plant
+from ffsm.systems.params import N_JOINTS, positive
+
+JOINT_Q = slice(7, 14)
+JOINT_V = slice(NQ + 6, NQ + NV)
+
+
+class JointSpaceController(LeafSystem):
+    """Base class. Subclasses set ``OUTPUTS`` (name → size; ``u_c`` and ``s`` first),
+    implement ``compute(x, q_d, qdot_d, qddot_d, rho, xc) -> law`` (an object with an
+    attribute per output) and, with states, ``state_derivative(law, xc, delta_c)``."""
+
+    OUTPUTS: dict[str, int] = {"u_c": N_JOINTS, "s": N_JOINTS}
+
+    def __init__(self, *, initial_state=(), nominal=None, mass_scale: float = 0.9,
+                 model_url: str | None = None):
+        super().__init__()
+        if nominal is None:
+            positive("model.nominal_mass_scale", mass_scale)
+            kwargs = {} if model_url is None else {"url": model_url}
+            nominal = make_nominal_plant(mass_scale, **kwargs)
+        self.nominal_plant, nominal_context = nominal
+        self._dynamics = ReducedDynamics(self.nominal_plant, nominal_context)
+
+        self._x = self.DeclareVectorInputPort("x", NQ + NV)
+        self._q_d = self.DeclareVectorInputPort("q_d", N_JOINTS)
+        self._qdot_d = self.DeclareVectorInputPort("qdot_d", N_JOINTS)
+        self._qddot_d = self.DeclareVectorInputPort("qddot_d", N_JOINTS)
+        self._rho = self.DeclareVectorInputPort("rho", N_JOINTS)
+        self._delta_c = self.DeclareVectorInputPort("delta_c", N_JOINTS)
+
+        self._nx = len(initial_state)
+        if self._nx:
+            self.DeclareContinuousState(BasicVector(np.asarray(initial_state, float)))
+        law_inputs = [self._x, self._q_d, self._qdot_d, self._qddot_d, self._rho]
+        self._law = self.DeclareCacheEntry(
+            "control law", ValueProducer(allocate=lambda: AbstractValue.Make(object()),
+                                         calc=self._calc_law),
+            prerequisites_of_calc={p.ticket() for p in law_inputs} | {self.xc_ticket()})
+        self.evaluations = 0  # number of law evaluations (for `ffsm bench`)
+        for name, size in self.OUTPUTS.items():
+            self.DeclareVectorOutputPort(
+                name, size, self._output_calc(name),
+                prerequisites_of_calc={self._law.ticket()})
+
+    # ------------------------------------------------------------------ plumbing
+    def _output_calc(self, name):
+        def calc(context, out):
+            out.SetFromVector(getattr(self._law.Eval(context), name))
+        return calc
+
+    def _calc_law(self, context, value):
+        self.evaluations += 1
+        xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
+        value.set_value(self.compute(
+            self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
+            self._qddot_d.Eval(context), self._rho.Eval(context), xc))
+
+    def law(self, context):
+        """The cached law (all outputs and intermediates) at ``context``."""
+        return self._law.Eval(context)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        if not self._nx:
+            return
+        xc = context.get_continuous_state_vector().CopyToVector()
+        derivatives.get_mutable_vector().SetFromVector(
+            self.state_derivative(self._law.Eval(context), xc, self._delta_c.Eval(context)))
+
+    def nominal_dynamics(self, x):
+        """(H0, c0) of the nominal model at full plant state x."""
+        return self._dynamics(x)
+
+    # ------------------------------------------------------------------ to override
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        raise NotImplementedError
+
+    def state_derivative(self, law, xc, delta_c):
+        raise NotImplementedError

@@ -1,0 +1,272 @@
+"""Parameter types and the rules they obey, written once.
+
+The LeafSystems validate their parameters with these checks at construction, and the
+scenario layer (``ffsm.diagrams.scenario``) reuses the same dataclasses and checks, so a
+rule and its message exist in one place. Every failure is a :class:`ParameterError`
+(a ``ValueError``) whose one-line message names the field and what is allowed.
+"""
+
+
+import dataclasses as dc
+import math
+from typing import Optional, Sequence
+
+import numpy as np
+
+N_JOINTS = 7
+
+
+class ParameterError(ValueError):
+    """A bad parameter; ``str(err)`` is one line: ``field: what is allowed (got ...)``."""
+
+    def __init__(self, field: str, allowed: str, got=None):
+        self.field = field
+        msg = f"{field}: {allowed}"
+        if got is not None:
+            msg += f" (got {_short(got)})"
+        super().__init__(msg)
+
+
+def _short(value) -> str:
+    text = repr(value.tolist() if isinstance(value, np.ndarray) else value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def finite(name: str, value) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(name, "must be a number", value) from None
+    if isinstance(value, bool) or not math.isfinite(x):
+        raise ParameterError(name, "must be a finite number", value)
+    return x
+
+
+def positive(name: str, value) -> float:
+    x = finite(name, value)
+    if x <= 0:
+        raise ParameterError(name, "must be > 0", value)
+    return x
+
+
+def nonnegative(name: str, value) -> float:
+    x = finite(name, value)
+    if x < 0:
+        raise ParameterError(name, "must be >= 0", value)
+    return x
+
+
+def in_open_interval(name: str, value, lo: float, hi: float) -> float:
+    x = finite(name, value)
+    if not lo < x < hi:
+        raise ParameterError(name, f"must lie in ({lo:g}, {hi:g})", value)
+    return x
+
+
+def positive_int(name: str, value) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0:
+        raise ParameterError(name, "must be a positive integer", value)
+    return int(value)
+
+
+def positive_odd_int(name: str, value) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0 or value % 2 == 0:
+        raise ParameterError(name, "must be a positive odd integer", value)
+    return int(value)
+
+
+def vector(name: str, value, n: int, *, rule: str = "finite") -> np.ndarray:
+    """A length-``n`` float vector; ``rule`` is ``finite``, ``positive`` or ``nonnegative``."""
+    try:
+        arr = np.array(value, dtype=float).reshape(-1)
+        ok_shape = np.ndim(value) == 1 and arr.size == n
+    except (TypeError, ValueError):
+        raise ParameterError(name, f"must be a list of {n} numbers", value) from None
+    if not ok_shape:
+        raise ParameterError(name, f"must be a list of {n} numbers", value)
+    if any(isinstance(v, bool) for v in np.asarray(value, dtype=object).reshape(-1)):
+        raise ParameterError(name, f"must be a list of {n} numbers", value)
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(name, f"must be {n} finite numbers", value)
+    if rule == "positive" and np.any(arr <= 0):
+        raise ParameterError(name, f"must be {n} numbers > 0", value)
+    if rule == "nonnegative" and np.any(arr < 0):
+        raise ParameterError(name, f"must be {n} numbers >= 0", value)
+    return arr
+
+
+def matrix(name: str, value, rows: int, cols: int, *, rule: str = "finite") -> np.ndarray:
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(name, f"must be a {rows}x{cols} list of lists of numbers", value) from None
+    if arr.shape != (rows, cols):
+        raise ParameterError(name, f"must be a {rows}x{cols} list of lists of numbers", value)
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(name, "must hold finite numbers only", value)
+    if rule == "nonnegative" and np.any(arr < 0):
+        raise ParameterError(name, "must hold numbers >= 0 only", value)
+    return arr
+
+
+def odd_ratio(prefix: str, num_name: str, num, den_name: str, den, *, relation: str) -> float:
+    """Two positive odd integers with ``relation`` ``"<"`` (p < q) or ``">"`` (m1 > n1)."""
+    a = positive_odd_int(f"{prefix}{num_name}", num)
+    b = positive_odd_int(f"{prefix}{den_name}", den)
+    if relation == "<" and not a < b:
+        raise ParameterError(f"{prefix}{num_name}", f"must be < {den_name} = {b}", a)
+    if relation == ">" and not a > b:
+        raise ParameterError(f"{prefix}{num_name}", f"must be > {den_name} = {b}", a)
+    return a / b
+
+
+# --------------------------------------------------------------------------------------
+# Parameter dataclasses: the scenario YAML loads straight into these (yaml_load_typed).
+# --------------------------------------------------------------------------------------
+
+@dc.dataclass
+class BoundParams:
+    """Prescribed performance function ρ(t) = (ρ0 − ρ∞) e^(−l0 t) + ρ∞ (eq. 22), per joint."""
+    rho0: float = 0.15      # rad, initial half-width
+    rho_inf: float = 5e-6   # rad, final half-width
+    l0: float = 2.5         # 1/s, decay rate
+
+    def validate(self, prefix: str = "bound.") -> "BoundParams":
+        r0 = positive(prefix + "rho0", self.rho0)
+        ri = positive(prefix + "rho_inf", self.rho_inf)
+        if not r0 > ri:
+            raise ParameterError(prefix + "rho0", f"must be > rho_inf = {ri:g}", self.rho0)
+        positive(prefix + "l0", self.l0)
+        return self
+
+
+@dc.dataclass
+class SurfaceParams:
+    """The NFTSS of eqs. (13)-(15), Table 2."""
+    m1: int = 9
+    n1: int = 7
+    p: int = 11
+    q: int = 13
+    eps0: float = 0.001
+    K1: list[float] = dc.field(default_factory=lambda: [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2])
+    K2: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2])
+    s_m: float = 5.0
+    s_n: float = 2.0
+    s_r: float = 3.0
+
+    def validate(self, prefix: str = "controller.") -> "SurfaceParams":
+        odd_ratio(prefix, "m1", self.m1, "n1", self.n1, relation=">")
+        odd_ratio(prefix, "p", self.p, "q", self.q, relation="<")
+        positive(prefix + "eps0", self.eps0)
+        vector(prefix + "K1", self.K1, N_JOINTS, rule="positive")
+        vector(prefix + "K2", self.K2, N_JOINTS, rule="positive")
+        positive(prefix + "s_m", self.s_m)
+        positive(prefix + "s_n", self.s_n)
+        s_r = positive(prefix + "s_r", self.s_r)
+        if s_r < 1:
+            raise ParameterError(prefix + "s_r", "must be >= 1 (Ṅ(e1) is unbounded at e1 = 0 otherwise)", s_r)
+        return self
+
+
+@dc.dataclass
+class PPCParams(SurfaceParams):
+    """Every gain of the adaptive fixed-time PPC controller (eqs. 26-32, Table 2) and its
+    options. Defaults are Table 2 and the paper's full controller."""
+    eps_N: float = 0.4
+    alpha1: float = 9 / 7
+    beta1: float = 9 / 13
+    gamma1: float = 0.8
+    gamma2: float = 0.5
+    gamma3: float = 0.5
+    gamma5: float = 0.1
+    chi: float = 0.3
+    v1: float = 5.0
+    k: int = 3
+    Gamma4: list[float] = dc.field(default_factory=lambda: [1.2, 2.5, 3.0, 2.2, 2.0, 1.8, 2.2])
+    eta: list[float] = dc.field(default_factory=lambda: [0.8, 0.8, 2.0])
+    zeta: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])
+    b1: float = 1.0
+    b2: float = 0.5
+    b3: float = 2.2
+    b4: float = 0.15
+    Omega0: float = 1e-4          # dead-zone radius of eq. (32)
+    # ---- options ------------------------------------------------------------------
+    ppc_term: bool = True         # tan-type PPC term of eq. (28); False is the paper's AFSMTC
+    compensator: bool = True      # u_s of eq. (29) and Ω of eq. (32); False removes u_s whole
+    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # ĉm(0)
+    Omega_init: list[float] = dc.field(default_factory=lambda: [0.0] * 7)         # Ω(0)
+    ueq_with_N: bool = True       # keep N(e1) on the K-terms of u_eq (eq. 24); False = eq. (27) as printed
+    omega_sigma2_from: str = "s"  # σ2 of eq. (32) from ‖s‖ ("s") or from ‖Ω‖ ("Omega")
+    barrier_margin: float = 1e-6  # |z| is clamped to 1 − margin inside tan(πz/2)
+
+    def validate(self, prefix: str = "controller.") -> "PPCParams":
+        SurfaceParams.validate(self, prefix)
+        for name in ("eps_N", "gamma1", "gamma2", "gamma3", "gamma5", "chi", "v1",
+                     "b1", "b2", "b3", "b4", "Omega0"):
+            positive(prefix + name, getattr(self, name))
+        a1 = finite(prefix + "alpha1", self.alpha1)
+        if not a1 > 1:
+            raise ParameterError(prefix + "alpha1", "must be > 1", self.alpha1)
+        in_open_interval(prefix + "beta1", self.beta1, 0.0, 1.0)
+        positive_int(prefix + "k", self.k)
+        vector(prefix + "Gamma4", self.Gamma4, N_JOINTS, rule="positive")
+        vector(prefix + "eta", self.eta, 3, rule="positive")
+        vector(prefix + "zeta", self.zeta, 3, rule="positive")
+        vector(prefix + "chat_init", self.chat_init, 3, rule="nonnegative")
+        vector(prefix + "Omega_init", self.Omega_init, N_JOINTS)
+        for name in ("ppc_term", "compensator", "ueq_with_N"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(prefix + name, "must be true or false", getattr(self, name))
+        if self.omega_sigma2_from not in ("s", "Omega"):
+            raise ParameterError(prefix + "omega_sigma2_from", "must be 's' or 'Omega'", self.omega_sigma2_from)
+        in_open_interval(prefix + "barrier_margin", self.barrier_margin, 0.0, 0.5)
+        return self
+
+
+@dc.dataclass
+class DisturbanceParams:
+    """d(t)_i = Σ_k amplitude[i][k] sin(frequency[i][k] t)  (N·m, rad/s), Section 4."""
+    enabled: bool = True
+    amplitude: list[list[float]] = dc.field(default_factory=lambda: [
+        [0.03, 0.005], [0.03, 0.005], [0.01, 0.002], [0.01, 0.001],
+        [0.02, 0.002], [0.01, 0.001], [0.02, 0.003]])
+    frequency: list[list[float]] = dc.field(default_factory=lambda: [
+        [1.0, 200 * math.pi], [2.0, 200 * math.pi], [1.0, 200 * math.pi], [2.0, 200 * math.pi],
+        [1.0, 200 * math.pi], [3.0, 200 * math.pi], [3.0, 200 * math.pi]])
+
+    def validate(self, prefix: str = "disturbance.") -> "DisturbanceParams":
+        if not isinstance(self.enabled, bool):
+            raise ParameterError(prefix + "enabled", "must be true or false", self.enabled)
+        try:
+            cols = len(self.amplitude[0])
+        except (TypeError, IndexError):
+            raise ParameterError(prefix + "amplitude", "must be a 7xK list of lists of numbers", self.amplitude) from None
+        matrix(prefix + "amplitude", self.amplitude, N_JOINTS, cols)
+        matrix(prefix + "frequency", self.frequency, N_JOINTS, cols)
+        return self
+
+
+@dc.dataclass
+class ActuatorParams:
+    """Actuator torque limits u_max (N·m) of eq. (8); ``None`` (YAML ``null``) = healthy,
+    no saturation. Section 4.2: [60, 50, 35, 25, 25, 20, 30]."""
+    u_max: Optional[list[float]] = None
+
+    def validate(self, prefix: str = "actuators.") -> "ActuatorParams":
+        if self.u_max is not None:
+            vector(prefix + "u_max", self.u_max, N_JOINTS, rule="positive")
+        return self
+
+
+PAPER_U_MAX = [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
+
+
+def check_initial_error(name: str, e1_0: Sequence[float], rho_0: Sequence[float]) -> None:
+    """The PPC premise: every |e1i(0)| < ρi(0)."""
+    e = np.abs(np.asarray(e1_0, float))
+    r = np.asarray(rho_0, float)
+    bad = np.flatnonzero(~(e < r))
+    if bad.size:
+        i = int(bad[0])
+        raise ParameterError(name, f"initial error must lie inside the initial bound, |e1_{i + 1}(0)| < "
+                             f"rho(0) = {r[i]:g} rad", float(e[i]))

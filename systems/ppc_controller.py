@@ -1,0 +1,103 @@
+"""The adaptive fixed-time prescribed-performance controller, eqs. (13)-(32).
+
+u_c = u_eq + u_r + u_s (eq. 26) with
+
+* u_eq = c0 + H0 (q̈_d − N(e1)·[(1+σ1) K1 diag(|e1|^σ1) e2 + K2 ṡ_ρ] − Ṅ(e1)·[K1 sig^(1+σ1)(e1) + K2 s_ρ])
+  (eq. 27 with the factor N(e1) of eq. 24 kept, so that eq. 33 holds; ``ueq_with_N=False``
+  drops it as eq. 27 is printed). B⁻¹ = H0 and −B⁻¹F = c0 of the nominal model.
+* u_r = −H0 [G(s)(γ1 sig^(1+σ2)(s) + γ2 sig^β1(s) + γ3 s) + Γ4 diag(z tan(πz/2)) s + ĉmᵀΘ/(2ε_N²) s]  (eq. 28)
+* u_s = −H0 (γ5 Ω + s/2)  (eq. 29); ``compensator=False`` removes u_s whole and freezes Ω.
+* G(s) = 1 + χ − χ exp(−v1 ‖s‖^k) (eq. 30); σ2 = (α1/2)(1 + sgn(‖s‖ − 1)).
+
+States ĉm ∈ R³ (eq. 31) and Ω ∈ R⁷ (eq. 32), in that order.
+
+Closed loop with H0 = H, no disturbance and no saturation (eq. 33, read with ĉm):
+ṡ = −G(γ1 sig^(1+σ2)(s) + γ2 sig^β1(s) + γ3 s) − Γ4 diag(z tan(πz/2)) s − (ĉmᵀΘ/(2ε_N²) + ½) s − γ5 Ω.
+
+Barrier: z = e1/ρ. Inside tan(πz/2), z is clamped to ±(1 − ``barrier_margin``), so past the
+bound the term keeps its inward sign with its largest gain instead of flipping sign or
+returning inf/NaN. The unclamped z is output, and ``bound_crossed`` (1 if some |z_i| ≥ 1)
+flags it; the simulator records or stops on it (scenario ``on_bound_violation``).
+
+Auxiliary system, eq. (32): outside the dead zone ‖Ω‖ > Ω0 the Table-2 constants make ‖Ω‖
+decrease monotonically (b4 < 2 b3), and inside it Ω̇ = 0, so from Ω(0) = 0 (the default)
+Ω stays 0 for ever: the compensator then acts only through its −s/2 term. Set
+``Omega_init`` to see Ω move.
+"""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from ffsm.systems.controller_base import JOINT_Q, JOINT_V, JointSpaceController
+from ffsm.systems.params import N_JOINTS, PPCParams
+from ffsm.systems.sliding_surface import SurfaceConstants, sig, surface, switch_power
+
+
+class FixedTimePPCController(JointSpaceController):
+    """Adaptive fixed-time PPC controller (the paper's proposed scheme; options give
+    AFSMTC and the no-compensator case). Outputs: ``u_c``, ``s``, ``e1``, ``z``, ``u_eq``,
+    ``u_r``, ``u_s``, ``chat`` (3), ``Omega`` (7), ``bound_crossed`` (1)."""
+
+    OUTPUTS = {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u_eq": 7, "u_r": 7, "u_s": 7,
+               "chat": 3, "Omega": 7, "bound_crossed": 1}
+
+    def __init__(self, params: PPCParams | None = None, **kwargs):
+        self.params = params = (params or PPCParams()).validate()
+        self._sc = SurfaceConstants(params)
+        self._Gamma4 = np.array(params.Gamma4, float)
+        self._eta = np.array(params.eta, float)
+        self._zeta = np.array(params.zeta, float)
+        self._zmax = 1.0 - params.barrier_margin
+        self._inv2eps2 = 1.0 / (2.0 * params.eps_N ** 2)
+        super().__init__(initial_state=list(params.chat_init) + list(params.Omega_init), **kwargs)
+        self.set_name("ppc_controller")
+
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        p = self.params
+        q, v = x[JOINT_Q], x[JOINT_V]
+        e1, e2 = q - q_d, v - qdot_d
+        H0, c0 = self.nominal_dynamics(x)
+        srf = surface(self._sc, e1, e2)
+        s = srf.s
+        ns = math.sqrt(float(s @ s))
+        sigma2 = switch_power(ns, 0.5 * p.alpha1)
+        G = 1.0 + p.chi - p.chi * math.exp(-p.v1 * ns ** p.k)
+        chat, Omega = xc[:3], xc[3:]
+        vv = v @ v  # numpy scalars: overflow gives inf (caught by the monitor), not an exception
+        Theta = np.array([1.0, q @ q, vv * vv])
+
+        k_terms = (srf.N * srf.A if p.ueq_with_N else srf.A) + srf.Ndot * srf.W
+        u_eq = c0 + H0 @ (qddot_d - k_terms)
+        acc_r = G * (p.gamma1 * sig(s, 1.0 + sigma2) + p.gamma2 * sig(s, p.beta1) + p.gamma3 * s) \
+            + (float(chat @ Theta) * self._inv2eps2) * s
+        z = e1 / rho
+        if p.ppc_term:
+            zc = np.clip(z, -self._zmax, self._zmax)
+            acc_r = acc_r + self._Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
+        u_r = -(H0 @ acc_r)
+        u_s = -(H0 @ (p.gamma5 * Omega + 0.5 * s)) if p.compensator else np.zeros(N_JOINTS)
+        return SimpleNamespace(
+            u_c=u_eq + u_r + u_s, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s,
+            chat=chat, Omega=Omega, bound_crossed=np.array([float(np.max(np.abs(z)) >= 1.0)]),
+            H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2)
+
+    def state_derivative(self, law, xc, delta_c):
+        p = self.params
+        dchat = self._eta * (law.Theta * (law.s_norm ** 2 * self._inv2eps2) - self._zeta * xc[:3])
+        return np.concatenate([dchat, self.omega_derivative(law, xc[3:], delta_c)])
+
+    def omega_derivative(self, law, Omega, delta_c):
+        """Ω̇ of eq. (32); zero inside the dead zone ‖Ω‖ ≤ Ω0 and with the compensator off."""
+        p = self.params
+        nO = math.sqrt(float(Omega @ Omega))
+        if not p.compensator or nO <= p.Omega0:
+            return np.zeros(N_JOINTS)
+        sigma2 = law.sigma2 if p.omega_sigma2_from == "s" else switch_power(nO, 0.5 * p.alpha1)
+        B_delta = np.linalg.solve(law.H0, delta_c)
+        gain = (abs(float(law.s @ B_delta)) + 0.5 * p.b4 * float(delta_c @ delta_c)) / nO ** 2
+        return (-p.b1 * sig(Omega, 1.0 + sigma2) - p.b2 * sig(Omega, p.beta1) - p.b3 * Omega
+                - gain * Omega + p.b4 * delta_c)

@@ -1,0 +1,51 @@
+"""ActuatorSaturation: u = sat(u_c) (eq. 8) and δc = sat(u_c) − u_c (eqs. 9-10)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ffsm.systems.params import N_JOINTS, ActuatorParams
+
+
+@TemplateSystem.define("ActuatorSaturation_")
+def ActuatorSaturation_(T):
+
+    class Impl(LeafSystem_[T]):
+        """Input ``u_c`` (7); outputs ``u`` and ``delta_c`` (7 each, N·m).
+
+        ``u_max=None`` means healthy actuators: u = u_c and δc = 0 exactly.
+        """
+
+        def _construct(self, u_max=None, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            ActuatorParams(u_max=None if u_max is None else list(np.asarray(u_max, float))).validate("u_max")
+            self._u_max = None if u_max is None else np.asarray(u_max, float)
+            self._u_c = self.DeclareVectorInputPort("u_c", N_JOINTS)
+            dep = {self._u_c.ticket()}
+            self._u = self.DeclareVectorOutputPort("u", N_JOINTS, self._calc_u, prerequisites_of_calc=dep)
+            self._delta_c = self.DeclareVectorOutputPort("delta_c", N_JOINTS, self._calc_delta,
+                                                         prerequisites_of_calc=dep)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, u_max=other._u_max, converter=converter)
+
+        @property
+        def u_max(self):
+            return None if self._u_max is None else self._u_max.copy()
+
+        def _sat(self, u_c):
+            return u_c if self._u_max is None else np.clip(u_c, -self._u_max, self._u_max)
+
+        def _calc_u(self, context, out):
+            out.SetFromVector(self._sat(self._u_c.Eval(context)))
+
+        def _calc_delta(self, context, out):
+            u_c = self._u_c.Eval(context)
+            out.SetFromVector(self._sat(u_c) - u_c)
+
+    return Impl
+
+
+ActuatorSaturation = ActuatorSaturation_[None]

@@ -1,0 +1,145 @@
+"""The non-singular fast fixed-time terminal sliding surface (NFTSS), eqs. (13)-(15), (25),
+and the settling-time results of Lemma 4 (eqs. 16-19) and Remark 2.
+
+Shared by the PPC controller and the comparison controllers that use s_ρ. Plain numpy on
+7-vectors; ``surface`` returns every intermediate the control law needs.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from ffsm.systems.params import SurfaceParams
+
+
+def sig(x: np.ndarray, power: float) -> np.ndarray:
+    """sig^γ(x) = |x|^γ sign(x), element-wise (0 at 0 for γ > 0)."""
+    return np.abs(x) ** power * np.sign(x)
+
+
+def switch_power(norm: float, half_exponent: float) -> float:
+    """σ = half_exponent (1 + sgn(norm − 1)): 0 inside the unit ball, 2·half outside,
+    half on the sphere (sgn(0) = 0), as eqs. (13) and (30) define σ1 and σ2."""
+    return half_exponent * (1.0 + float(np.sign(norm - 1.0)))
+
+
+def rho_switch_constants(a: float, eps0: float) -> tuple[float, float, float, float]:
+    """(p/q, ε0, l1, l2) of eq. (15): l1 = (2 − p/q) ε0^(p/q−1), l2 = (p/q − 1) ε0^(p/q−2)."""
+    eps0 = float(eps0)
+    return a, eps0, (2.0 - a) * eps0 ** (a - 1.0), (a - 1.0) * eps0 ** (a - 2.0)
+
+
+class SurfaceConstants:
+    """Validated constants of eqs. (13)-(15), with l1, l2 precomputed."""
+
+    def __init__(self, params: SurfaceParams, prefix: str = "controller."):
+        params.validate(prefix)
+        self.params = params
+        self.half_m = params.m1 / (2.0 * params.n1)     # σ1 = half_m (1 + sgn(‖e1‖ − 1))
+        self.a, self.eps0, self.l1, self.l2 = rho_switch_constants(params.p / params.q, params.eps0)
+        self.K1 = np.array(params.K1, float)
+        self.K2 = np.array(params.K2, float)
+        self.s_m, self.s_n, self.s_r = float(params.s_m), float(params.s_n), float(params.s_r)
+
+
+class Surface(NamedTuple):
+    s: np.ndarray        # eq. (13)
+    N: float             # N(e1)
+    Ndot: float          # dN/dt
+    sigma1: float
+    W: np.ndarray        # K1 sig^(1+σ1)(e1) + K2 s_ρ(e1)
+    A: np.ndarray        # (1+σ1) K1 diag(|e1|^σ1) e2 + K2 ṡ_ρ(e1)
+    s_rho: np.ndarray    # eq. (14)
+    s_rho_dot: np.ndarray  # eq. (25)
+
+
+def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
+    """s, N, Ṅ, s_ρ, ṡ_ρ and the two K-terms at (e1, e2).
+
+    Ṅ = (2 s_m/π) s_n s_r r^(s_r−2) (e1·e2) / (1 + (s_n r^s_r)²) with r = ‖e1‖; it is set
+    to 0 at r = 0 (its limit for s_r > 1), avoiding 0·∞.
+
+    s_ρ switches to l1 e + l2 e² sgn(e) where s̄_i ≠ 0 and |e1i| < ε0 (eq. 14). At
+    e1i = 0 the linear branch is always used: the sig branch's derivative is singular there.
+    """
+    r = math.sqrt(float(e1 @ e1))
+    sigma1 = switch_power(r, c.half_m)
+    u = c.s_n * r ** c.s_r
+    N = 1.0 + (2.0 * c.s_m / math.pi) * math.atan(u)
+    if r > 0.0:
+        Ndot = (2.0 * c.s_m / math.pi) * c.s_n * c.s_r * r ** (c.s_r - 2.0) * float(e1 @ e2) / (1.0 + u * u)
+    else:
+        Ndot = 0.0
+    abs_e = np.abs(e1)
+    sgn = np.sign(e1)
+    pow1 = abs_e ** (1.0 + sigma1) * sgn                  # sig^(1+σ1)(e1)
+    sig_a = abs_e ** c.a * sgn                            # sig^(p/q)(e1)
+    s_bar = e2 + N * (c.K1 * pow1 + c.K2 * sig_a)
+    s_rho, s_rho_dot = s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar)
+    W = c.K1 * pow1 + c.K2 * s_rho
+    A = (1.0 + sigma1) * c.K1 * abs_e ** sigma1 * e2 + c.K2 * s_rho_dot
+    return Surface(e2 + N * W, N, Ndot, sigma1, W, A, s_rho, s_rho_dot)
+
+
+def s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar):
+    """s_ρ (eq. 14) and ṡ_ρ (eq. 25) given |e1|, sig^(p/q)(e1) and s̄ (eq. 14's switch);
+    ``c`` holds ``a`` (p/q), ``eps0``, ``l1``, ``l2``."""
+    near = (abs_e < c.eps0) & ((s_bar != 0.0) | (abs_e == 0.0))
+    s_rho = np.where(near, c.l1 * e1 + c.l2 * e1 * abs_e, sig_a)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d_sig = c.a * abs_e ** (c.a - 1.0) * e2
+    return s_rho, np.where(near, (c.l1 + 2.0 * c.l2 * abs_e) * e2, d_sig)
+
+
+# ---------------------------------------------------------------- settling times
+
+def settling_time_bound(params: SurfaceParams) -> float:
+    """T_s of eq. (16): max_i q/(K1i (q−p)) ln(1 + K1i/K2i) + n1/(K1i m1)."""
+    p, q, m1, n1 = params.p, params.q, params.m1, params.n1
+    return max(q / (k1 * (q - p)) * math.log(1.0 + k1 / k2) + n1 / (k1 * m1)
+               for k1, k2 in zip(params.K1, params.K2))
+
+
+def remark2_T1(params: SurfaceParams) -> float:
+    """Remark 2, Huang et al.'s bound: max_i q/(K2i (q−p)) + n1/(K1i (m1−n1))."""
+    p, q, m1, n1 = params.p, params.q, params.m1, params.n1
+    return max(q / (k2 * (q - p)) + n1 / (k1 * (m1 - n1)) for k1, k2 in zip(params.K1, params.K2))
+
+
+def remark2_T2(params: SurfaceParams) -> float:
+    """Remark 2, Ni et al.'s bound: max_i q/(K1i (q−p)) ln(1 + K1i/K2i) + n1/(K1i (m1−n1))."""
+    p, q, m1, n1 = params.p, params.q, params.m1, params.n1
+    return max(q / (k1 * (q - p)) * math.log(1.0 + k1 / k2) + n1 / (k1 * (m1 - n1))
+               for k1, k2 in zip(params.K1, params.K2))
+
+
+def sliding_time_one_joint(params: SurfaceParams, joint: int, e0: float, e_end: float = 1e-9,
+                           n: int = 20000) -> float:
+    """Exact time along s = 0 for a single joint (other errors zero) to go from |e0| to
+    |e_end|: the integral of eq. (18) dt = −dQ / ((q−p)/q · N(e) (K1 Q^(1+σ1 q/(q−p)) + K2)),
+    with Q = |e|^((q−p)/q), N and σ1 evaluated at ‖e1‖ = |e|. Gauss-Legendre on each
+    side of |e| = 1 (where σ1 jumps) and on a log-spaced grid."""
+    p, q = params.p, params.q
+    k1, k2 = params.K1[joint], params.K2[joint]
+    c = (q - p) / q
+    half_m = params.m1 / (2.0 * params.n1)
+
+    def integrand(Q):
+        e = Q ** (1.0 / c)
+        sigma1 = np.where(e > 1.0, 2 * half_m, 0.0)
+        N = 1.0 + 2.0 * params.s_m / math.pi * np.arctan(params.s_n * e ** params.s_r)
+        return 1.0 / (c * N * (k1 * Q ** (1.0 + sigma1 / c) + k2))
+
+    Q0, Q1 = abs(e0) ** c, abs(e_end) ** c
+    cuts = [Q1] + ([1.0] if Q1 < 1.0 < Q0 else []) + [Q0]
+    x, w = np.polynomial.legendre.leggauss(16)
+    total = 0.0
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        edges = np.geomspace(lo, hi, max(2, n // 16 // len(cuts)))
+        a, b = edges[:-1, None], edges[1:, None]
+        Q = 0.5 * (b - a) * x + 0.5 * (b + a)
+        total += float(np.sum(0.5 * (b - a) * w * integrand(Q)))
+    return total

@@ -1,0 +1,41 @@
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from pydrake.autodiffutils import AutoDiffXd
+
+from ffsm.systems.bound import PerformanceBound
+from ffsm.systems.params import BoundParams
+
+
+def test_ports_and_values():
+    s = PerformanceBound()
+    assert s.num_input_ports() == 0 and s.get_output_port(0).get_name() == "rho"
+    ctx = s.CreateDefaultContext()
+    assert_allclose(s.get_output_port(0).Eval(ctx), 0.15)
+    for t in (1.0, 4.0, 10.0):
+        ctx.SetTime(t)
+        expected = (0.15 - 5e-6) * math.exp(-2.5 * t) + 5e-6
+        assert_allclose(s.get_output_port(0).Eval(ctx), [expected] * 7, rtol=1e-14)
+    ctx.SetTime(4.0)
+    assert s.get_output_port(0).Eval(ctx)[0] == pytest.approx(1.181e-5, rel=1e-3)  # 0.149995 e^-10 + 5e-6
+
+
+def test_custom_params_and_autodiff():
+    s = PerformanceBound(BoundParams(rho0=1.0, rho_inf=0.1, l0=1.0)).ToAutoDiffXd()
+    ctx = s.CreateDefaultContext()
+    ctx.SetTime(AutoDiffXd(2.0, [1.0]))
+    (r,) = s.get_output_port(0).Eval(ctx)[:1]
+    assert r.value() == pytest.approx(0.9 * math.exp(-2) + 0.1)
+    assert r.derivatives()[0] == pytest.approx(-0.9 * math.exp(-2))
+
+
+@pytest.mark.parametrize("kwargs,field", [
+    (dict(rho0=0.1, rho_inf=0.1), "bound.rho0"), (dict(rho0=1e-7), "bound.rho0"),
+    (dict(rho_inf=0.0), "bound.rho_inf"), (dict(l0=-1.0), "bound.l0"),
+    (dict(rho0=float("inf")), "bound.rho0"),
+])
+def test_invalid(kwargs, field):
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        PerformanceBound(BoundParams(**kwargs))
