@@ -208,9 +208,15 @@ def _check(path: str, value, t) -> None:
 
 def _parse_override(text: str):
     try:
-        return yaml_load(data=f"value: {text}")["value"]
+        value = yaml_load(data=f"value: {text}")["value"]
     except Exception:
         return text
+    if isinstance(value, str):  # YAML 1.1 reads 1e-6 as a string
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
 
 
 def apply_overrides(raw: dict, overrides: dict[str, Any]) -> dict:

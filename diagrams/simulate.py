@@ -153,7 +153,9 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         simulator.AdvanceTo(scenario.horizon)
     except Exception as err:  # integrator failure (minimum step, ...) or an error inside a system
         x = handles.plant.GetPositionsAndVelocities(handles.plant.GetMyContextFromRoot(root))
-        kind = "integrator failed" if isinstance(err, RuntimeError) else type(err).__name__
+        text = str(err)
+        kind = ("integrator failed" if "step" in text.lower() else "simulation error") \
+            if isinstance(err, RuntimeError) else type(err).__name__
         watch.failure = {"cause": f"{kind}: " + " ".join(str(err).split())[:300],
                          "t": float(root.get_time()), "last_state": [float(v) for v in x]}
     finally:
@@ -193,7 +195,7 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True) -> Path:
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
     try:
-        np.savez(tmp / "log.npz", **result.logs)
+        save_npz(tmp / "log.npz", result.logs)
         (tmp / "scenario.yaml").write_text(result.scenario.to_yaml())
         (tmp / "metrics.json").write_text(json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
         if plots:
@@ -209,6 +211,18 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True) -> Path:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return out
+
+
+def save_npz(path: Path, arrays: dict) -> None:
+    """Like ``np.savez`` but byte-for-byte reproducible (fixed zip timestamps)."""
+    import io
+    import zipfile
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_STORED) as zf:
+        for name, array in arrays.items():
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.asarray(array), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            zf.writestr(info, buf.getvalue())
 
 
 def _json_default(value):

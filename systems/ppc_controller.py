@@ -63,7 +63,7 @@ class FixedTimePPCController(JointSpaceController):
         H0, c0 = self.nominal_dynamics(x)
         srf = surface(self._sc, e1, e2)
         s = srf.s
-        ns = math.sqrt(float(s @ s))
+        ns = np.sqrt(s @ s)  # numpy scalar: overflow in a trial stage gives inf, not an exception
         sigma2 = switch_power(ns, 0.5 * p.alpha1)
         G = 1.0 + p.chi - p.chi * math.exp(-p.v1 * ns ** p.k)
         chat, Omega = xc[:3], xc[3:]
@@ -72,17 +72,19 @@ class FixedTimePPCController(JointSpaceController):
 
         k_terms = (srf.N * srf.A if p.ueq_with_N else srf.A) + srf.Ndot * srf.W
         u_eq = c0 + H0 @ (qddot_d - k_terms)
-        acc_r = G * (p.gamma1 * sig(s, 1.0 + sigma2) + p.gamma2 * sig(s, p.beta1) + p.gamma3 * s) \
+        high = sig(s, 1.0 + sigma2) if sigma2 else s          # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
+        acc_r = G * (p.gamma1 * high + p.gamma2 * sig(s, p.beta1) + p.gamma3 * s) \
             + (float(chat @ Theta) * self._inv2eps2) * s
         z = e1 / rho
+        max_abs_z = float(np.max(np.abs(z)))
         if p.ppc_term:
-            zc = np.clip(z, -self._zmax, self._zmax)
+            zc = z if max_abs_z <= self._zmax else np.clip(z, -self._zmax, self._zmax)
             acc_r = acc_r + self._Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
         u_r = -(H0 @ acc_r)
         u_s = -(H0 @ (p.gamma5 * Omega + 0.5 * s)) if p.compensator else np.zeros(N_JOINTS)
         return SimpleNamespace(
             u_c=u_eq + u_r + u_s, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s,
-            chat=chat, Omega=Omega, bound_crossed=np.array([float(np.max(np.abs(z)) >= 1.0)]),
+            chat=chat, Omega=Omega, bound_crossed=np.array([float(max_abs_z >= 1.0)]),
             H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2)
 
     def state_derivative(self, law, xc, delta_c):

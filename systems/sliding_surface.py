@@ -65,7 +65,7 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
     s_ρ switches to l1 e + l2 e² sgn(e) where s̄_i ≠ 0 and |e1i| < ε0 (eq. 14). At
     e1i = 0 the linear branch is always used: the sig branch's derivative is singular there.
     """
-    r = math.sqrt(float(e1 @ e1))
+    r = np.sqrt(e1 @ e1)  # numpy scalar: an overflow gives inf, not an exception
     sigma1 = switch_power(r, c.half_m)
     u = c.s_n * r ** c.s_r
     N = 1.0 + (2.0 * c.s_m / math.pi) * math.atan(u)
@@ -74,24 +74,31 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
     else:
         Ndot = 0.0
     abs_e = np.abs(e1)
-    sgn = np.sign(e1)
-    pow1 = abs_e ** (1.0 + sigma1) * sgn                  # sig^(1+σ1)(e1)
-    sig_a = abs_e ** c.a * sgn                            # sig^(p/q)(e1)
-    s_bar = e2 + N * (c.K1 * pow1 + c.K2 * sig_a)
+    sig_a = abs_e ** c.a * np.sign(e1)                    # sig^(p/q)(e1)
+    if sigma1 == 0.0:                                     # ‖e1‖ < 1: sig^1(e1) = e1
+        pow1, k1_rate = e1, c.K1 * e2
+    else:
+        pow1 = abs_e ** (1.0 + sigma1) * np.sign(e1)      # sig^(1+σ1)(e1)
+        k1_rate = (1.0 + sigma1) * c.K1 * abs_e ** sigma1 * e2
+    k1_term = c.K1 * pow1
+    s_bar = e2 + N * (k1_term + c.K2 * sig_a)
     s_rho, s_rho_dot = s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar)
-    W = c.K1 * pow1 + c.K2 * s_rho
-    A = (1.0 + sigma1) * c.K1 * abs_e ** sigma1 * e2 + c.K2 * s_rho_dot
+    W = k1_term + c.K2 * s_rho
+    A = k1_rate + c.K2 * s_rho_dot
     return Surface(e2 + N * W, N, Ndot, sigma1, W, A, s_rho, s_rho_dot)
 
 
 def s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar):
     """s_ρ (eq. 14) and ṡ_ρ (eq. 25) given |e1|, sig^(p/q)(e1) and s̄ (eq. 14's switch);
     ``c`` holds ``a`` (p/q), ``eps0``, ``l1``, ``l2``."""
-    near = (abs_e < c.eps0) & ((s_bar != 0.0) | (abs_e == 0.0))
+    near = abs_e < c.eps0
+    if not near.any():                  # every joint on the sig branch (the common case)
+        return sig_a, c.a * (sig_a / e1) * e2
+    near &= (s_bar != 0.0) | (abs_e == 0.0)
+    safe = np.where(near, 1.0, abs_e)   # keeps the unused branch finite at e1i = 0
     s_rho = np.where(near, c.l1 * e1 + c.l2 * e1 * abs_e, sig_a)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        d_sig = c.a * abs_e ** (c.a - 1.0) * e2
-    return s_rho, np.where(near, (c.l1 + 2.0 * c.l2 * abs_e) * e2, d_sig)
+    s_rho_dot = np.where(near, (c.l1 + 2.0 * c.l2 * abs_e) * e2, c.a * safe ** (c.a - 1.0) * e2)
+    return s_rho, s_rho_dot
 
 
 # ---------------------------------------------------------------- settling times

@@ -1,0 +1,69 @@
+"""Run scenarios in fresh processes (``python -m ffsm.diagrams run ...``), in parallel.
+
+Used by ``ffsm reproduce`` and ``ffsm bench``: each run is its own process (a clean
+interpreter, as a user would start it), writes its own folder, and is read back from disk.
+"""
+
+import concurrent.futures as cf
+import json
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+@dataclass
+class Job:
+    key: str                      # unique label, also the output folder name
+    scenario: str                 # shipped name or YAML path
+    out: Path
+    overrides: dict = field(default_factory=dict)
+    plots: bool = True
+
+
+@dataclass
+class Done:
+    job: Job
+    returncode: int
+    wall_s: float
+    metrics: dict | None
+
+    @property
+    def failed(self) -> bool:
+        return self.returncode != 0
+
+
+def command(job: Job) -> list[str]:
+    cmd = [sys.executable, "-m", "ffsm.diagrams", "run", str(job.scenario), "--out", str(job.out)]
+    for key, value in job.overrides.items():
+        cmd += ["--set", f"{key}={value}"]
+    if not job.plots:
+        cmd.append("--no-plots")
+    return cmd
+
+
+def run_one(job: Job) -> Done:
+    job.out.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    with open(job.out.parent / f"{job.key}.log", "w") as log:
+        proc = subprocess.run(command(job), stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ))
+    wall = time.perf_counter() - t0
+    metrics_file = job.out / "metrics.json"
+    metrics = json.loads(metrics_file.read_text()) if metrics_file.exists() else None
+    return Done(job, proc.returncode, wall, metrics)
+
+
+def run_all(jobs: list[Job], n_workers: int | None = None, report=print) -> list[Done]:
+    n_workers = n_workers or os.cpu_count() or 1
+    done = []
+    with cf.ThreadPoolExecutor(max_workers=n_workers) as pool:
+        futures = {pool.submit(run_one, j): j for j in jobs}
+        for fut in cf.as_completed(futures):
+            d = fut.result()
+            status = "ok" if not d.failed else f"exit {d.returncode}"
+            report(f"  {d.job.key}: {status} ({d.wall_s:.1f} s wall)")
+            done.append(d)
+    order = {j.key: i for i, j in enumerate(jobs)}
+    return sorted(done, key=lambda d: order[d.job.key])

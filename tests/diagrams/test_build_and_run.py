@@ -1,0 +1,90 @@
+"""Shipped scenarios load, build and run; files and shapes as documented in the README."""
+
+import json
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from ffsm.diagrams import build_diagram, load_scenario, shipped_scenarios, simulate
+
+SHIPPED = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturated-no-compensator",
+           "saturated-ftsmc", "saturated-anftsmc"]
+
+
+def test_shipped_names():
+    assert sorted(shipped_scenarios()) == sorted(SHIPPED)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_loads_and_builds(name):
+    s = load_scenario(name)
+    assert s.name == name and s.horizon == 10.0 and s.log_period == 1e-3
+    diagram, h = build_diagram(s)
+    names = {sys.get_name() for sys in diagram.GetSystems()}
+    for required in ("plant", "trajectory", "bound", "saturation", "disturbance", "u_plus_d",
+                     h.controller.get_name()):
+        assert required in names
+    dot = diagram.GetGraphvizString(max_depth=1)
+    for system in names:
+        assert system in dot
+    # the saturation loop is not algebraic: Build() would have thrown; and u_c ignores δc
+    c = h.controller
+    assert not c.HasDirectFeedthrough(c.GetInputPort("delta_c").get_index(), c.GetOutputPort("u_c").get_index())
+
+
+def test_paper_defaults():
+    s = load_scenario("saturated-proposed")
+    assert s.actuators.u_max == [60, 50, 35, 25, 25, 20, 30]
+    assert s.model.nominal_mass_scale == 0.9
+    assert s.controller.proposed.K1 == [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2]
+    assert load_scenario("healthy-proposed").actuators.u_max is None
+    assert load_scenario("healthy-afsmtc").controller.proposed.ppc_term is False
+    assert load_scenario("saturated-no-compensator").controller.proposed.compensator is False
+
+
+COMMON = {"t": (None,), "x": (27,), "qd": (7,), "dqd": (7,), "ddqd": (7,), "u_c": (7,), "u": (7,),
+          "delta_c": (7,), "d": (7,), "s": (7,), "e1": (7,), "z": (7,), "rho": (7,)}
+OWN = {"proposed": {"chat": (3,), "Omega": (7,), "u_eq": (7,), "u_r": (7,), "u_s": (7,)},
+       "ftsmc": {"u1": (7,), "u2": (7,), "u3": (7,)},
+       "anftsmc": {"u1": (7,), "u2": (7,), "u3": (7,), "c_hat": (3,)}}
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_short_run_writes_every_file(tmp_path, name):
+    s = load_scenario(name, {"horizon": 0.3})
+    out = tmp_path / name
+    r = simulate(s, out, handle_sigint=False)
+    assert r.ok, r.failure
+    files = {p.name for p in out.iterdir()}
+    assert {"log.npz", "scenario.yaml", "metrics.json", "position_errors.png", "velocity_errors.png",
+            "torques.png", "base_drift.png"} <= files
+    log = np.load(out / "log.npz")
+    n = len(log["t"])
+    assert n == 301 and log["t"][-1] == pytest.approx(0.3)
+    for key, shape in {**COMMON, **OWN[s.controller.kind]}.items():
+        assert log[key].shape == (n,) + shape[1:] if shape == (None,) else log[key].shape == (n,) + shape, key
+    assert_allclose(log["u"], log["u_c"] + log["delta_c"], atol=1e-12)
+    assert_allclose(log["e1"], log["x"][:, 7:14] - log["qd"], atol=1e-15)
+    m = json.loads((out / "metrics.json").read_text())
+    for key in ("bound_held", "first_violation_t", "time_outside_s", "max_abs_z", "peak_abs_u_c",
+                "peak_abs_u", "saturated_fraction", "partial", "failure", "simulator", "wall_time_s",
+                "IAE", "ITAE", "EC", "invariants"):
+        assert key in m, key
+    assert len(m["max_abs_z"]) == 7 and m["partial"] is False and m["failure"] is None
+    assert m["simulator"]["steps"] > 0
+    # the resolved scenario reruns to the same scenario
+    again = load_scenario(out / "scenario.yaml")
+    assert again.to_yaml() == s.to_yaml()
+
+
+def test_metrics_bound_and_saturation_values(tmp_path):
+    """Torque limits of 1 N·m bind from t = 0: δc ≠ 0 and the fraction reflects it."""
+    s = load_scenario("saturated-proposed", {"horizon": 0.05, "actuators.u_max": "[1, 1, 1, 1, 1, 1, 1]"})
+    r = simulate(s, handle_sigint=False)
+    L = r.logs
+    assert np.max(np.abs(L["u"])) <= 1.0 + 1e-12
+    frac = np.mean(np.abs(L["delta_c"]) > 0, axis=0)
+    assert_allclose(r.metrics["saturated_fraction"], frac)
+    assert max(frac) > 0.5
+    assert_allclose(r.metrics["peak_abs_u"], np.abs(L["u"]).max(axis=0))

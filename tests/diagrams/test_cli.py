@@ -1,0 +1,129 @@
+"""The ffsm command as a user meets it: subprocesses for the entry points, in-process
+``main`` for the table of bad inputs (same code path, faster)."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from ffsm.diagrams.cli import main
+
+
+def ffsm(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "ffsm.diagrams", *args], capture_output=True, text=True,
+                          timeout=300, **kw)
+
+
+def test_help_list_and_graph_ports(tmp_path):
+    r = ffsm("run", "--help")
+    assert r.returncode == 0 and "--set" in r.stdout and "--horizon" in r.stdout
+    r = ffsm("list")
+    assert r.returncode == 0
+    lines = r.stdout.strip().splitlines()
+    assert len(lines) == 6 and lines[0].split()[0] in ("healthy-afsmtc", "healthy-proposed")
+    r = ffsm("graph", "saturated-proposed", "--ports", "--out", str(tmp_path / "g.dot"))
+    assert r.returncode == 0, r.stderr
+    assert "ppc_controller" in r.stdout and "in  delta_c" in r.stdout and "out u_c" in r.stdout
+    assert "digraph" in (tmp_path / "g.dot").read_text()
+
+
+def test_console_script_installed():
+    import shutil
+    import sysconfig
+    from pathlib import Path
+    exe = Path(sysconfig.get_path("scripts")) / "ffsm"  # where pip puts console scripts
+    exe = str(exe) if exe.exists() else shutil.which("ffsm")
+    assert exe, "the `ffsm` console script is not installed (pip install -e .)"
+    r = subprocess.run([exe, "list"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "saturated-proposed" in r.stdout
+
+
+BAD = [
+    (["--set", "controller.proposed.foo=1"], "controller.proposed.foo: unknown key"),
+    (["--set", "horizon=abc"], "horizon: must be a number"),
+    (["--set", "controller.proposed.K1=[1, 2]"], "controller.proposed.K1: must be a list of 7 numbers"),
+    (["--set", "controller.proposed.eta=[1, 2]"], "controller.proposed.eta: must be a list of 3 numbers"),
+    (["--set", "controller.proposed.p=12"], "controller.proposed.p: must be a positive odd integer"),
+    (["--set", "controller.proposed.p=15"], "controller.proposed.p: must be < q"),
+    (["--set", "controller.proposed.m1=5"], "controller.proposed.m1: must be > n1"),
+    (["--set", "controller.proposed.gamma1=0"], "controller.proposed.gamma1: must be > 0"),
+    (["--set", "controller.proposed.gamma2=.nan"], "controller.proposed.gamma2: must be a finite number"),
+    (["--set", "bound.rho0=1e-6"], "bound.rho0: must be > rho_inf"),
+    (["--set", "initial.q=[0.5, 1.047, 0, 0.785, 0.785, 0, 0.5236]"], "initial.q: initial error must lie inside"),
+    (["--set", "actuators.u_max=[0, 1, 1, 1, 1, 1, 1]"], "actuators.u_max: must be 7 numbers > 0"),
+    (["--set", "actuators.u_max=[.inf, 1, 1, 1, 1, 1, 1]"], "actuators.u_max[0]: must be a finite number"),
+    (["--horizon", "0"], "horizon: must be > 0"),
+    (["--horizon", "-2"], "horizon: must be > 0"),
+    (["--set", "simulator_config.integration_scheme=rk9"], "simulator_config.integration_scheme: must be one of"),
+    (["--set", "simulator_config.accuracy=-1"], "simulator_config.accuracy: must be > 0"),
+    (["--set", "model.url=/nonexistent/robot.urdf"], "model.url: cannot load the URDF"),
+    (["--set", "controller.kind=pid"], "controller.kind: must be one of"),
+    (["--set", "on_bound_violation=ignore"], "on_bound_violation: must be 'record' or 'stop'"),
+    (["--set", "horizon"], "--set: must be key=value"),
+]
+
+
+@pytest.mark.parametrize("args,message", BAD, ids=[m.split(":")[0] for _, m in BAD])
+def test_bad_input_exit_2_one_line_nothing_written(tmp_path, capsys, args, message):
+    out = tmp_path / "out"
+    code = main(["run", "saturated-proposed", "--out", str(out), *args])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and message in err and "Traceback" not in err, err
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_bad_files(tmp_path, capsys):
+    bad_urdf = tmp_path / "bad.urdf"
+    bad_urdf.write_text("<robot name='x'><link name='B0'>")
+    cases = [(["run", "no-such-scenario"], "scenario: unknown scenario name"),
+             (["run", "saturated-proposed", "--set", f"model.url={bad_urdf}"], "model.url: cannot load the URDF")]
+    bad_yaml = tmp_path / "broken.yaml"
+    bad_yaml.write_text("controller: [unclosed\n")
+    cases.append((["run", str(bad_yaml)], "scenario:"))
+    a_file = tmp_path / "file"
+    a_file.write_text("x")
+    cases.append((["run", "healthy-proposed", "--horizon", "0.01", "--out", str(a_file / "sub")], "out:"))
+    for args, message in cases:
+        assert main(args) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err and "Traceback" not in err, err
+
+
+def test_bad_input_through_a_real_subprocess(tmp_path):
+    r = ffsm("run", "saturated-proposed", "--out", str(tmp_path / "o"), "--set", "controller.proposed.q=4")
+    assert r.returncode == 2
+    assert r.stderr.strip() == "ffsm: error: controller.proposed.q: must be a positive odd integer (got 4)"
+    assert not (tmp_path / "o").exists()
+    r = ffsm("run", "--bogus-flag")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+
+
+def test_run_then_sigint_keeps_partial_log(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "ffsm.diagrams", "run", "healthy-proposed", "--out", str(out),
+                             "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # wait for the first progress line (10 % of the horizon), then interrupt
+    line = proc.stderr.readline()
+    assert "t =" in line, line
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["partial"] is True and "interrupted" in m["failure"]["cause"]
+    log = np.load(out / "log.npz")
+    assert 1.0 <= log["t"][-1] < 10.0
+    assert len(m["failure"]["last_state"]) == 27
+
+
+def test_run_success_exit_0(tmp_path):
+    out = tmp_path / "ok"
+    r = ffsm("run", "healthy-afsmtc", "--horizon", "0.1", "--out", str(out), "--no-plots")
+    assert r.returncode == 0, r.stderr
+    assert "bound held" in r.stdout
+    assert {p.name for p in out.iterdir()} == {"log.npz", "metrics.json", "scenario.yaml"}
