@@ -135,7 +135,7 @@ def cmd_reproduce(args) -> int:
 def cmd_bench(args) -> int:
     from ffsm.diagrams.bench import bench
     return bench(args.scenarios, horizon=args.horizon, json_path=args.json,
-                 check_accuracy=args.check_accuracy)
+                 check_accuracy=args.check_accuracy, jobs=args.jobs)
 
 
 def make_parser() -> argparse.ArgumentParser:
@@ -172,6 +172,7 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("scenarios", nargs="*")
     p.add_argument("--horizon", type=float, default=None)
     p.add_argument("--json", default=None, help="also write the table as JSON here")
+    p.add_argument("--jobs", type=int, default=1, help="parallel processes (default 1: undisturbed timings)")
     p.add_argument("--check-accuracy", action="store_true",
                    help="compare each scenario against a 10x tighter-accuracy reference run")
     p.set_defaults(func=cmd_bench)

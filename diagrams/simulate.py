@@ -68,8 +68,8 @@ class _Watch:
         if not np.all(np.isfinite(x)):
             return self._fail(root, "non-finite plant state (NaN or inf)", t, x)
         law = self.h.controller.law(self.h.controller.GetMyContextFromRoot(root))
-        if not np.all(np.isfinite(law.u_c)):
-            return self._fail(root, "non-finite torque command u_c (NaN or inf)", t, x)
+        if not np.all(np.abs(law.u_c) < self.h.controller.U_C_GUARD):
+            return self._fail(root, "non-finite torque command u_c (NaN or inf) at an accepted step", t, x)
         np.maximum(self.peak_abs_u_c, np.abs(law.u_c), out=self.peak_abs_u_c)
         mz = float(np.max(np.abs(law.z)))
         if mz > self.max_abs_z:
@@ -176,6 +176,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
                                + integ.get_num_step_shrinkages_from_substep_failures()),
         "derivative_evaluations": int(integ.get_num_derivative_evaluations()),
         "law_evaluations": int(handles.controller.evaluations),
+        "guarded_law_evaluations": int(handles.controller.guarded),
         "smallest_step_s": float(integ.get_smallest_adapted_step_size_taken())
         if integ.get_num_steps_taken() else None,
         "largest_step_s": float(integ.get_largest_step_size_taken()) if integ.get_num_steps_taken() else None,

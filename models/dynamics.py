@@ -37,6 +37,9 @@ class ReducedDynamics:
         self.context = plant.CreateDefaultContext() if context is None else context
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if not np.all(np.isfinite(x)):  # an integrator's wild trial stage: Drake would abort
+            nan = np.full(7, np.nan)
+            return np.full((7, 7), np.nan), nan
         self.plant.SetPositionsAndVelocities(self.context, x)
         return reduced_dynamics(self.plant, self.context)
 

@@ -31,6 +31,11 @@ class JointSpaceController(LeafSystem):
     attribute per output) and, with states, ``state_derivative(law, xc, delta_c)``."""
 
     OUTPUTS: dict[str, int] = {"u_c": N_JOINTS, "s": N_JOINTS}
+    #: A non-finite u_c (only ever seen in an integrator's wild trial stage) is replaced by
+    #: ±U_C_GUARD N·m (NaN by +U_C_GUARD), so that error control rejects the stage instead of
+    #: the plant aborting the run on a NaN actuation. The simulator's monitor treats
+    #: |u_c| >= U_C_GUARD at an accepted step as a failure.
+    U_C_GUARD = 1e12
 
     def __init__(self, *, initial_state=(), nominal=None, mass_scale: float = 0.9,
                  model_url: str | None = None):
@@ -58,6 +63,7 @@ class JointSpaceController(LeafSystem):
                                          calc=self._calc_law),
             prerequisites_of_calc={p.ticket() for p in law_inputs} | {self.xc_ticket()})
         self.evaluations = 0  # number of law evaluations (for `ffsm bench`)
+        self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
         for name, size in self.OUTPUTS.items():
             self.DeclareVectorOutputPort(
                 name, size, self._output_calc(name),
@@ -72,9 +78,12 @@ class JointSpaceController(LeafSystem):
     def _calc_law(self, context, value):
         self.evaluations += 1
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
-        value.set_value(self.compute(
-            self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-            self._qddot_d.Eval(context), self._rho.Eval(context), xc))
+        law = self.compute(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
+                           self._qddot_d.Eval(context), self._rho.Eval(context), xc)
+        if not np.all(np.abs(law.u_c) < self.U_C_GUARD):
+            self.guarded += 1
+            law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
+        value.set_value(law)
 
     def law(self, context):
         """The cached law (all outputs and intermediates) at ``context``."""

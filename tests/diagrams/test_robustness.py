@@ -24,7 +24,7 @@ def inject(monkeypatch, after, kind):
     monkeypatch.setattr(FixedTimePPCController, "compute", faulty)
 
 
-@pytest.mark.parametrize("kind,cause", [("raise", "injected integrator fault"), ("nan", "NaN")])
+@pytest.mark.parametrize("kind,cause", [("raise", "injected integrator fault"), ("nan", "non-finite torque")])
 def test_fault_keeps_partial_log(tmp_path, monkeypatch, capsys, kind, cause):
     inject(monkeypatch, 600, kind)
     out = tmp_path / "f"

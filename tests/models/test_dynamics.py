@@ -107,3 +107,13 @@ def test_momentum_and_centre_of_mass_conserved():
     assert dL < 1e-8 and dP < 1e-8 and dc < 1e-10
     dL2, dP2, dc2, _ = _momentum_drift(1e-9)
     assert dL2 + dP2 < dL + dP
+
+
+def test_non_finite_state_gives_nan_not_abort():
+    """Drake aborts the process on a non-finite state in SetPositionsAndVelocities; the
+    controller's model returns NaN instead so the integrator can reject the trial stage."""
+    rd = ReducedDynamics(make_plant())
+    x = initial_state()
+    x[20] = np.inf
+    H, c = rd(x)
+    assert np.all(np.isnan(H)) and np.all(np.isnan(c))

@@ -1,0 +1,95 @@
+"""``ffsm bench``: time scenarios, each in a fresh process. A benchmark, not a test.
+
+Reports wall time of the simulation (excluding start-up and file writing), real-time factor
+(simulated / wall), integrator steps, law evaluations per step and wall time per law
+evaluation (the whole closed loop's cost divided by the number of law evaluations).
+``--check-accuracy`` reruns each scenario at 10× tighter accuracy and compares: the largest
+difference of e1 relative to ρ(t), max over t > 1 s of |e1i|/ρi, the bound verdict, and
+IAE/ITAE/EC to 3 significant digits.
+"""
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ffsm.diagrams.report import SECTION4
+from ffsm.diagrams.runner import Job, run_all
+from ffsm.diagrams.scenario import load_scenario, resolve
+
+
+def _sig3(a, b):
+    return bool(np.all(np.abs(np.asarray(a) - np.asarray(b)) <= 5e-4 * np.maximum(np.abs(a), np.abs(b)) + 1e-300))
+
+
+def compare(run_dir: Path, ref_dir: Path) -> dict:
+    """Accuracy check of one run against its tighter reference (both folders on disk)."""
+    A, B = np.load(run_dir / "log.npz"), np.load(ref_dir / "log.npz")
+    ma = json.loads((run_dir / "metrics.json").read_text())
+    mb = json.loads((ref_dir / "metrics.json").read_text())
+    n = min(len(A["t"]), len(B["t"]))
+    rel = np.abs(A["e1"][:n] - B["e1"][:n]) / A["rho"][:n]
+    late = A["t"][:n] > 1.0
+    z_a = float(np.max(np.abs(A["z"][:n][late]))) if late.any() else None
+    z_b = float(np.max(np.abs(B["z"][:n][late]))) if late.any() else None
+    agree = {k: _sig3(ma[k], mb[k]) for k in ("IAE", "ITAE", "EC")}
+    return {"max_rel_e1_diff": float(rel.max()) if n else None, "max_z_after_1s": z_a, "max_z_after_1s_ref": z_b,
+            "bound_held": ma["bound_held"], "bound_held_ref": mb["bound_held"],
+            "verdict_agrees": ma["bound_held"] == mb["bound_held"], "metrics_agree_3sd": agree,
+            "t_common_s": float(A["t"][n - 1]) if n else 0.0}
+
+
+def bench(scenarios, horizon=None, json_path=None, check_accuracy=False, jobs=1) -> int:
+    names = list(scenarios) or SECTION4
+    for name in names:
+        resolve(name)  # bad names fail before anything runs
+    base = {} if horizon is None else {"horizon": horizon}
+    work = Path(tempfile.mkdtemp(prefix="ffsm-bench-"))
+    todo = []
+    for name in names:
+        key = Path(name).stem
+        todo.append(Job(key, name, work / key, base, plots=False))
+        if check_accuracy:
+            acc = load_scenario(name, base).simulator_config.accuracy
+            todo.append(Job(key + "@ref", name, work / (key + "@ref"),
+                            {**base, "simulator_config.accuracy": repr(acc / 10)}, plots=False))
+    # one process at a time: timings are not disturbed by a concurrent run
+    done = {d.job.key: d for d in run_all(todo, jobs, report=lambda s: None)}
+    rows = []
+    for name in names:
+        key = Path(name).stem
+        d = done[key]
+        m = d.metrics
+        if m is None:
+            rows.append({"scenario": key, "error": f"exit {d.returncode}"})
+            continue
+        sim = m["simulator"]
+        row = {"scenario": key, "t_end_s": m["t_end_s"], "wall_s": round(m["wall_time_s"], 3),
+               "realtime_factor": round(m["t_end_s"] / m["wall_time_s"], 4) if m["wall_time_s"] else None,
+               "steps": sim["steps"], "law_evaluations": sim["law_evaluations"],
+               "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
+               "us_per_law_evaluation": round(1e6 * m["wall_time_s"] / max(sim["law_evaluations"], 1), 1),
+               "integrator": sim["integrator"], "accuracy": sim["accuracy"],
+               "complete": m["failure"] is None, "failure": m["failure"] and m["failure"]["cause"]}
+        if check_accuracy and done.get(key + "@ref") and done[key + "@ref"].metrics:
+            row["accuracy_check"] = compare(work / key, work / (key + "@ref"))
+        rows.append(row)
+    print(f"{'scenario':26s} {'t_end':>6s} {'wall s':>8s} {'x real':>7s} {'steps':>7s} {'law/step':>8s} "
+          f"{'us/law':>7s}  status")
+    for r in rows:
+        if "error" in r:
+            print(f"{r['scenario']:26s} {r['error']}")
+            continue
+        status = "complete" if r["complete"] else f"stopped: {r['failure']}"
+        print(f"{r['scenario']:26s} {r['t_end_s']:6.3g} {r['wall_s']:8.2f} {r['realtime_factor']:7.3f} "
+              f"{r['steps']:7d} {r['law_evaluations_per_step']:8.2f} {r['us_per_law_evaluation']:7.1f}  {status}")
+        if "accuracy_check" in r:
+            c = r["accuracy_check"]
+            print(f"{'':26s} vs 10x tighter: max |Δe1|/ρ = {c['max_rel_e1_diff']:.3g}, max|z| after 1 s "
+                  f"{c['max_z_after_1s']} vs {c['max_z_after_1s_ref']}, verdict agrees: {c['verdict_agrees']}, "
+                  f"IAE/ITAE/EC agree to 3 s.d.: {c['metrics_agree_3sd']}")
+    if json_path:
+        Path(json_path).write_text(json.dumps(rows, indent=2) + "\n")
+        print(f"wrote {json_path}")
+    return 0 if all("error" not in r for r in rows) else 3
