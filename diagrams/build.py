@@ -11,7 +11,7 @@ import dataclasses as dc
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, VectorLogSink
 
-from ffsm.models.plant import make_plant
+from ffsm.models.plant import make_nominal_plant, make_plant
 from ffsm.systems.baselines import ANFTSMCController, FTSMCController
 from ffsm.systems.bound import PerformanceBound
 from ffsm.systems.controller_base import JointSpaceController
@@ -20,7 +20,6 @@ from ffsm.systems.params import ParameterError
 from ffsm.systems.ppc_controller import FixedTimePPCController
 from ffsm.systems.saturation import ActuatorSaturation
 from ffsm.systems.trajectory import DesiredTrajectory
-from ffsm.models.plant import make_nominal_plant
 
 
 @dc.dataclass
@@ -42,7 +41,7 @@ def _load_model(url: str, mass_scale: float):
     try:
         plant = make_plant(url)
         nominal = make_nominal_plant(mass_scale, url)
-    except ParameterError:
+    except ParameterError:  # already names its field (e.g. a model without 7 joints)
         raise
     except Exception as err:  # missing file, malformed URDF, unknown package
         raise ParameterError("model.url", f"cannot load the URDF: {str(err).strip().splitlines()[0]}", url) from None

@@ -53,7 +53,9 @@ def settling_times(t, e1, rho_inf) -> np.ndarray:
 
 
 def invariants(plant, x: np.ndarray) -> dict:
-    """Momentum, centre-of-mass, quaternion and base drift along the logged states."""
+    """Momentum, centre-of-mass, quaternion and base drift along the logged states (rows
+    that are not finite, the last samples of a run that blew up, are left out)."""
+    x = x[np.all(np.isfinite(x), axis=1)]
     ctx = plant.CreateDefaultContext()
     bodies = [plant.GetBodyByName(f"B{i}") for i in range(8)]
     masses = [b.default_mass() for b in bodies]

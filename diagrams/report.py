@@ -104,11 +104,8 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None) 
     _atomic_write(out / "report.md", md)
     _atomic_write(out / "report.html", markdown_to_html(md, title="ffsm: reproduction of Section 4"))
     print(f"wrote {out / 'report.md'} and {out / 'report.html'}")
-    failed = [r.key for r in runs.values() if r.done.failed and r.done.returncode != 3]
-    any_failed = any(r.done.failed for r in runs.values())
-    if any(r.done.returncode == 130 for r in runs.values()):
-        return 130
-    return 3 if any_failed or failed else 0
+    codes = {r.done.returncode for r in runs.values()}
+    return 130 if 130 in codes else (3 if codes - {0} else 0)
 
 
 def _atomic_write(path: Path, text: str) -> None:
@@ -164,8 +161,8 @@ def make_figures(runs, folder: Path) -> dict:
             if limits is not None:
                 axes[i].axhline(limits[i], color="r", ls=":", lw=0.7)
                 axes[i].axhline(-limits[i], color="r", ls=":", lw=0.7)
-        if log:
-            L = runs[usable[0][0]].logs
+        if log:  # ρ(t) from the longest run (a stopped run ends early)
+            L = max((runs[k].logs for k, _ in usable), key=lambda lg: lg["t"][-1])
             for i in range(7):
                 axes[i].semilogy(L["t"], L["rho"][:, i], "k--", lw=0.7, label="ρ(t)")
         axes[0].legend(fontsize=7, ncol=4)

@@ -16,14 +16,14 @@ from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, Q0_JOINTS
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
-                                 PPCParams, finite, positive, vector)
+                                 PPCParams, check_initial_error, finite, positive, vector)
 from ffsm.systems.trajectory import ExponentialTrajectory
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
@@ -131,7 +131,6 @@ class Scenario:
         if self.controller.kind == "proposed" and self.controller.proposed.ppc_term:
             qd0 = self.trajectory.evaluate(0.0)[0]
             e1_0 = np.asarray(self.initial.q, float) - qd0
-            from ffsm.systems.params import check_initial_error
             check_initial_error("initial.q", e1_0, np.full(7, float(bound_rho(self.bound, 0.0))))
         return self
 
@@ -260,13 +259,8 @@ def load_scenario(name_or_path: str | Path = "healthy-proposed", overrides: dict
 def scenario_from_dict(raw: dict) -> Scenario:
     _check("", raw, Scenario)
     try:
-        scenario = yaml_load_typed(schema=Scenario, data=yaml_dump_typed(Scenario()) if not raw else _dump(raw),
-                                   defaults=Scenario())
+        scenario = yaml_load_typed(schema=Scenario, data=yaml_dump(raw), defaults=Scenario())
     except Exception as err:  # the walk above should have caught it; keep one line anyway
         raise ParameterError("scenario", str(err).splitlines()[0]) from None
     return scenario.validate()
 
-
-def _dump(raw: dict) -> str:
-    from pydrake.common.yaml import yaml_dump
-    return yaml_dump(raw)

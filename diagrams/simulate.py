@@ -148,6 +148,9 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
             watch.interrupted = True
         old_handler = signal.signal(signal.SIGINT, on_sigint)
     wall0 = time.perf_counter()
+    # Wild trial stages of an error-controlled integrator overflow; they are rejected by
+    # error control or caught by the monitor, so numpy's warnings would only be noise.
+    old_err = np.seterr(over="ignore", invalid="ignore", divide="ignore")
     try:
         simulator.Initialize()
         simulator.AdvanceTo(scenario.horizon)
@@ -159,6 +162,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         watch.failure = {"cause": f"{kind}: " + " ".join(str(err).split())[:300],
                          "t": float(root.get_time()), "last_state": [float(v) for v in x]}
     finally:
+        np.seterr(**old_err)
         if old_handler is not None:
             signal.signal(signal.SIGINT, old_handler)
     wall = time.perf_counter() - wall0

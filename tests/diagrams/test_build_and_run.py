@@ -65,6 +65,9 @@ def test_short_run_writes_every_file(tmp_path, name):
     for key, shape in {**COMMON, **OWN[s.controller.kind]}.items():
         assert log[key].shape == (n,) + shape[1:] if shape == (None,) else log[key].shape == (n,) + shape, key
     assert_allclose(log["u"], log["u_c"] + log["delta_c"], atol=1e-12)
+    if "chat" in log:  # eq. (31) keeps ĉm >= 0 from ĉm(0) = 0, and it adapts
+        assert np.all(log["chat"] >= 0) and np.all(log["chat"][-1] > 0)
+        assert_allclose(log["Omega"], 0.0)  # Ω(0) = 0 stays 0 (notes point 4)
     assert_allclose(log["e1"], log["x"][:, 7:14] - log["qd"], atol=1e-15)
     m = json.loads((out / "metrics.json").read_text())
     for key in ("bound_held", "first_violation_t", "time_outside_s", "max_abs_z", "peak_abs_u_c",
@@ -88,3 +91,11 @@ def test_metrics_bound_and_saturation_values(tmp_path):
     assert_allclose(r.metrics["saturated_fraction"], frac)
     assert max(frac) > 0.5
     assert_allclose(r.metrics["peak_abs_u"], np.abs(L["u"]).max(axis=0))
+
+
+def test_api_raises_value_error_with_the_cli_message():
+    with pytest.raises(ValueError) as err:
+        load_scenario("saturated-proposed", {"controller.proposed.q": "4"})
+    assert str(err.value) == "controller.proposed.q: must be a positive odd integer (got 4)"
+    with pytest.raises(ValueError, match=r"^scenario: unknown scenario name"):
+        load_scenario("nope")
