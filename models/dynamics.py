@@ -14,6 +14,17 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 
 
+try:  # numpy's gufunc behind np.linalg.solve, without its ~8 µs of Python checks
+    from numpy.linalg import _umath_linalg
+
+    def _solve(a, b):
+        return _umath_linalg.solve(a, b, signature="dd->d")
+
+    _solve(np.eye(2), np.ones((2, 1)))
+except Exception:  # another numpy layout: the public function
+    _solve = np.linalg.solve
+
+
 def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray]:
     """Returns ``(H*, c*)`` (7×7, 7) at the state stored in ``context``."""
     M = plant.CalcMassMatrix(context)
@@ -22,7 +33,7 @@ def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.nda
     rhs = np.empty((6, 8))
     rhs[:, :7] = Mbm
     rhs[:, 7] = bias[:6]
-    X = np.linalg.solve(M[:6, :6], rhs)
+    X = _solve(M[:6, :6], rhs)
     H = M[6:, 6:] - Mbm.T @ X[:, :7]
     c = bias[6:] - Mbm.T @ X[:, 7]
     return H, c
@@ -37,7 +48,7 @@ class ReducedDynamics:
         self.context = plant.CreateDefaultContext() if context is None else context
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if not np.all(np.isfinite(x)):  # an integrator's wild trial stage: Drake would abort
+        if not np.isfinite(x).all():  # an integrator's wild trial stage: Drake would abort
             nan = np.full(7, np.nan)
             return np.full((7, 7), np.nan), nan
         self.plant.SetPositionsAndVelocities(self.context, x)

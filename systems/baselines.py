@@ -120,7 +120,7 @@ def _common(x, q_d, qdot_d, rho):
     q, v = x[JOINT_Q], x[JOINT_V]
     e1 = q - q_d
     z = e1 / rho
-    return q, v, e1, v - qdot_d, z, np.array([float(np.max(np.abs(z)) >= 1.0)])
+    return q, v, e1, v - qdot_d, z, np.array([float(np.abs(z).max() >= 1.0)])
 
 
 class FTSMCController(JointSpaceController):

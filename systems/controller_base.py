@@ -80,7 +80,7 @@ class JointSpaceController(LeafSystem):
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
         law = self.compute(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                            self._qddot_d.Eval(context), self._rho.Eval(context), xc)
-        if not np.all(np.abs(law.u_c) < self.U_C_GUARD):
+        if not (np.abs(law.u_c) < self.U_C_GUARD).all():
             self.guarded += 1
             law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
         value.set_value(law)

@@ -76,7 +76,7 @@ class FixedTimePPCController(JointSpaceController):
         acc_r = G * (p.gamma1 * high + p.gamma2 * sig(s, p.beta1) + p.gamma3 * s) \
             + (float(chat @ Theta) * self._inv2eps2) * s
         z = e1 / rho
-        max_abs_z = float(np.max(np.abs(z)))
+        max_abs_z = float(np.abs(z).max())
         if p.ppc_term:
             zc = z if max_abs_z <= self._zmax else np.clip(z, -self._zmax, self._zmax)
             acc_r = acc_r + self._Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
