@@ -17,6 +17,7 @@ import numpy as np
 from ffsm.diagrams.report import SECTION4
 from ffsm.diagrams.runner import Job, run_all
 from ffsm.diagrams.scenario import load_scenario, resolve
+from ffsm.systems.params import positive
 
 
 def _sig3(a, b):
@@ -42,6 +43,8 @@ def compare(run_dir: Path, ref_dir: Path) -> dict:
 
 def bench(scenarios, horizon=None, json_path=None, check_accuracy=False, jobs=1) -> int:
     names = list(scenarios) or SECTION4
+    if horizon is not None:
+        positive("--horizon", horizon)
     for name in names:
         resolve(name)  # bad names fail before anything runs
     base = {} if horizon is None else {"horizon": horizon}

@@ -52,6 +52,13 @@ def settling_times(t, e1, rho_inf) -> np.ndarray:
     return out
 
 
+def base_attitude_change(x: np.ndarray) -> np.ndarray:
+    """Rotation angle (rad) of the base from its first logged attitude, per sample."""
+    quat = x[:, :4]
+    q0 = quat[0] / np.linalg.norm(quat[0])
+    return 2.0 * np.arccos(np.clip(np.abs(quat @ q0) / np.linalg.norm(quat, axis=1), 0.0, 1.0))
+
+
 def invariants(plant, x: np.ndarray) -> dict:
     """Momentum, centre-of-mass, quaternion and base drift along the logged states (rows
     that are not finite, the last samples of a run that blew up, are left out)."""
@@ -73,11 +80,8 @@ def invariants(plant, x: np.ndarray) -> dict:
     peak = float(max(scale)) if scale else 0.0
     dL = float(np.max(np.linalg.norm(L - L[0], axis=1))) if len(L) else 0.0
     dP = float(np.max(np.linalg.norm(P - P[0], axis=1))) if len(P) else 0.0
-    quat = x[:, :4]
-    qn = np.abs(np.linalg.norm(quat, axis=1) - 1.0)
-    q0 = quat[0] / np.linalg.norm(quat[0])
-    dots = np.clip(np.abs(quat @ q0) / np.linalg.norm(quat, axis=1), 0.0, 1.0)
-    att = 2.0 * np.arccos(dots)
+    qn = np.abs(np.linalg.norm(x[:, :4], axis=1) - 1.0)
+    att = base_attitude_change(x) if len(x) else np.zeros(0)
     pos = np.linalg.norm(x[:, 4:7] - x[0, 4:7], axis=1)
     return {
         "angular_momentum_drift": dL, "linear_momentum_drift": dP,

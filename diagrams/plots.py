@@ -9,6 +9,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ffsm.diagrams.metrics import base_attitude_change  # noqa: E402
+
 JOINT_COLORS = plt.cm.tab10(np.arange(7))
 
 
@@ -76,9 +78,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
         files.append(_save(fig, out / "controller_states.png"))
 
     x = logs["x"]
-    quat = x[:, :4]
-    q0 = quat[0] / np.linalg.norm(quat[0])
-    att = 2 * np.arccos(np.clip(np.abs(quat @ q0) / np.linalg.norm(quat, axis=1), 0, 1))
+    att = base_attitude_change(x)
     fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     axes[0].plot(t, np.degrees(att), "k", lw=0.9)
     axes[0].set_ylabel("base attitude change (deg)")

@@ -20,7 +20,7 @@ from ffsm.diagrams.metrics import error_indices
 from ffsm.diagrams.runner import Job, run_all
 from ffsm.diagrams.scenario import load_scenario
 from ffsm.diagrams.simulate import check_writable
-from ffsm.systems.params import PAPER_U_MAX
+from ffsm.systems.params import PAPER_U_MAX, positive
 from ffsm.systems.sliding_surface import remark2_T1, remark2_T2, settling_time_bound
 
 SECTION4 = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturated-no-compensator",
@@ -69,9 +69,8 @@ class Run:
 def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None) -> int:
     out = Path(out)
     check_writable(out)
-    if horizon is not None and not horizon > 0:
-        from ffsm.systems.params import ParameterError
-        raise ParameterError("--horizon", "must be > 0", horizon)
+    if horizon is not None:
+        positive("--horizon", horizon)
     base = {} if horizon is None else {"horizon": horizon}
     runs_dir = out / "runs"
 

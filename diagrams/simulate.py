@@ -65,13 +65,13 @@ class _Watch:
         t = root.get_time()
         ctx_p = self.h.plant.GetMyContextFromRoot(root)
         x = self.h.plant.get_state_output_port().Eval(ctx_p)
-        if not np.all(np.isfinite(x)):
+        if not np.isfinite(x).all():
             return self._fail(root, "non-finite plant state (NaN or inf)", t, x)
         law = self.h.controller.law(self.h.controller.GetMyContextFromRoot(root))
-        if not np.all(np.abs(law.u_c) < self.h.controller.U_C_GUARD):
+        if law.guarded:
             return self._fail(root, "non-finite torque command u_c (NaN or inf) at an accepted step", t, x)
         np.maximum(self.peak_abs_u_c, np.abs(law.u_c), out=self.peak_abs_u_c)
-        mz = float(np.max(np.abs(law.z)))
+        mz = float(np.abs(law.z).max())
         if mz > self.max_abs_z:
             self.max_abs_z = mz
         if mz >= 1.0 and self.first_crossing_t is None:

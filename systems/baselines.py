@@ -36,7 +36,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ffsm.systems.controller_base import JOINT_Q, JOINT_V, JointSpaceController
+from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.params import (N_JOINTS, ParameterError, nonnegative, odd_ratio, positive,
                                  vector)
 from ffsm.systems.sliding_surface import rho_switch_constants, s_rho_terms, sig, switch_power
@@ -116,13 +116,6 @@ class ANFTSMCParams:
         return self
 
 
-def _common(x, q_d, qdot_d, rho):
-    q, v = x[JOINT_Q], x[JOINT_V]
-    e1 = q - q_d
-    z = e1 / rho
-    return q, v, e1, v - qdot_d, z, np.array([float(np.abs(z).max() >= 1.0)])
-
-
 class FTSMCController(JointSpaceController):
     """Fixed-time terminal sliding-mode controller, eqs. (56)-(57) (no states).
     Outputs ``u_c``, ``s``, ``e1``, ``z``, ``u1``, ``u2``, ``u3``, ``bound_crossed``."""
@@ -140,7 +133,7 @@ class FTSMCController(JointSpaceController):
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         p = self.params
-        q, v, e1, e2, z, crossed = _common(x, q_d, qdot_d, rho)
+        q, v, e1, e2, z, crossed = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         abs_e = np.abs(e1)
         sigma = 1.0 / (self._alpha1 * abs_e ** self._gamma + self._beta1)
@@ -182,7 +175,7 @@ class ANFTSMCController(JointSpaceController):
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         p = self.params
-        q, v, e1, e2, z, crossed = _common(x, q_d, qdot_d, rho)
+        q, v, e1, e2, z, crossed = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         abs_e = np.abs(e1)
         k1 = 1.0 + switch_power(math.sqrt(float(e1 @ e1)), 0.5 * (p.m1 / p.n1 - 1.0))

@@ -10,8 +10,8 @@ from ffsm.systems.params import N_JOINTS, BoundParams
 
 
 def rho(params: BoundParams, t):
-    """Eq. (22) at time(s) t (numpy broadcasting)."""
-    return (params.rho0 - params.rho_inf) * np.exp(-params.l0 * np.asarray(t)) + params.rho_inf
+    """Eq. (22) at time(s) t: a float, an array, or an AutoDiffXd."""
+    return (params.rho0 - params.rho_inf) * np.exp(-params.l0 * t) + params.rho_inf
 
 
 @TemplateSystem.define("PerformanceBound_")
@@ -30,9 +30,7 @@ def PerformanceBound_(T):
             Impl._construct(self, params=other._params, converter=converter)
 
         def _calc(self, context, out):
-            p = self._params
-            value = (p.rho0 - p.rho_inf) * np.exp(-p.l0 * context.get_time()) + p.rho_inf
-            out.SetFromVector(np.full(N_JOINTS, value))
+            out.SetFromVector(np.full(N_JOINTS, rho(self._params, context.get_time())))
 
     return Impl
 

@@ -18,11 +18,10 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ffsm.models.dynamics import ReducedDynamics
-from ffsm.models.plant import NQ, NV, make_nominal_plant
+from ffsm.models.plant import JOINT_Q, JOINT_V, NQ, NV, make_nominal_plant
 from ffsm.systems.params import N_JOINTS, positive
 
-JOINT_Q = slice(7, 14)
-JOINT_V = slice(NQ + 6, NQ + NV)
+X_JOINT_V = slice(NQ + JOINT_V.start, NQ + JOINT_V.stop)  # joint rates inside x
 
 
 class JointSpaceController(LeafSystem):
@@ -34,7 +33,7 @@ class JointSpaceController(LeafSystem):
     #: A non-finite u_c (only ever seen in an integrator's wild trial stage) is replaced by
     #: ±U_C_GUARD N·m (NaN by +U_C_GUARD), so that error control rejects the stage instead of
     #: the plant aborting the run on a NaN actuation. The simulator's monitor treats
-    #: |u_c| >= U_C_GUARD at an accepted step as a failure.
+    #: a guarded law (``law.guarded``) at an accepted step as a failure.
     U_C_GUARD = 1e12
 
     def __init__(self, *, initial_state=(), nominal=None, mass_scale: float = 0.9,
@@ -80,7 +79,8 @@ class JointSpaceController(LeafSystem):
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
         law = self.compute(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                            self._qddot_d.Eval(context), self._rho.Eval(context), xc)
-        if not (np.abs(law.u_c) < self.U_C_GUARD).all():
+        law.guarded = not (np.abs(law.u_c) < self.U_C_GUARD).all()
+        if law.guarded:
             self.guarded += 1
             law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
         value.set_value(law)
@@ -95,6 +95,14 @@ class JointSpaceController(LeafSystem):
         xc = context.get_continuous_state_vector().CopyToVector()
         derivatives.get_mutable_vector().SetFromVector(
             self.state_derivative(self._law.Eval(context), xc, self._delta_c.Eval(context)))
+
+    @staticmethod
+    def errors(x, q_d, qdot_d, rho):
+        """q, q̇ (joint parts of x), e1, e2 (eq. 11), z = e1/ρ and the bound flag [max|z| >= 1]."""
+        q, v = x[JOINT_Q], x[X_JOINT_V]
+        e1 = q - q_d
+        z = e1 / rho
+        return q, v, e1, v - qdot_d, z, np.array([float(np.abs(z).max() >= 1.0)])
 
     def nominal_dynamics(self, x):
         """(H0, c0) of the nominal model at full plant state x."""

@@ -32,7 +32,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ffsm.systems.controller_base import JOINT_Q, JOINT_V, JointSpaceController
+from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.params import N_JOINTS, PPCParams
 from ffsm.systems.sliding_surface import SurfaceConstants, sig, surface, switch_power
 
@@ -58,8 +58,7 @@ class FixedTimePPCController(JointSpaceController):
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         p = self.params
-        q, v = x[JOINT_Q], x[JOINT_V]
-        e1, e2 = q - q_d, v - qdot_d
+        q, v, e1, e2, z, crossed = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         srf = surface(self._sc, e1, e2)
         s = srf.s
@@ -75,16 +74,14 @@ class FixedTimePPCController(JointSpaceController):
         high = sig(s, 1.0 + sigma2) if sigma2 else s          # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
         acc_r = G * (p.gamma1 * high + p.gamma2 * sig(s, p.beta1) + p.gamma3 * s) \
             + (float(chat @ Theta) * self._inv2eps2) * s
-        z = e1 / rho
-        max_abs_z = float(np.abs(z).max())
         if p.ppc_term:
-            zc = z if max_abs_z <= self._zmax else np.clip(z, -self._zmax, self._zmax)
+            zc = z if np.abs(z).max() <= self._zmax else np.clip(z, -self._zmax, self._zmax)
             acc_r = acc_r + self._Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
         u_r = -(H0 @ acc_r)
         u_s = -(H0 @ (p.gamma5 * Omega + 0.5 * s)) if p.compensator else np.zeros(N_JOINTS)
         return SimpleNamespace(
             u_c=u_eq + u_r + u_s, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s,
-            chat=chat, Omega=Omega, bound_crossed=np.array([float(max_abs_z >= 1.0)]),
+            chat=chat, Omega=Omega, bound_crossed=crossed,
             H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2)
 
     def state_derivative(self, law, xc, delta_c):

@@ -35,10 +35,15 @@ class ExponentialTrajectory:
         return self
 
     def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        lam = np.asarray(self.rate, float)
-        A = np.asarray(self.amplitude, float)
-        ex = np.exp(-lam * t)
-        return (np.asarray(self.offset, float) + A @ ex, A @ (-lam * ex), A @ (lam * lam * ex))
+        """(q_d, q̇_d, q̈_d) at time t (float or AutoDiffXd)."""
+        return exponential_sum(np.asarray(self.offset, float), np.asarray(self.rate, float),
+                               np.asarray(self.amplitude, float), t)
+
+
+def exponential_sum(offset, rate, A, t):
+    """q = offset + A e^(−rate t) and its first two time derivatives."""
+    ex = np.exp(-rate * t)
+    return offset + A @ ex, A @ (-rate * ex), A @ (rate * rate * ex)
 
 
 @TemplateSystem.define("DesiredTrajectory_")
@@ -78,26 +83,20 @@ def DesiredTrajectory_(T):
                 raise RuntimeError("DesiredTrajectory with a Drake trajectory supports double only")
             Impl._construct(self, params=other._params, converter=converter)
 
-        def _exp(self, context):
-            return np.exp(-self._rate * context.get_time())
+        def _values(self, context, order):
+            t = context.get_time()
+            if self._traj is not None:
+                return (self._traj, self._d1, self._d2)[order].value(t)[:, 0]
+            return exponential_sum(self._offset, self._rate, self._A, t)[order]
 
         def _calc_q(self, context, out):
-            if self._traj is not None:
-                out.SetFromVector(self._traj.value(context.get_time())[:, 0])
-            else:
-                out.SetFromVector(self._offset + self._A @ self._exp(context))
+            out.SetFromVector(self._values(context, 0))
 
         def _calc_qdot(self, context, out):
-            if self._traj is not None:
-                out.SetFromVector(self._d1.value(context.get_time())[:, 0])
-            else:
-                out.SetFromVector(self._A @ (-self._rate * self._exp(context)))
+            out.SetFromVector(self._values(context, 1))
 
         def _calc_qddot(self, context, out):
-            if self._traj is not None:
-                out.SetFromVector(self._d2.value(context.get_time())[:, 0])
-            else:
-                out.SetFromVector(self._A @ (self._rate ** 2 * self._exp(context)))
+            out.SetFromVector(self._values(context, 2))
 
     return Impl
 
