@@ -119,6 +119,7 @@ def compute(scenario, logs, plant, watch, sim_stats, wall) -> dict:
         "max_abs_z": abs_z.max(axis=0) if len(t) else np.zeros(7),
         "max_abs_z_any_step": watch.max_abs_z,
         "max_abs_z_after_1s": (abs_z[t > 1.0].max(axis=0) if np.any(t > 1.0) else None),
+        "max_excess_rad": (np.abs(e1) - logs["rho"]).max(axis=0) if len(t) else None,  # > 0: outside (log)
         "peak_abs_u_c": np.abs(u_c).max(axis=0) if len(t) else np.zeros(7),
         "peak_abs_u_c_any_step": watch.peak_abs_u_c,
         "peak_abs_u": np.abs(u).max(axis=0) if len(t) else np.zeros(7),

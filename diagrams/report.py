@@ -223,7 +223,10 @@ def bound_verdict(runs, key):
     complete = a.metrics["failure"] is None and (b.metrics["failure"] is None)
     if ca:
         fb = b.metrics["first_violation_t"]
-        return True, f"crossed at both accuracies (first at t = {fa:.4g} s and {fb:.4g} s)"
+        excess = max(a.metrics["max_excess_rad"] or [0.0])
+        size = (f"; largest excess |e1i| − ρi on the 1 ms log {excess:.3g} rad" if excess > 0
+                else "; on the 1 ms log never outside: the crossing lies between samples")
+        return True, f"crossed at both accuracies (first at t = {fa:.4g} s and {fb:.4g} s){size}"
     if not complete:
         return None, "held while it ran, but a run stopped before the horizon"
     return False, "held at both accuracies over the whole horizon"
