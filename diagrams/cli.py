@@ -111,6 +111,8 @@ def cmd_graph(args) -> int:
     out = Path(args.out) if args.out else Path("results") / f"{scenario.name}.dot"
     if out.suffix != ".dot":
         out = out.with_suffix(".dot")
+    from ffsm.diagrams.simulate import check_writable
+    check_writable(out.parent, field="--out")
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
     tmp.write_text(diagram.GetGraphvizString(max_depth=1))
@@ -127,13 +129,24 @@ def cmd_graph(args) -> int:
     return EXIT_OK
 
 
+def _check_jobs(jobs):
+    from ffsm.systems.params import positive_int
+    if jobs is not None:
+        positive_int("--jobs", jobs)
+
+
 def cmd_reproduce(args) -> int:
     from ffsm.diagrams.report import reproduce
+    _check_jobs(args.jobs)
     return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon)
 
 
 def cmd_bench(args) -> int:
     from ffsm.diagrams.bench import bench
+    from ffsm.diagrams.simulate import check_writable
+    _check_jobs(args.jobs)
+    if args.json:
+        check_writable(Path(args.json).parent, field="--json")
     return bench(args.scenarios, horizon=args.horizon, json_path=args.json,
                  check_accuracy=args.check_accuracy, jobs=args.jobs)
 
@@ -187,6 +200,9 @@ def main(argv=None) -> int:
         return args.func(args)
     except ParameterError as err:
         print(f"ffsm: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as err:  # a path that cannot be read or written
+        print(f"ffsm: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("ffsm: interrupted", file=sys.stderr)

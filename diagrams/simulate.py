@@ -109,17 +109,17 @@ def _collect_logs(diagram, handles, root) -> dict:
     return {k: v[:n] for k, v in logs.items()}
 
 
-def check_writable(out: Path) -> None:
-    """Raises ParameterError('out', ...) unless ``out`` can be created or replaced."""
+def check_writable(out: Path, field: str = "out") -> None:
+    """Raises ParameterError(field, ...) unless folder ``out`` can be created or replaced."""
     out = Path(out)
-    parent = out.resolve().parent
     if out.exists() and not out.is_dir():
-        raise ParameterError("out", "must be a folder, not a file", str(out))
-    probe_dir = parent
+        raise ParameterError(field, "must be a folder, not a file", str(out))
+    probe_dir = out.resolve().parent
     while not probe_dir.exists():
         probe_dir = probe_dir.parent
-    if not os.access(probe_dir, os.W_OK | os.X_OK) or (out.exists() and not os.access(out, os.W_OK)):
-        raise ParameterError("out", "folder cannot be written", str(out))
+    if not probe_dir.is_dir() or not os.access(probe_dir, os.W_OK | os.X_OK) \
+            or (out.exists() and not os.access(out, os.W_OK)):
+        raise ParameterError(field, "folder cannot be written", str(out))
 
 
 def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
