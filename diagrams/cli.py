@@ -98,14 +98,19 @@ def cmd_graph(args) -> int:
     scenario = load_scenario(args.scenario, _overrides(args))
     diagram, _ = build_diagram(scenario)
     if args.ports:
+        from pydrake.systems.framework import PortDataType
+
+        def size(port):
+            return "abstract" if port.get_data_type() == PortDataType.kAbstractValued else port.size()
+
         for system in diagram.GetSystems():
-            print(f"{system.get_name()} ({type(system).__name__})")
+            print(f"{system.get_name()} ({type(system).__name__.split('_𝓣')[0]})")
             for i in range(system.num_input_ports()):
                 p = system.get_input_port(i)
-                print(f"    in  {p.get_name():24s} {p.size()}")
+                print(f"    in  {p.get_name():30s} {size(p)}")
             for i in range(system.num_output_ports()):
                 p = system.get_output_port(i)
-                print(f"    out {p.get_name():24s} {p.size()}")
+                print(f"    out {p.get_name():30s} {size(p)}")
         if not args.out:
             return EXIT_OK
     out = Path(args.out) if args.out else Path("results") / f"{scenario.name}.dot"

@@ -55,8 +55,9 @@ def run_one(job: Job) -> Done:
     return Done(job, proc.returncode, wall, metrics)
 
 
-def run_all(jobs: list[Job], n_workers: int | None = None, report=print) -> list[Done]:
+def run_all(jobs: list[Job], n_workers: int | None = None, report=None) -> list[Done]:
     n_workers = n_workers or os.cpu_count() or 1
+    report = report or (lambda line: print(line, flush=True))
     done = []
     with cf.ThreadPoolExecutor(max_workers=n_workers) as pool:
         futures = {pool.submit(run_one, j): j for j in jobs}
