@@ -113,8 +113,12 @@ def test_run_then_sigint_keeps_partial_log(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "ffsm.diagrams", "run", "healthy-proposed", "--out", str(out),
                              "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     # wait for the first progress line (10 % of the horizon), then interrupt
-    line = proc.stderr.readline()
-    assert "t =" in line, line
+    seen = []
+    for line in proc.stderr:
+        seen.append(line)
+        if "t =" in line:
+            break
+    assert seen and "t =" in seen[-1], seen
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
