@@ -9,7 +9,7 @@
 import dataclasses as dc
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, VectorLogSink
+from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from ffsm.models.plant import make_nominal_plant, make_plant
 from ffsm.systems.baselines import ANFTSMCController, FTSMCController

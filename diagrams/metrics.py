@@ -18,7 +18,6 @@ import math
 
 import numpy as np
 
-from ffsm.systems.bound import rho as bound_rho
 
 SAMPLE_1MS = 1e-3
 

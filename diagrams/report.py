@@ -284,7 +284,7 @@ def claims(runs):
         over = [f"J{i + 1} {peak[i]:.3g} > {PAPER_U_MAX[i]:g}" for i in range(7) if peak[i] > PAPER_U_MAX[i]]
         frac = _pct(m["saturated_fraction"])
         rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", not over,
-                     f"saturated-proposed, peak |u_c| over every accepted step: "
+                     "saturated-proposed, peak |u_c| over every accepted step: "
                      + (", ".join(over) if over else "within limits")
                      + f"; 1 ms log peak {np.round(m['peak_abs_u_c'], 3).tolist()} N·m; time saturated per joint: {frac}"))
     return rows

@@ -9,7 +9,6 @@ stop``, SIGINT) keeps its log up to that moment and ``metrics.json`` says ``part
 
 import dataclasses as dc
 import json
-import math
 import os
 import shutil
 import signal

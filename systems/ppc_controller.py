@@ -85,7 +85,7 @@ class FixedTimePPCController(JointSpaceController):
             H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2)
 
     def state_derivative(self, law, xc, delta_c):
-        p = self.params
+        """[ĉ̇m (eq. 31), Ω̇ (eq. 32)]."""
         dchat = self._eta * (law.Theta * (law.s_norm ** 2 * self._inv2eps2) - self._zeta * xc[:3])
         return np.concatenate([dchat, self.omega_derivative(law, xc[3:], delta_c)])
 

@@ -2,11 +2,9 @@
 ``main`` for the table of bad inputs (same code path, faster)."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest

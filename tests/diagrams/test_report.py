@@ -5,7 +5,6 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
 from numpy.testing import assert_allclose
 
 from ffsm.diagrams.metrics import error_indices, settling_times

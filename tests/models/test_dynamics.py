@@ -1,7 +1,6 @@
 """Reduced dynamics (eq. 3) against Drake's own forward dynamics and against Pinocchio."""
 
 import numpy as np
-import pytest
 from numpy.testing import assert_allclose
 from pydrake.math import RotationMatrix
 from pydrake.common.eigen_geometry import Quaternion

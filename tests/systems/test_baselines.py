@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ffsm.models import ReducedDynamics, initial_state, make_nominal_plant
+from ffsm.models import ReducedDynamics, initial_state
 from ffsm.systems.baselines import ANFTSMCController, ANFTSMCParams, FTSMCController, FTSMCParams
 
 from test_ppc_controller import NOMINAL, a_point, fixed_context
