@@ -327,7 +327,7 @@ def write_markdown(runs, figures, half_peak, horizon) -> str:
             add(f"| {key} | {r.status()} | {r.done.wall_s:.1f} | — | — | — | — | — |")
             continue
         add(f"| {key} | {r.status()} | {m['wall_time_s']:.1f} | {m['simulator']['steps']} | {m['bound_held']} | "
-            f"{_fmt(m['first_violation_t'])} | {_fmt(max(m['max_abs_z']))} | {_fmt(m['max_abs_z_any_step'])} |")
+            f"{_fmt(m['first_violation_t'])} | {_fmt(max(m['max_abs_z']), 7)} | {_fmt(m['max_abs_z_any_step'], 7)} |")
     add("")
     add(f"`{TIGHT}` runs repeat a scenario at 10× tighter integrator accuracy. A claim about the bound is decided only "
         "when both agree (after ~4 s the bound is ~1e-5 rad, comparable to integration error).")

@@ -36,14 +36,16 @@ class ExponentialTrajectory:
 
     def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q_d, q̇_d, q̈_d) at time t (float or AutoDiffXd)."""
-        return exponential_sum(np.asarray(self.offset, float), np.asarray(self.rate, float),
-                               np.asarray(self.amplitude, float), t)
+        args = (np.asarray(self.offset, float), np.asarray(self.rate, float), np.asarray(self.amplitude, float), t)
+        return tuple(exponential_sum(*args, order) for order in range(3))
 
 
-def exponential_sum(offset, rate, A, t):
-    """q = offset + A e^(−rate t) and its first two time derivatives."""
+def exponential_sum(offset, rate, A, t, order=0):
+    """The ``order``-th time derivative (0, 1, 2) of q = offset + A e^(−rate t)."""
     ex = np.exp(-rate * t)
-    return offset + A @ ex, A @ (-rate * ex), A @ (rate * rate * ex)
+    if order == 0:
+        return offset + A @ ex
+    return A @ ((-rate) ** order * ex)
 
 
 @TemplateSystem.define("DesiredTrajectory_")
@@ -87,7 +89,7 @@ def DesiredTrajectory_(T):
             t = context.get_time()
             if self._traj is not None:
                 return (self._traj, self._d1, self._d2)[order].value(t)[:, 0]
-            return exponential_sum(self._offset, self._rate, self._A, t)[order]
+            return exponential_sum(self._offset, self._rate, self._A, t, order)
 
         def _calc_q(self, context, out):
             out.SetFromVector(self._values(context, 0))
