@@ -158,7 +158,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         text = str(err)
         kind = ("integrator failed" if "step" in text.lower() else "simulation error") \
             if isinstance(err, RuntimeError) else type(err).__name__
-        watch.failure = {"cause": f"{kind}: " + " ".join(str(err).split())[:300],
+        watch.failure = {"cause": f"{kind}: " + " ".join(text.split())[:300],
                          "t": float(root.get_time()), "last_state": [float(v) for v in x]}
     finally:
         np.seterr(**old_err)

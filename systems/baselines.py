@@ -133,7 +133,7 @@ class FTSMCController(JointSpaceController):
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         p = self.params
-        q, v, e1, e2, z, crossed = self.errors(x, q_d, qdot_d, rho)
+        q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         abs_e = np.abs(e1)
         sigma = 1.0 / (self._alpha1 * abs_e ** self._gamma + self._beta1)
@@ -151,8 +151,7 @@ class FTSMCController(JointSpaceController):
         width = max(ns, p.boundary_layer)
         gain = p.c1 + p.c2 * math.sqrt(float(q @ q)) + p.c3 * float(v @ v)
         u3 = -(H0 @ (gain * s / width)) if width > 0 else np.zeros(N_JOINTS)
-        return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3,
-                               bound_crossed=crossed)
+        return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3)
 
 
 class ANFTSMCController(JointSpaceController):
@@ -175,7 +174,7 @@ class ANFTSMCController(JointSpaceController):
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         p = self.params
-        q, v, e1, e2, z, crossed = self.errors(x, q_d, qdot_d, rho)
+        q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         abs_e = np.abs(e1)
         k1 = 1.0 + switch_power(math.sqrt(float(e1 @ e1)), 0.5 * (p.m1 / p.n1 - 1.0))
@@ -191,7 +190,7 @@ class ANFTSMCController(JointSpaceController):
         nq, nv2 = math.sqrt(float(q @ q)), float(v @ v)
         u3 = -(H0 @ ((xc[0] + xc[1] * nq + xc[2] * nv2) * th))
         return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3, c_hat=xc.copy(),
-                               bound_crossed=crossed, regressor=np.array([1.0, nq, nv2]) * float(s @ th))
+                               regressor=np.array([1.0, nq, nv2]) * float(s @ th))
 
     def state_derivative(self, law, xc, delta_c):
         return self._eta1 * (law.regressor - self._eta2 * xc)

@@ -27,7 +27,8 @@ X_JOINT_V = slice(NQ + JOINT_V.start, NQ + JOINT_V.stop)  # joint rates inside x
 class JointSpaceController(LeafSystem):
     """Base class. Subclasses set ``OUTPUTS`` (name → size; ``u_c`` and ``s`` first),
     implement ``compute(x, q_d, qdot_d, qddot_d, rho, xc) -> law`` (an object with an
-    attribute per output) and, with states, ``state_derivative(law, xc, delta_c)``."""
+    attribute per output but ``bound_crossed``, which this class sets from ``law.z``) and,
+    with states, ``state_derivative(law, xc, delta_c)``."""
 
     OUTPUTS: dict[str, int] = {"u_c": N_JOINTS, "s": N_JOINTS}
     #: A non-finite u_c (only ever seen in an integrator's wild trial stage) is replaced by
@@ -79,6 +80,7 @@ class JointSpaceController(LeafSystem):
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
         law = self.compute(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                            self._qddot_d.Eval(context), self._rho.Eval(context), xc)
+        law.bound_crossed = np.array([float(np.abs(law.z).max() >= 1.0)])
         law.guarded = not (np.abs(law.u_c) < self.U_C_GUARD).all()
         if law.guarded:
             self.guarded += 1
@@ -98,11 +100,10 @@ class JointSpaceController(LeafSystem):
 
     @staticmethod
     def errors(x, q_d, qdot_d, rho):
-        """q, q̇ (joint parts of x), e1, e2 (eq. 11), z = e1/ρ and the bound flag [max|z| >= 1]."""
+        """q, q̇ (joint parts of x), e1, e2 (eq. 11) and z = e1/ρ."""
         q, v = x[JOINT_Q], x[X_JOINT_V]
         e1 = q - q_d
-        z = e1 / rho
-        return q, v, e1, v - qdot_d, z, np.array([float(np.abs(z).max() >= 1.0)])
+        return q, v, e1, v - qdot_d, e1 / rho
 
     def nominal_dynamics(self, x):
         """(H0, c0) of the nominal model at full plant state x."""

@@ -58,7 +58,7 @@ class FixedTimePPCController(JointSpaceController):
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         p = self.params
-        q, v, e1, e2, z, crossed = self.errors(x, q_d, qdot_d, rho)
+        q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         srf = surface(self._sc, e1, e2)
         s = srf.s
@@ -81,7 +81,7 @@ class FixedTimePPCController(JointSpaceController):
         u_s = -(H0 @ (p.gamma5 * Omega + 0.5 * s)) if p.compensator else np.zeros(N_JOINTS)
         return SimpleNamespace(
             u_c=u_eq + u_r + u_s, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s,
-            chat=chat, Omega=Omega, bound_crossed=crossed,
+            chat=chat, Omega=Omega,
             H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2)
 
     def state_derivative(self, law, xc, delta_c):
