@@ -1,12 +1,13 @@
-"""The blocks of the paper's Fig. 3 as Drake LeafSystems, and their parameter types."""
+"""The blocks of the paper's Fig. 3 (Drake LeafSystems, and Drake trajectory sources for q_d and ρ)
+and their parameter types."""
 
 from ffsm.systems.baselines import (ANFTSMCController, ANFTSMCParams, FTSMCController,  # noqa: F401
                                     FTSMCParams)
-from ffsm.systems.bound import PerformanceBound, PerformanceBound_  # noqa: F401
+from ffsm.systems.bound import PerformanceBound  # noqa: F401
 from ffsm.systems.controller_base import JointSpaceController  # noqa: F401
 from ffsm.systems.disturbance import Disturbance, Disturbance_  # noqa: F401
 from ffsm.systems.params import (ActuatorParams, BoundParams, DisturbanceParams, ParameterError,  # noqa: F401
                                  PPCParams, SurfaceParams)
 from ffsm.systems.ppc_controller import FixedTimePPCController  # noqa: F401
 from ffsm.systems.saturation import ActuatorSaturation, ActuatorSaturation_  # noqa: F401
-from ffsm.systems.trajectory import DesiredTrajectory, DesiredTrajectory_, ExponentialTrajectory  # noqa: F401
+from ffsm.systems.trajectory import DesiredTrajectory, ExponentialTrajectory  # noqa: F401

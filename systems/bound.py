@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
+from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from ffsm.systems.params import N_JOINTS, BoundParams
+from ffsm.systems.trajectory import exponential_source
 
 
 def rho(params: BoundParams, t):
@@ -14,25 +14,14 @@ def rho(params: BoundParams, t):
     return (params.rho0 - params.rho_inf) * np.exp(-params.l0 * t) + params.rho_inf
 
 
-@TemplateSystem.define("PerformanceBound_")
-def PerformanceBound_(T):
-
-    class Impl(LeafSystem_[T]):
-        """Output ``rho`` (7): the same ρ(t) of eq. (22) for each joint."""
-
-        def _construct(self, params=None, converter=None):
-            LeafSystem_[T].__init__(self, converter)
-            self._params = (params or BoundParams()).validate()
-            self._rho = self.DeclareVectorOutputPort(
-                "rho", N_JOINTS, self._calc, prerequisites_of_calc={self.time_ticket()})
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, params=other._params, converter=converter)
-
-        def _calc(self, context, out):
-            out.SetFromVector(np.full(N_JOINTS, rho(self._params, context.get_time())))
-
-    return Impl
-
-
-PerformanceBound = PerformanceBound_[None]
+def PerformanceBound(params: BoundParams | None = None) -> Diagram:
+    """A Diagram around one Drake ``TrajectorySource``, output ``rho`` (7): ρ(t) of eq. (22) for every joint,
+    exactly (an ``ExponentialPlusPiecewisePolynomial``, evaluated in C++)."""
+    p = (params or BoundParams()).validate()
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem("exponential", exponential_source(
+        np.full((N_JOINTS, 1), p.rho0 - p.rho_inf), [p.l0], np.full(N_JOINTS, p.rho_inf)))
+    builder.ExportOutput(source.get_output_port(), "rho")
+    diagram = builder.Build()
+    diagram.set_name("bound")
+    return diagram

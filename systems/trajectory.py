@@ -2,16 +2,18 @@
 
 By default the paper's seven exponentials, q_d,i(t) = offset_i + Σ_k A_ik e^(−λ_k t),
 with analytic derivatives (the paper's "s0.17" is read as 0.17). Any Drake ``Trajectory``
-(e.g. a ``PiecewisePolynomial``) may be given instead; it is differentiated with
-``MakeDerivative`` (double only).
+(e.g. a ``PiecewisePolynomial``) may be given instead. Both are Drake C++ primitives
+(``TrajectorySource``): no Python runs per evaluation. ``exponential_sum`` is the same
+formula in numpy, for checks and for the scenario's initial-error test.
 """
 
 
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer, TrajectorySource
+from pydrake.trajectories import ExponentialPlusPiecewisePolynomial, PiecewisePolynomial
 
 from ffsm.systems.params import N_JOINTS, ParameterError, matrix, vector
 
@@ -48,59 +50,50 @@ def exponential_sum(offset, rate, A, t, order=0):
     return A @ ((-rate) ** order * ex)
 
 
-@TemplateSystem.define("DesiredTrajectory_")
-def DesiredTrajectory_(T):
-
-    class Impl(LeafSystem_[T]):
-        """Outputs ``q_d``, ``qdot_d``, ``qddot_d`` (7 each) as functions of time only.
-
-        ``DesiredTrajectory(params=ExponentialTrajectory())`` (the paper's, default) or
-        ``DesiredTrajectory(trajectory=drake_trajectory)`` (7 rows, double only).
-        """
-
-        def _construct(self, params=None, trajectory=None, converter=None):
-            LeafSystem_[T].__init__(self, converter)
-            if params is not None and trajectory is not None:
-                raise ValueError("trajectory: give params or a Drake trajectory, not both")
-            self._traj = trajectory
-            if trajectory is None:
-                self._params = (params or ExponentialTrajectory()).validate()
-                self._offset = np.asarray(self._params.offset, float)
-                self._rate = np.asarray(self._params.rate, float)
-                self._A = np.asarray(self._params.amplitude, float)
-            else:
-                if trajectory.rows() != N_JOINTS or trajectory.cols() != 1:
-                    raise ParameterError("trajectory", "must be a 7x1 Drake trajectory",
-                                         (trajectory.rows(), trajectory.cols()))
-                self._params = None
-                self._d1 = trajectory.MakeDerivative(1)
-                self._d2 = trajectory.MakeDerivative(2)
-            time = {self.time_ticket()}
-            self._q_d = self.DeclareVectorOutputPort("q_d", N_JOINTS, self._calc_q, prerequisites_of_calc=time)
-            self._qdot_d = self.DeclareVectorOutputPort("qdot_d", N_JOINTS, self._calc_qdot, prerequisites_of_calc=time)
-            self._qddot_d = self.DeclareVectorOutputPort("qddot_d", N_JOINTS, self._calc_qddot, prerequisites_of_calc=time)
-
-        def _construct_copy(self, other, converter=None):
-            if other._traj is not None:
-                raise RuntimeError("DesiredTrajectory with a Drake trajectory supports double only")
-            Impl._construct(self, params=other._params, converter=converter)
-
-        def _values(self, context, order):
-            t = context.get_time()
-            if self._traj is not None:
-                return (self._traj, self._d1, self._d2)[order].value(t)[:, 0]
-            return exponential_sum(self._offset, self._rate, self._A, t, order)
-
-        def _calc_q(self, context, out):
-            out.SetFromVector(self._values(context, 0))
-
-        def _calc_qdot(self, context, out):
-            out.SetFromVector(self._values(context, 1))
-
-        def _calc_qddot(self, context, out):
-            out.SetFromVector(self._values(context, 2))
-
-    return Impl
+_FOREVER = 1e30  # s: end of the single segment of the exponential trajectories
 
 
-DesiredTrajectory = DesiredTrajectory_[None]
+def exponential_source(K: np.ndarray, rate: np.ndarray, constant: np.ndarray) -> TrajectorySource:
+    """A Drake ``TrajectorySource`` of y(t) = constant + K e^(−rate t) in closed form, as an
+    ``ExponentialPlusPiecewisePolynomial`` (one segment from t = 0; Eigen's matrix
+    exponential of the diagonal rate matrix agrees with ``np.exp`` to ~1e-16)."""
+    A = np.diag(-np.asarray(rate, float))
+    c = np.asarray(constant, float).reshape(-1, 1)
+    hold = PiecewisePolynomial.ZeroOrderHold([0.0, _FOREVER], np.hstack([c, c]))
+    alpha = np.ones((A.shape[0], 1))
+    return TrajectorySource(ExponentialPlusPiecewisePolynomial(np.asarray(K, float), A, alpha, hold))
+
+
+def DesiredTrajectory(params: ExponentialTrajectory | None = None, trajectory=None) -> Diagram:
+    """A Diagram with outputs ``q_d``, ``qdot_d``, ``qddot_d`` (7 each), functions of time only.
+
+    ``DesiredTrajectory(ExponentialTrajectory())`` (the paper's, default): one Drake
+    ``TrajectorySource`` of the stacked [q_d; q̇_d; q̈_d] (21 rows, analytic derivatives,
+    evaluated in C++) split by a ``Demultiplexer``. ``DesiredTrajectory(trajectory=traj)``:
+    any 7×1 Drake ``Trajectory``, differentiated twice by ``TrajectorySource`` (derivatives
+    are zero outside its time span, where the value is held).
+
+    ``ToAutoDiffXd()`` works; gradients with respect to time are not available (Drake's
+    ``TrajectorySource`` would need a ``Trajectory<AutoDiffXd>``).
+    """
+    if params is not None and trajectory is not None:
+        raise ValueError("trajectory: give params or a Drake trajectory, not both")
+    builder = DiagramBuilder()
+    if trajectory is None:
+        p = (params or ExponentialTrajectory()).validate()
+        rate, K = np.asarray(p.rate, float), np.asarray(p.amplitude, float)
+        stacked = np.vstack([K * (-rate) ** order for order in range(3)])  # d^k/dt^k of K e^(−rate t)
+        constant = np.concatenate([np.asarray(p.offset, float), np.zeros(2 * N_JOINTS)])
+        source = builder.AddNamedSystem("exponentials", exponential_source(stacked, rate, constant))
+    else:
+        if trajectory.rows() != N_JOINTS or trajectory.cols() != 1:
+            raise ParameterError("trajectory", "must be a 7x1 Drake trajectory",
+                                 (trajectory.rows(), trajectory.cols()))
+        source = builder.AddNamedSystem("drake_trajectory", TrajectorySource(trajectory, output_derivative_order=2))
+    split = builder.AddNamedSystem("split", Demultiplexer([N_JOINTS] * 3))
+    builder.Connect(source.get_output_port(), split.get_input_port())
+    for i, name in enumerate(("q_d", "qdot_d", "qddot_d")):
+        builder.ExportOutput(split.get_output_port(i), name)
+    diagram = builder.Build()
+    diagram.set_name("trajectory")
+    return diagram

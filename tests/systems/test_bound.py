@@ -4,7 +4,7 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.autodiffutils import AutoDiffXd
 
-from ffsm.systems.bound import PerformanceBound
+from ffsm.systems.bound import PerformanceBound, rho
 from ffsm.systems.params import BoundParams
 
 
@@ -22,12 +22,14 @@ def test_ports_and_values():
 
 
 def test_custom_params_and_autodiff():
-    s = PerformanceBound(BoundParams(rho0=1.0, rho_inf=0.1, l0=1.0)).ToAutoDiffXd()
-    ctx = s.CreateDefaultContext()
-    ctx.SetTime(AutoDiffXd(2.0, [1.0]))
-    (r,) = s.get_output_port(0).Eval(ctx)[:1]
-    assert r.value() == pytest.approx(0.9 * math.exp(-2) + 0.1)
-    assert r.derivatives()[0] == pytest.approx(-0.9 * math.exp(-2))
+    s = PerformanceBound(BoundParams(rho0=1.0, rho_inf=0.1, l0=1.0))
+    for system, scalar in ((s, float), (s.ToAutoDiffXd(), AutoDiffXd)):
+        ctx = system.CreateDefaultContext()
+        ctx.SetTime(scalar(2.0))
+        r = system.get_output_port(0).Eval(ctx)
+        value = [v.value() for v in r] if scalar is AutoDiffXd else r
+        assert_allclose(value, [0.9 * math.exp(-2) + 0.1] * 7, rtol=1e-14)
+    assert rho(BoundParams(rho0=1.0, rho_inf=0.1, l0=1.0), 2.0) == pytest.approx(0.9 * math.exp(-2) + 0.1, rel=1e-15)
 
 
 @pytest.mark.parametrize("kwargs,field", [

@@ -57,14 +57,22 @@ def test_initial_error_inside_bound_and_zero_velocity():
     assert_allclose(qd, 0, atol=1e-16)
 
 
-def test_autodiff_time_derivative_is_velocity():
+def test_autodiff_copy_gives_the_same_values():
     ad = DesiredTrajectory().ToAutoDiffXd()
     ctx = ad.CreateDefaultContext()
-    ctx.SetTime(AutoDiffXd(0.8, [1.0]))
-    q = ad.GetOutputPort("q_d").Eval(ctx)
+    ctx.SetTime(AutoDiffXd(0.8))
     qd = ad.GetOutputPort("qdot_d").Eval(ctx)
-    assert_allclose([v.derivatives()[0] for v in q], paper_qd_dot(0.8), atol=1e-14)
-    assert_allclose([v.value() for v in qd], paper_qd_dot(0.8), atol=1e-14)
+    assert_allclose([v.value() for v in qd], paper_qd_dot(0.8), atol=1e-15)
+    ctx.SetTime(AutoDiffXd(0.8, [1.0]))  # documented: no gradients with respect to time
+    with pytest.raises(RuntimeError, match="gradients w.r.t. time"):
+        ad.GetOutputPort("q_d").Eval(ctx)
+
+
+def test_all_three_outputs_come_from_one_cpp_source():
+    d = DesiredTrajectory()
+    names = sorted(d.GetSystems()[i].get_name() for i in range(len(d.GetSystems())))
+    assert names == ["exponentials", "split"]
+    assert all(type(s).__module__.startswith("pydrake") for s in d.GetSystems())
 
 
 def test_drake_trajectory_option():
