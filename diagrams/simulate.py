@@ -179,6 +179,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
                                + integ.get_num_step_shrinkages_from_substep_failures()),
         "derivative_evaluations": int(integ.get_num_derivative_evaluations()),
         "law_evaluations": int(handles.controller.evaluations),
+        "law_reused": int(handles.controller.reused),
         "guarded_law_evaluations": int(handles.controller.guarded),
         "smallest_step_s": float(integ.get_smallest_adapted_step_size_taken())
         if integ.get_num_steps_taken() else None,

@@ -179,13 +179,18 @@ class ANFTSMCController(JointSpaceController):
         abs_e = np.abs(e1)
         k1 = 1.0 + switch_power(math.sqrt(float(e1 @ e1)), 0.5 * (p.m1 / p.n1 - 1.0))
         sig_a = sig(e1, self._rho_sw.a)
-        s_bar = e2 + self._Ka * sig(e1, k1) + self._Kb * sig_a
+        if k1 == 1.0:  # ‖e1‖ < 1: sig^1(e1) = e1 and |e1|^0 = 1
+            ka_term, ka_rate = self._Ka * e1, self._Ka * e2
+        else:
+            ka_term, ka_rate = self._Ka * sig(e1, k1), k1 * self._Ka * abs_e ** (k1 - 1.0) * e2
+        s_bar = e2 + ka_term + self._Kb * sig_a
         s_rho, s_rho_dot = s_rho_terms(self._rho_sw, e1, abs_e, sig_a, e2, s_bar)
-        s = e2 + self._Ka * sig(e1, k1) + self._Kb * s_rho
-        u1 = c0 + H0 @ (qddot_d - (k1 * self._Ka * abs_e ** (k1 - 1.0) * e2 + self._Kb * s_rho_dot))
+        s = e2 + ka_term + self._Kb * s_rho
+        u1 = c0 + H0 @ (qddot_d - (ka_rate + self._Kb * s_rho_dot))
         ns = math.sqrt(float(s @ s))
         k2 = 1.0 + switch_power(ns, 0.5 * (p.m2 / p.n2 - 1.0))
-        u2 = -(H0 @ (p.alpha2 * sig(s, k2) + p.beta2 * sig(s, p.p2 / p.q2)))
+        high = s if k2 == 1.0 else sig(s, k2)
+        u2 = -(H0 @ (p.alpha2 * high + p.beta2 * sig(s, p.p2 / p.q2)))
         th = np.tanh(s / p.epsilon)
         nq, nv2 = math.sqrt(float(q @ q)), float(v @ v)
         u3 = -(H0 @ ((xc[0] + xc[1] * nq + xc[2] * nv2) * th))

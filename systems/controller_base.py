@@ -28,7 +28,9 @@ class JointSpaceController(LeafSystem):
     """Base class. Subclasses set ``OUTPUTS`` (name → size; ``u_c`` and ``s`` first),
     implement ``compute(x, q_d, qdot_d, qddot_d, rho, xc) -> law`` (an object with an
     attribute per output but ``bound_crossed``, which this class sets from ``law.z``) and,
-    with states, ``state_derivative(law, xc, delta_c)``."""
+    with states, ``state_derivative(law, xc, delta_c)``, where ``delta_c()`` returns δc: it is
+    evaluated only when called, so that the saturation block is not run for a state equation
+    that does not read δc (e.g. Ω̇ inside its dead zone)."""
 
     OUTPUTS: dict[str, int] = {"u_c": N_JOINTS, "s": N_JOINTS}
     #: A non-finite u_c (only ever seen in an integrator's wild trial stage) is replaced by
@@ -62,8 +64,10 @@ class JointSpaceController(LeafSystem):
             "control law", ValueProducer(allocate=lambda: AbstractValue.Make(object()),
                                          calc=self._calc_law),
             prerequisites_of_calc={p.ticket() for p in law_inputs} | {self.xc_ticket()})
-        self.evaluations = 0  # number of law evaluations (for `ffsm bench`)
+        self.evaluations = 0  # number of law computations (for `ffsm bench`)
+        self.reused = 0       # cache fills served by the last computation (see _calc_law)
         self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
+        self._last = None     # (inputs and state, law) of the last computation
         for name, size in self.OUTPUTS.items():
             self.DeclareVectorOutputPort(
                 name, size, self._output_calc(name),
@@ -76,15 +80,27 @@ class JointSpaceController(LeafSystem):
         return calc
 
     def _calc_law(self, context, value):
-        self.evaluations += 1
+        """Fills the law cache entry. The law is a pure function of the five inputs and the
+        state, so when they equal those of the last computation bit for bit, that law is
+        reused: an error-controlled integrator rewrites the step's initial state before
+        each attempt, which invalidates Drake's cache although nothing changed, and the law
+        there was already computed for the log and the monitor at the end of the last step."""
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
-        law = self.compute(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                           self._qddot_d.Eval(context), self._rho.Eval(context), xc)
+        inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
+                  self._qddot_d.Eval(context), self._rho.Eval(context), xc)
+        key = np.concatenate(inputs)
+        if self._last is not None and np.array_equal(key, self._last[0]):
+            self.reused += 1
+            value.set_value(self._last[1])
+            return
+        self.evaluations += 1
+        law = self.compute(*inputs)
         law.bound_crossed = np.array([float(np.abs(law.z).max() >= 1.0)])
         law.guarded = not (np.abs(law.u_c) < self.U_C_GUARD).all()
         if law.guarded:
             self.guarded += 1
             law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
+        self._last = (key, law)
         value.set_value(law)
 
     def law(self, context):
@@ -96,7 +112,7 @@ class JointSpaceController(LeafSystem):
             return
         xc = context.get_continuous_state_vector().CopyToVector()
         derivatives.get_mutable_vector().SetFromVector(
-            self.state_derivative(self._law.Eval(context), xc, self._delta_c.Eval(context)))
+            self.state_derivative(self._law.Eval(context), xc, lambda: self._delta_c.Eval(context)))
 
     @staticmethod
     def errors(x, q_d, qdot_d, rho):

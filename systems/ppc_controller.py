@@ -90,11 +90,13 @@ class FixedTimePPCController(JointSpaceController):
         return np.concatenate([dchat, self.omega_derivative(law, xc[3:], delta_c)])
 
     def omega_derivative(self, law, Omega, delta_c):
-        """Ω̇ of eq. (32); zero inside the dead zone ‖Ω‖ ≤ Ω0 and with the compensator off."""
+        """Ω̇ of eq. (32); zero inside the dead zone ‖Ω‖ ≤ Ω0 and with the compensator off.
+        ``delta_c()`` returns δc (read only outside the dead zone)."""
         p = self.params
         nO = math.sqrt(float(Omega @ Omega))
         if not p.compensator or nO <= p.Omega0:
             return np.zeros(N_JOINTS)
+        delta_c = delta_c()
         sigma2 = law.sigma2 if p.omega_sigma2_from == "s" else switch_power(nO, 0.5 * p.alpha1)
         B_delta = np.linalg.solve(law.H0, delta_c)
         gain = (abs(float(law.s @ B_delta)) + 0.5 * p.b4 * float(delta_c @ delta_c)) / nO ** 2

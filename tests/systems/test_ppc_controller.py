@@ -121,6 +121,27 @@ def test_law_computed_once_per_context(rng):
     assert c.evaluations - n0 == 1
 
 
+def test_law_reused_for_identical_inputs_and_state_only(rng):
+    """An integrator rewrites a step's initial state (Drake's cache is invalidated): the
+    law is then reused, not recomputed; any changed bit recomputes it."""
+    c = FixedTimePPCController(nominal=NOMINAL)
+    x, qd, dqd, ddqd = a_point(rng)
+    ctx = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1))
+    u = c.GetOutputPort("u_c").Eval(ctx).copy()
+    n0, r0 = c.evaluations, c.reused
+    ctx.SetContinuousState(ctx.get_continuous_state_vector().CopyToVector())  # same values, cache invalid
+    assert_allclose(c.GetOutputPort("u_c").Eval(ctx), u, rtol=0, atol=0)
+    assert (c.evaluations - n0, c.reused - r0) == (0, 1)
+    other = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1))  # another context, same values
+    c.GetOutputPort("u_c").Eval(other)
+    assert (c.evaluations - n0, c.reused - r0) == (0, 2)
+    for changed in (np.r_[0.3, np.zeros(9)], None):
+        ctx2 = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1) if changed is not None else np.full(7, 0.1 * (1 + 1e-12)),
+                             xc=changed)
+        assert not np.array_equal(c.GetOutputPort("u_c").Eval(ctx2), u)
+    assert (c.evaluations - n0, c.reused - r0) == (2, 2)
+
+
 def test_adaptive_law_eq31_and_nonnegativity(rng):
     c = FixedTimePPCController(nominal=NOMINAL)
     x, qd, dqd, ddqd = a_point(rng)
