@@ -142,7 +142,7 @@ def _check_jobs(jobs):
 def cmd_reproduce(args) -> int:
     from ffsm.diagrams.report import reproduce
     _check_jobs(args.jobs)
-    return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon)
+    return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon, check_accuracy=args.check_accuracy)
 
 
 def cmd_bench(args) -> int:
@@ -183,6 +183,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="results/reproduce")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: one per core)")
     p.add_argument("--horizon", type=float, default=None)
+    p.add_argument("--check-accuracy", action="store_true",
+                   help="repeat every run at 10x tighter accuracy; bound verdicts need both to agree")
     p.set_defaults(func=cmd_reproduce)
 
     p = sub.add_parser("bench", help="time scenarios in fresh processes (a benchmark, not a test)")

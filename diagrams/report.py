@@ -1,7 +1,8 @@
 """``ffsm reproduce``: every Section-4 scenario, then ``report.md`` and ``report.html``.
 
-Runs each shipped scenario at its own accuracy and again at 10× tighter accuracy (bound
-verdicts must agree between the two, else they are marked inconclusive), adds the
+Runs each shipped scenario at its own accuracy; with ``check_accuracy`` (``--check-accuracy``)
+again at 10× tighter accuracy, and a bound verdict then stands only when the two agree (else
+it is marked inconclusive). Without it each verdict rests on one accuracy and says so. Adds the
 "half-peak" saturated scenarios when the paper's limits never bind in the 1 ms log
 (u_max,i = ½ × peak |u_c,i| of the healthy proposed run, a rule fixed in advance), draws
 figures in the manner of Figs. 5-13, sets Tables 4-6 beside the paper's numbers, and marks
@@ -66,7 +67,8 @@ class Run:
         return "complete" if f is None else f"stopped at t = {f['t']:.4g} s: {f['cause']}"
 
 
-def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None) -> int:
+def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
+              check_accuracy: bool = False) -> int:
     out = Path(out)
     check_writable(out)
     if horizon is not None:
@@ -75,31 +77,39 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None) 
     runs_dir = out / "runs"
 
     def pair(key, scenario, overrides):
-        acc = load_scenario(scenario, overrides).simulator_config.accuracy
-        return [Job(key, scenario, runs_dir / key, overrides),
-                Job(key + TIGHT, scenario, runs_dir / (key + TIGHT),
-                    {**overrides, "simulator_config.accuracy": repr(acc / 10)}, plots=False)]
+        jobs = [Job(key, scenario, runs_dir / key, overrides)]
+        if check_accuracy:
+            acc = load_scenario(scenario, overrides).simulator_config.accuracy
+            jobs.append(Job(key + TIGHT, scenario, runs_dir / (key + TIGHT),
+                            {**overrides, "simulator_config.accuracy": repr(acc / 10)}, plots=False))
+        return jobs
 
-    print(f"ffsm reproduce: {len(SECTION4)} scenarios x 2 accuracies -> {out}", flush=True)
-    done = run_all([j for name in SECTION4 for j in pair(name, name, base)], jobs)
-    runs = {d.job.key: Run(d) for d in done}
+    accuracies = "2 accuracies" if check_accuracy else "their own accuracy (--check-accuracy adds 10x tighter)"
+    print(f"ffsm reproduce: {len(SECTION4)} scenarios at {accuracies} -> {out}", flush=True)
+    half_peak = []  # filled once the healthy proposed run is done
 
-    healthy = runs["healthy-proposed"]
-    half_peak = None
-    if healthy.usable:
+    def half_peak_jobs(d):
+        """The half-peak scenarios, queued as soon as the healthy proposed run has ended."""
+        if d.job.key != "healthy-proposed" or d.returncode == 130:  # not after Ctrl-C
+            return []
+        healthy = Run(d)
+        if not healthy.usable:
+            return []
         peak = np.abs(healthy.logs["u_c"]).max(axis=0)
-        if np.all(peak < np.array(PAPER_U_MAX)):
-            half_peak = [float(f"{0.5 * p:.6g}") for p in peak]
-            print(f"paper limits never bind in the healthy 1 ms log: adding half-peak scenarios, "
-                  f"u_max = {half_peak}", flush=True)
-            extra = []
-            for src, key in HALF_PEAK.items():
-                extra += pair(key, src, {**base, "name": key, "actuators.u_max": json.dumps(half_peak)})
-            for d in run_all(extra, jobs):
-                runs[d.job.key] = Run(d)
+        if not np.all(peak < np.array(PAPER_U_MAX)):
+            return []
+        half_peak.extend(float(f"{0.5 * p:.6g}") for p in peak)
+        print(f"paper limits never bind in the healthy 1 ms log: adding half-peak scenarios, "
+              f"u_max = {half_peak}", flush=True)
+        return [j for src, key in HALF_PEAK.items()
+                for j in pair(key, src, {**base, "name": key, "actuators.u_max": json.dumps(half_peak)})]
+
+    done = run_all([j for name in SECTION4 for j in pair(name, name, base)], jobs, then=half_peak_jobs)
+    runs = {d.job.key: Run(d) for d in done}
+    half_peak = half_peak or None
 
     figures = make_figures(runs, out / "figures")
-    md = write_markdown(runs, figures, half_peak, horizon)
+    md = write_markdown(runs, figures, half_peak, horizon, check_accuracy)
     _atomic_write(out / "report.md", md)
     _atomic_write(out / "report.html", markdown_to_html(md, title="ffsm: reproduction of Section 4"))
     print(f"wrote {out / 'report.md'} and {out / 'report.html'}")
@@ -210,13 +220,22 @@ def _save(fig, path):
 # ------------------------------------------------------------------------ claims
 
 def bound_verdict(runs, key):
-    """(crossed: True/False/None, text) from the scenario run and its tight twin."""
+    """(crossed: True/False/None, text) from the scenario run and its tight twin; from the
+    run alone (and saying so) when no twin was asked for."""
     a, b = runs.get(key), runs.get(key + TIGHT)
     if a is None or a.metrics is None:
         return None, "not run"
     ca = a.crossed()
-    cb = None if b is None or b.metrics is None else b.crossed()
     fa = a.metrics["first_violation_t"]
+    if b is None:
+        acc = f"at accuracy {a.metrics['simulator']['accuracy']:g} only (--check-accuracy repeats it 10x tighter)"
+        if ca:
+            excess = max(a.metrics["max_excess_rad"] or [0.0])
+            return True, f"crossed {acc}, first at t = {fa:.4g} s; largest excess on the 1 ms log {excess:.3g} rad"
+        if a.metrics["failure"] is not None:
+            return None, f"held while it ran ({acc}), but the run stopped before the horizon"
+        return False, f"held over the whole horizon {acc}"
+    cb = None if b.metrics is None else b.crossed()
     if cb is None or ca != cb:
         return None, (f"at accuracy {a.metrics['simulator']['accuracy']:g}: {'crossed' if ca else 'held'}; "
                       f"at 10x tighter: {'n/a' if cb is None else ('crossed' if cb else 'held')}")
@@ -304,7 +323,7 @@ def _fmt(v, digits=4):
     return "—" if v is None else f"{v:.{digits}g}"
 
 
-def write_markdown(runs, figures, half_peak, horizon) -> str:
+def write_markdown(runs, figures, half_peak, horizon, check_accuracy=True) -> str:
     from importlib.metadata import version
     from ffsm.systems.params import SurfaceParams
     sp = SurfaceParams()
@@ -329,8 +348,13 @@ def write_markdown(runs, figures, half_peak, horizon) -> str:
         add(f"| {key} | {r.status()} | {m['wall_time_s']:.1f} | {m['simulator']['steps']} | {m['bound_held']} | "
             f"{_fmt(m['first_violation_t'])} | {_fmt(max(m['max_abs_z']), 7)} | {_fmt(m['max_abs_z_any_step'], 7)} |")
     add("")
-    add(f"`{TIGHT}` runs repeat a scenario at 10× tighter integrator accuracy. A claim about the bound is decided only "
-        "when both agree (after ~4 s the bound is ~1e-5 rad, comparable to integration error).")
+    if check_accuracy:
+        add(f"`{TIGHT}` runs repeat a scenario at 10× tighter integrator accuracy. A claim about the bound is decided "
+            "only when both agree (after ~4 s the bound is ~1e-5 rad, comparable to integration error).")
+    else:
+        add("Each run is at its scenario's accuracy only; `ffsm reproduce --check-accuracy` repeats every run at 10× "
+            "tighter accuracy and decides a bound claim only when both agree (after ~4 s the bound is ~1e-5 rad, "
+            "comparable to integration error).")
     add("")
     add("## Claims of Section 4")
     add("")

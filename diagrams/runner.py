@@ -55,16 +55,30 @@ def run_one(job: Job) -> Done:
     return Done(job, proc.returncode, wall, metrics)
 
 
-def run_all(jobs: list[Job], n_workers: int | None = None, report=None) -> list[Done]:
+def run_all(jobs: list[Job], n_workers: int | None = None, report=None, then=None) -> list[Done]:
+    """Runs ``jobs`` on ``n_workers`` processes at a time; returns them in submission order.
+    ``then(done)``, called as each run ends, may return more jobs to queue (a run that
+    needs another's result starts as soon as that one is done, not after the whole batch)."""
     n_workers = n_workers or os.cpu_count() or 1
     report = report or (lambda line: print(line, flush=True))
-    done = []
+    done, order = [], []
     with cf.ThreadPoolExecutor(max_workers=n_workers) as pool:
-        futures = {pool.submit(run_one, j): j for j in jobs}
-        for fut in cf.as_completed(futures):
-            d = fut.result()
-            status = "ok" if not d.failed else f"exit {d.returncode}"
-            report(f"  {d.job.key}: {status} ({d.wall_s:.1f} s wall)")
-            done.append(d)
-    order = {j.key: i for i, j in enumerate(jobs)}
-    return sorted(done, key=lambda d: order[d.job.key])
+        pending = set()
+
+        def submit(new):
+            for j in new:
+                order.append(j.key)
+                pending.add(pool.submit(run_one, j))
+
+        submit(jobs)
+        while pending:
+            finished, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+            for fut in finished:
+                d = fut.result()
+                status = "ok" if not d.failed else f"exit {d.returncode}"
+                report(f"  {d.job.key}: {status} ({d.wall_s:.1f} s wall)")
+                done.append(d)
+                if then is not None:
+                    submit(then(d) or [])
+    rank = {key: i for i, key in enumerate(order)}
+    return sorted(done, key=lambda d: rank[d.job.key])

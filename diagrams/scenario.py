@@ -57,9 +57,10 @@ class InitialConfig:
 class StallGuard:
     """Ends a run as failed (log kept, exit 3) when ``steps`` consecutive integrator steps
     advance simulated time by less than ``min_advance_s`` (an error-controlled step that
-    has collapsed). Deterministic: counts steps, not wall time. ``steps: 0`` disables it."""
-    steps: int = 20000
-    min_advance_s: float = 0.1
+    has collapsed: on average below 5 µs per step with the defaults). Deterministic: counts
+    steps, not wall time. ``steps: 0`` disables it."""
+    steps: int = 5000
+    min_advance_s: float = 0.025
 
 
 def _default_simulator_config() -> SimulatorConfig:

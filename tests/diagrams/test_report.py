@@ -44,7 +44,7 @@ def test_html_converter_tables_and_escapes():
 def test_reproduce_short_horizon_builds_whole_report(tmp_path):
     out = tmp_path / "rep"
     r = subprocess.run([sys.executable, "-m", "ffsm.diagrams", "reproduce", "--horizon", "0.2", "--out", str(out),
-                        "--jobs", "2"], capture_output=True, text=True, timeout=600)
+                        "--jobs", "2", "--check-accuracy"], capture_output=True, text=True, timeout=600)
     assert r.returncode in (0, 3), r.stderr + r.stdout
     md = (out / "report.md").read_text()
     for section in ("## Runs", "## Claims of Section 4", "## Tables 4-6", "### IAE", "### ITAE", "### EC",
@@ -65,3 +65,32 @@ def test_reproduce_short_horizon_builds_whole_report(tmp_path):
     assert "<table>" in html and "fig13_torques.png" in html
     for name in ("healthy-proposed", "saturated-anftsmc", "healthy-proposed@tight"):
         assert (out / "runs" / name / "metrics.json").exists()
+
+
+def test_reproduce_without_accuracy_check_runs_each_scenario_once(tmp_path):
+    out = tmp_path / "rep"
+    r = subprocess.run([sys.executable, "-m", "ffsm.diagrams", "reproduce", "--horizon", "0.05", "--out", str(out),
+                        "--jobs", "2"], capture_output=True, text=True, timeout=600)
+    assert r.returncode in (0, 3), r.stderr + r.stdout
+    names = {p.name for p in (out / "runs").iterdir()}
+    assert "healthy-proposed" in names and not any(n.endswith("@tight") for n in names)
+    md = (out / "report.md").read_text()
+    claims = md.split("## Claims of Section 4")[1].split("## Saturation")[0]
+    # 0.05 s is before every crossing: each bound verdict rests on the one run and says so
+    assert claims.count("held over the whole horizon at accuracy 1e-06 only (--check-accuracy") == 4, claims
+    assert "inconclusive" not in claims.split("(d) proposed")[0]
+
+
+def test_run_all_queues_follow_up_jobs_as_runs_end(tmp_path):
+    from ffsm.diagrams.runner import Job, run_all
+    missing = str(tmp_path / "no-such.yaml")  # each run ends at once with exit 2
+    seen = []
+
+    def then(d):
+        seen.append(d.job.key)
+        return [Job("c", missing, tmp_path / "c")] if d.job.key == "a" else []
+
+    done = run_all([Job("a", missing, tmp_path / "a"), Job("b", missing, tmp_path / "b")], 2,
+                   report=lambda line: None, then=then)
+    assert [d.job.key for d in done] == ["a", "b", "c"]  # submission order
+    assert sorted(seen) == ["a", "b", "c"] and all(d.returncode == 2 and d.metrics is None for d in done)
