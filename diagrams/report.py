@@ -29,6 +29,11 @@ SECTION4 = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturat
 HALF_PEAK = {"saturated-proposed": "halfpeak-proposed", "saturated-no-compensator": "halfpeak-no-compensator",
              "saturated-ftsmc": "halfpeak-ftsmc", "saturated-anftsmc": "halfpeak-anftsmc"}
 TIGHT = "@tight"
+#: Integrator accuracy of every half-peak run (the proposed controller's). The baselines'
+#: 1e-5 is justified by `ffsm bench --check-accuracy` on their smooth Section-4 runs; under
+#: the half-peak limits they chatter and stall, and ANFTSMC at 1e-5 does not agree with
+#: 1e-6 (stall at t = 6.72 s against 6.02 s, max |z| 5.9e5 against 2.8e5).
+HALF_PEAK_ACCURACY = 1e-6
 
 # Tables 4-6 of the paper (Table 6 is titled EC; its rows say ITAE).
 PAPER = {
@@ -101,11 +106,16 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
         half_peak.extend(float(f"{0.5 * p:.6g}") for p in peak)
         print(f"paper limits never bind in the healthy 1 ms log: adding half-peak scenarios, "
               f"u_max = {half_peak}", flush=True)
-        return [j for src, key in HALF_PEAK.items()
-                for j in pair(key, src, {**base, "name": key, "actuators.u_max": json.dumps(half_peak)})]
+        # Longest first: ANFTSMC crawls to its stall at t = 6.0 s (~40 s wall), the others
+        # end within ~10 s, so on 2 processes it is the critical path.
+        first = sorted(HALF_PEAK.items(), key=lambda item: item[0] != "saturated-anftsmc")
+        return [j for src, key in first
+                for j in pair(key, src, {**base, "name": key, "actuators.u_max": json.dumps(half_peak),
+                                         "simulator_config.accuracy": repr(HALF_PEAK_ACCURACY)})]
 
     done = run_all([j for name in SECTION4 for j in pair(name, name, base)], jobs, then=half_peak_jobs)
-    runs = {d.job.key: Run(d) for d in done}
+    canon = [k for name in [*SECTION4, *HALF_PEAK.values()] for k in (name, name + TIGHT)]
+    runs = {d.job.key: Run(d) for d in sorted(done, key=lambda d: canon.index(d.job.key))}
     half_peak = half_peak or None
 
     figures = make_figures(runs, out / "figures")
@@ -373,7 +383,9 @@ def write_markdown(runs, figures, half_peak, horizon, check_accuracy=True) -> st
         add("")
     if half_peak is not None:
         add(f"On the 1 ms log the paper's limits are never reached, so the half-peak scenarios were added with the rule "
-            f"fixed before looking at their outcome: u_max,i = ½ × peak |u_c,i| of the healthy proposed run = {half_peak} N·m.")
+            f"fixed before looking at their outcome: u_max,i = ½ × peak |u_c,i| of the healthy proposed run = {half_peak} N·m; "
+            f"every half-peak run at accuracy {HALF_PEAK_ACCURACY:g} (the proposed controller's: under these limits the "
+            f"baselines chatter, and at their own 1e-5 ANFTSMC does not agree with 1e-6).")
         add("")
         add("| half-peak run | bound verdict | saturated fraction per joint |")
         add("|---|---|---|")

@@ -57,28 +57,25 @@ def run_one(job: Job) -> Done:
 
 def run_all(jobs: list[Job], n_workers: int | None = None, report=None, then=None) -> list[Done]:
     """Runs ``jobs`` on ``n_workers`` processes at a time; returns them in submission order.
-    ``then(done)``, called as each run ends, may return more jobs to queue (a run that
-    needs another's result starts as soon as that one is done, not after the whole batch)."""
+    ``then(done)``, called as each run ends, may return more jobs: they go to the front of
+    the queue, in the order returned (a run that needs another's result starts as soon as
+    that one is done and a process is free, before jobs that were merely queued earlier)."""
     n_workers = n_workers or os.cpu_count() or 1
     report = report or (lambda line: print(line, flush=True))
-    done, order = [], []
+    queue, done, order = list(jobs), [], [j.key for j in jobs]
     with cf.ThreadPoolExecutor(max_workers=n_workers) as pool:
-        pending = set()
-
-        def submit(new):
-            for j in new:
-                order.append(j.key)
-                pending.add(pool.submit(run_one, j))
-
-        submit(jobs)
-        while pending:
-            finished, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+        running = set()
+        while queue or running:
+            while queue and len(running) < n_workers:
+                running.add(pool.submit(run_one, queue.pop(0)))
+            finished, running = cf.wait(running, return_when=cf.FIRST_COMPLETED)
             for fut in finished:
                 d = fut.result()
                 status = "ok" if not d.failed else f"exit {d.returncode}"
                 report(f"  {d.job.key}: {status} ({d.wall_s:.1f} s wall)")
                 done.append(d)
-                if then is not None:
-                    submit(then(d) or [])
+                new = list(then(d) or []) if then is not None else []
+                order += [j.key for j in new]
+                queue[:0] = new
     rank = {key: i for i, key in enumerate(order)}
     return sorted(done, key=lambda d: rank[d.job.key])

@@ -64,7 +64,12 @@ class StallGuard:
 
 
 def _default_simulator_config() -> SimulatorConfig:
-    return SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-6, max_step_size=1e-3,
+    """runge_kutta3 with error control at accuracy 1e-6. The max step, 2 ms, is above the
+    1 ms log period on purpose: the log's publish times bound the step anyway, and with the
+    max step equal to the period Drake clips the step it stretches to a publish time, then
+    takes a one-ulp sliver step to reach it (measured: 1,618 extra steps in 10 s of a
+    baseline, ~270 in healthy-proposed's first 2.2 s)."""
+    return SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-6, max_step_size=2e-3,
                            use_error_control=True)
 
 

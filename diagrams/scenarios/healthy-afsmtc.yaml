@@ -6,10 +6,12 @@ controller:
     ppc_term: false
 actuators:
   u_max: null
-# Integrator: as healthy-proposed (runge_kutta3, accuracy 1e-6, max step 1 ms). Without the
-# barrier the loop is not stiff: measured 11,747 steps and 52 step shrinkages over 10 s
-# (against 62,098 and 20,429 for healthy-proposed).
+# Integrator: runge_kutta3, max step 2 ms as healthy-proposed, but accuracy 1e-5: without
+# the barrier the loop is not stiff, and `ffsm bench --check-accuracy` shows the run at 1e-5
+# agreeing with 1e-6 (max |de1|/rho 5.4e-4, same verdict, IAE/ITAE/EC to 3 digits).
+# Measured: 10,001 steps (one per 1 ms log sample), no shrinkage, over 10 s (11,747 steps
+# at accuracy 1e-6 and max step 1 ms; healthy-proposed takes 61,516).
 simulator_config:
   integration_scheme: runge_kutta3
-  accuracy: 1.0e-6
-  max_step_size: 1.0e-3
+  accuracy: 1.0e-5
+  max_step_size: 2.0e-3

@@ -7,13 +7,15 @@ controller:
   kind: proposed
 actuators:
   u_max: null            # healthy: no saturation
-# Integrator: runge_kutta3 with error control, accuracy 1e-6, max step 1 ms (the 1 ms log
-# bounds the step anyway). Measured (see README, Performance): ~62k steps, ~20k step
+# Integrator: runge_kutta3 with error control, accuracy 1e-6, max step 2 ms (the 1 ms log
+# bounds the step anyway; a max step equal to the log period costs one-ulp sliver steps,
+# see diagrams/scenario.py). Measured (see README, Performance): 61,516 steps, 20,306 step
 # shrinkages over 10 s: after t ~ 2 s the error rides the shrinking bound and the tan
-# barrier makes the loop stiff (effective gain ~1e4 1/s). Implicit schemes (radau3,
-# implicit_euler) were ~10x slower (finite-difference Jacobians of Python systems).
+# barrier makes the loop stiff (eigenvalues up to ~2e4 1/s). Accuracy 1e-5 takes more
+# steps (79k) and changes EC; implicit schemes (radau3, implicit_euler) were ~10x slower
+# (finite-difference Jacobians of Python systems).
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-6
-  max_step_size: 1.0e-3
+  max_step_size: 2.0e-3
   use_error_control: true

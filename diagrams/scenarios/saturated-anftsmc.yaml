@@ -4,9 +4,11 @@ controller:
   kind: anftsmc
 actuators:
   u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
-# Integrator: runge_kutta3, accuracy 1e-6, max step 1 ms, as the proposed controller.
-# Measured: 16,473 steps, 1,942 shrinkages over 10 s.
+# Integrator: runge_kutta3, max step 2 ms, accuracy 1e-5 (the proposed controller needs
+# 1e-6): `ffsm bench --check-accuracy` shows this run agreeing with one at 1e-6 (max
+# |de1|/rho 6.9e-5, same verdict, IAE/ITAE/EC to 3 digits). Measured: 10,001 steps, no
+# shrinkage over 10 s (16,473 steps, 1,942 shrinkages at 1e-6 and max step 1 ms).
 simulator_config:
   integration_scheme: runge_kutta3
-  accuracy: 1.0e-6
-  max_step_size: 1.0e-3
+  accuracy: 1.0e-5
+  max_step_size: 2.0e-3

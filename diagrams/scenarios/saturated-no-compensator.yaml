@@ -7,9 +7,9 @@ controller:
     compensator: false
 actuators:
   u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
-# Integrator: as saturated-proposed. Measured: 39,999 steps, 5,203 shrinkages, stopped by the
-# stall guard at t = 4.395 s.
+# Integrator: as saturated-proposed. Measured: 19,999 steps, 2,239 shrinkages, stopped by the
+# stall guard at t = 4.368 s.
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-6
-  max_step_size: 1.0e-3
+  max_step_size: 2.0e-3

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.testing import assert_allclose
 
 from ffsm.diagrams.metrics import error_indices, settling_times
+from ffsm.diagrams import load_scenario
 from ffsm.diagrams.report import markdown_to_html
 
 
@@ -77,7 +78,14 @@ def test_reproduce_without_accuracy_check_runs_each_scenario_once(tmp_path):
     md = (out / "report.md").read_text()
     claims = md.split("## Claims of Section 4")[1].split("## Saturation")[0]
     # 0.05 s is before every crossing: each bound verdict rests on the one run and says so
-    assert claims.count("held over the whole horizon at accuracy 1e-06 only (--check-accuracy") == 4, claims
+    # (AFSMTC's at its scenario's accuracy 1e-5, the proposed controller's at 1e-6)
+    assert claims.count("held over the whole horizon at accuracy 1e-06 only (--check-accuracy") == 3, claims
+    assert claims.count("held over the whole horizon at accuracy 1e-05 only (--check-accuracy") == 1, claims
+    # every half-peak run is integrated at the proposed controller's accuracy, whatever its source's
+    for name, source_accuracy in (("halfpeak-anftsmc", 1e-5), ("halfpeak-proposed", 1e-6)):
+        assert load_scenario(name.replace("halfpeak", "saturated")).simulator_config.accuracy == source_accuracy
+        ran = load_scenario(str(out / "runs" / name / "scenario.yaml"))
+        assert ran.simulator_config.accuracy == 1e-6 and ran.actuators.u_max is not None
     assert "inconclusive" not in claims.split("(d) proposed")[0]
 
 
@@ -94,3 +102,21 @@ def test_run_all_queues_follow_up_jobs_as_runs_end(tmp_path):
                    report=lambda line: None, then=then)
     assert [d.job.key for d in done] == ["a", "b", "c"]  # submission order
     assert sorted(seen) == ["a", "b", "c"] and all(d.returncode == 2 and d.metrics is None for d in done)
+
+
+def test_run_all_runs_follow_up_jobs_before_queued_ones(tmp_path):
+    """With one process, a follow-up returned by ``then`` starts before the jobs queued at
+    the start (it is on the critical path), and follow-ups keep the order returned."""
+    from ffsm.diagrams.runner import Job, run_all
+    missing = str(tmp_path / "no-such.yaml")
+    started = []
+
+    def then(d):
+        started.append(d.job.key)
+        if d.job.key == "a":
+            return [Job("x", missing, tmp_path / "x"), Job("y", missing, tmp_path / "y")]
+        return []
+
+    done = run_all([Job(k, missing, tmp_path / k) for k in "abc"], 1, report=lambda line: None, then=then)
+    assert started == ["a", "x", "y", "b", "c"]           # the order the runs ended
+    assert [d.job.key for d in done] == ["a", "b", "c", "x", "y"]  # submission order
