@@ -5,10 +5,14 @@ Reports wall time of the simulation (excluding start-up and file writing), real-
 evaluation (the whole closed loop's cost divided by the number of law evaluations).
 ``--check-accuracy`` reruns each scenario at 10× tighter accuracy and compares: the largest
 difference of e1 relative to ρ(t), max over t > 1 s of |e1i|/ρi, the bound verdict, and
-IAE/ITAE/EC to 3 significant digits.
+IAE/ITAE/EC to 3 significant digits. ``--set`` overrides apply to every run (and the
+reference is 10× tighter than the overridden accuracy), e.g. to time another integrator.
+Returns 3 if any run failed (the saturated proposed runs always do: they stall), after
+printing the table of all of them.
 """
 
 import json
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -16,8 +20,7 @@ import numpy as np
 
 from ffsm.diagrams.report import SECTION4
 from ffsm.diagrams.runner import Job, run_all
-from ffsm.diagrams.scenario import load_scenario, resolve
-from ffsm.systems.params import positive
+from ffsm.diagrams.scenario import load_scenario
 
 
 def _sig3(a, b):
@@ -41,13 +44,13 @@ def compare(run_dir: Path, ref_dir: Path) -> dict:
             "t_common_s": float(A["t"][n - 1]) if n else 0.0}
 
 
-def bench(scenarios, horizon=None, json_path=None, check_accuracy=False, jobs=1) -> int:
+def bench(scenarios, overrides=None, json_path=None, check_accuracy=False, jobs=1) -> int:
+    """Runs ``scenarios`` (default: all of Section 4) with dotted ``overrides`` (values as
+    YAML text, as ``--set`` takes them); prints the table, writes ``json_path`` if given."""
     names = list(scenarios) or SECTION4
-    if horizon is not None:
-        positive("--horizon", horizon)
+    base = dict(overrides or {})
     for name in names:
-        resolve(name)  # bad names fail before anything runs
-    base = {} if horizon is None else {"horizon": horizon}
+        load_scenario(name, base)  # bad names and overrides fail before anything runs
     work = Path(tempfile.mkdtemp(prefix="ffsm-bench-"))
     todo = []
     for name in names:
@@ -57,15 +60,26 @@ def bench(scenarios, horizon=None, json_path=None, check_accuracy=False, jobs=1)
             acc = load_scenario(name, base).simulator_config.accuracy
             todo.append(Job(key + "@ref", name, work / (key + "@ref"),
                             {**base, "simulator_config.accuracy": repr(acc / 10)}, plots=False))
-    # one process at a time: timings are not disturbed by a concurrent run
-    done = {d.job.key: d for d in run_all(todo, jobs, report=lambda s: None)}
+    try:  # one process at a time by default: timings are not disturbed by a concurrent run
+        done = {d.job.key: d for d in run_all(todo, jobs, report=lambda s: None)}
+        rows = _rows(names, done, work, check_accuracy)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    _print(rows)
+    if json_path:
+        Path(json_path).write_text(json.dumps(rows, indent=2) + "\n")
+        print(f"wrote {json_path}")
+    return 0 if all(r["exit_code"] == 0 for r in rows) else 3
+
+
+def _rows(names, done, work, check_accuracy) -> list[dict]:
     rows = []
     for name in names:
         key = Path(name).stem
         d = done[key]
         m = d.metrics
         if m is None:
-            rows.append({"scenario": key, "error": f"exit {d.returncode}"})
+            rows.append({"scenario": key, "error": f"exit {d.returncode}", "exit_code": d.returncode})
             continue
         sim = m["simulator"]
         row = {"scenario": key, "t_end_s": m["t_end_s"], "wall_s": round(m["wall_time_s"], 3),
@@ -74,10 +88,20 @@ def bench(scenarios, horizon=None, json_path=None, check_accuracy=False, jobs=1)
                "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
                "us_per_law_evaluation": round(1e6 * m["wall_time_s"] / max(sim["law_evaluations"], 1), 1),
                "integrator": sim["integrator"], "accuracy": sim["accuracy"],
-               "complete": m["failure"] is None, "failure": m["failure"] and m["failure"]["cause"]}
+               "complete": m["failure"] is None, "failure": m["failure"] and m["failure"]["cause"],
+               "exit_code": d.returncode}
         if check_accuracy and done.get(key + "@ref") and done[key + "@ref"].metrics:
-            row["accuracy_check"] = compare(work / key, work / (key + "@ref"))
+            row["accuracy_check"] = {"accuracy_ref": done[key + "@ref"].metrics["simulator"]["accuracy"],
+                                     **compare(work / key, work / (key + "@ref"))}
         rows.append(row)
+    return rows
+
+
+def _g(value) -> str:
+    return "—" if value is None else f"{value:.6g}"
+
+
+def _print(rows) -> None:
     print(f"{'scenario':26s} {'t_end':>6s} {'wall s':>8s} {'x real':>7s} {'steps':>7s} {'law/step':>8s} "
           f"{'us/law':>7s}  status")
     for r in rows:
@@ -89,10 +113,7 @@ def bench(scenarios, horizon=None, json_path=None, check_accuracy=False, jobs=1)
               f"{r['steps']:7d} {r['law_evaluations_per_step']:8.2f} {r['us_per_law_evaluation']:7.1f}  {status}")
         if "accuracy_check" in r:
             c = r["accuracy_check"]
-            print(f"{'':26s} vs 10x tighter: max |Δe1|/ρ = {c['max_rel_e1_diff']:.3g}, max|z| after 1 s "
-                  f"{c['max_z_after_1s']} vs {c['max_z_after_1s_ref']}, verdict agrees: {c['verdict_agrees']}, "
+            print(f"{'':26s} vs 10x tighter ({c['accuracy_ref']:g}): max |Δe1|/ρ = {_g(c['max_rel_e1_diff'])}, "
+                  f"max|z| after 1 s {_g(c['max_z_after_1s'])} vs {_g(c['max_z_after_1s_ref'])}, "
+                  f"verdict agrees: {c['verdict_agrees']}, "
                   f"IAE/ITAE/EC agree to 3 s.d.: {c['metrics_agree_3sd']}")
-    if json_path:
-        Path(json_path).write_text(json.dumps(rows, indent=2) + "\n")
-        print(f"wrote {json_path}")
-    return 0 if all("error" not in r for r in rows) else 3

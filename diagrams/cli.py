@@ -148,10 +148,13 @@ def cmd_reproduce(args) -> int:
 def cmd_bench(args) -> int:
     from ffsm.diagrams.bench import bench
     from ffsm.diagrams.simulate import check_writable
+    from ffsm.systems.params import positive
     _check_jobs(args.jobs)
+    if args.horizon is not None:
+        positive("--horizon", args.horizon)
     if args.json:
         check_writable(Path(args.json).parent, field="--json")
-    return bench(args.scenarios, horizon=args.horizon, json_path=args.json,
+    return bench(args.scenarios, overrides=_overrides(args), json_path=args.json,
                  check_accuracy=args.check_accuracy, jobs=args.jobs)
 
 
@@ -190,6 +193,8 @@ def make_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="time scenarios in fresh processes (a benchmark, not a test)")
     p.add_argument("scenarios", nargs="*")
     p.add_argument("--horizon", type=float, default=None)
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override one scenario field in every run, dotted key (repeatable)")
     p.add_argument("--json", default=None, help="also write the table as JSON here")
     p.add_argument("--jobs", type=int, default=1, help="parallel processes (default 1: undisturbed timings)")
     p.add_argument("--check-accuracy", action="store_true",

@@ -91,6 +91,9 @@ def test_bad_files(tmp_path, capsys):
     cases.append((["reproduce", "--jobs", "0", "--out", str(tmp_path / "r")], "--jobs: must be a positive integer"))
     cases.append((["bench", "--json", str(a_file / "b.json")], "--json:"))
     cases.append((["bench", "no-such-scenario"], "scenario: unknown scenario name"))
+    cases.append((["bench", "healthy-afsmtc", "--set", "controller.proposed.gamma1=-1"], "controller.proposed.gamma1"))
+    cases.append((["bench", "healthy-afsmtc", "--set", "gamma1"], "--set: must be key=value"))
+    cases.append((["bench", "--horizon", "-1"], "--horizon: must be"))
     for args, message in cases:
         assert main(args) == 2
         err = capsys.readouterr().err
