@@ -49,20 +49,19 @@ def bench(scenarios, overrides=None, json_path=None, check_accuracy=False, jobs=
     YAML text, as ``--set`` takes them); prints the table, writes ``json_path`` if given."""
     names = list(scenarios) or SECTION4
     base = dict(overrides or {})
-    for name in names:
-        load_scenario(name, base)  # bad names and overrides fail before anything runs
+    loaded = [load_scenario(name, base) for name in names]  # bad names and overrides fail first
     work = Path(tempfile.mkdtemp(prefix="ffsm-bench-"))
+    keys = [f"{i:02d}-{Path(name).stem}" for i, name in enumerate(names)]  # a name twice: two runs
     todo = []
-    for name in names:
-        key = Path(name).stem
+    for name, key, scenario in zip(names, keys, loaded):
         todo.append(Job(key, name, work / key, base, plots=False))
         if check_accuracy:
-            acc = load_scenario(name, base).simulator_config.accuracy
             todo.append(Job(key + "@ref", name, work / (key + "@ref"),
-                            {**base, "simulator_config.accuracy": repr(acc / 10)}, plots=False))
+                            {**base, "simulator_config.accuracy": repr(scenario.simulator_config.accuracy / 10)},
+                            plots=False))
     try:  # one process at a time by default: timings are not disturbed by a concurrent run
         done = {d.job.key: d for d in run_all(todo, jobs, report=lambda s: None)}
-        rows = _rows(names, done, work, check_accuracy)
+        rows = _rows(names, keys, done, work, check_accuracy)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     _print(rows)
@@ -72,17 +71,16 @@ def bench(scenarios, overrides=None, json_path=None, check_accuracy=False, jobs=
     return 0 if all(r["exit_code"] == 0 for r in rows) else 3
 
 
-def _rows(names, done, work, check_accuracy) -> list[dict]:
+def _rows(names, keys, done, work, check_accuracy) -> list[dict]:
     rows = []
-    for name in names:
-        key = Path(name).stem
+    for name, key in zip(names, keys):
         d = done[key]
         m = d.metrics
         if m is None:
-            rows.append({"scenario": key, "error": f"exit {d.returncode}", "exit_code": d.returncode})
+            rows.append({"scenario": Path(name).stem, "error": f"exit {d.returncode}", "exit_code": d.returncode})
             continue
         sim = m["simulator"]
-        row = {"scenario": key, "t_end_s": m["t_end_s"], "wall_s": round(m["wall_time_s"], 3),
+        row = {"scenario": Path(name).stem, "t_end_s": m["t_end_s"], "wall_s": round(m["wall_time_s"], 3),
                "realtime_factor": round(m["t_end_s"] / m["wall_time_s"], 4) if m["wall_time_s"] else None,
                "steps": sim["steps"], "law_evaluations": sim["law_evaluations"],
                "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
