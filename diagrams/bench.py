@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ffsm.diagrams.report import SECTION4
-from ffsm.diagrams.runner import Job, run_all
+from ffsm.diagrams.runner import Job, run_all, tighter
 from ffsm.diagrams.scenario import load_scenario
 
 
@@ -57,8 +57,7 @@ def bench(scenarios, overrides=None, json_path=None, check_accuracy=False, jobs=
         todo.append(Job(key, name, work / key, base, plots=False))
         if check_accuracy:
             todo.append(Job(key + "@ref", name, work / (key + "@ref"),
-                            {**base, "simulator_config.accuracy": repr(scenario.simulator_config.accuracy / 10)},
-                            plots=False))
+                            tighter(base, scenario.simulator_config.accuracy), plots=False))
     try:  # one process at a time by default: timings are not disturbed by a concurrent run
         done = {d.job.key: d for d in run_all(todo, jobs, report=lambda s: None)}
         rows = _rows(names, keys, done, work, check_accuracy)

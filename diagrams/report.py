@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ffsm.diagrams.metrics import error_indices
-from ffsm.diagrams.runner import Job, run_all
+from ffsm.diagrams.runner import Job, run_all, tighter
 from ffsm.diagrams.scenario import load_scenario
 from ffsm.diagrams.simulate import check_writable
 from ffsm.systems.params import PAPER_U_MAX, positive
@@ -85,8 +85,7 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
         jobs = [Job(key, scenario, runs_dir / key, overrides)]
         if check_accuracy:
             acc = load_scenario(scenario, overrides).simulator_config.accuracy
-            jobs.append(Job(key + TIGHT, scenario, runs_dir / (key + TIGHT),
-                            {**overrides, "simulator_config.accuracy": repr(acc / 10)}, plots=False))
+            jobs.append(Job(key + TIGHT, scenario, runs_dir / (key + TIGHT), tighter(overrides, acc), plots=False))
         return jobs
 
     accuracies = "2 accuracies" if check_accuracy else "their own accuracy (--check-accuracy adds 10x tighter)"

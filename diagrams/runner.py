@@ -35,6 +35,12 @@ class Done:
         return self.returncode != 0
 
 
+def tighter(overrides: dict, accuracy: float) -> dict:
+    """``overrides`` for the reference twin of a run whose accuracy is ``accuracy``: the same
+    run at 10× tighter integrator accuracy (``reproduce --check-accuracy``, ``bench --check-accuracy``)."""
+    return {**overrides, "simulator_config.accuracy": repr(accuracy / 10)}
+
+
 def command(job: Job) -> list[str]:
     cmd = [sys.executable, "-m", "ffsm.diagrams", "run", str(job.scenario), "--out", str(job.out)]
     for key, value in job.overrides.items():
