@@ -12,8 +12,9 @@ actuators:
 # see diagrams/scenario.py). Measured (see README, Performance): 61,516 steps, 20,306 step
 # shrinkages over 10 s: after t ~ 2 s the error rides the shrinking bound and the tan
 # barrier makes the loop stiff (eigenvalues up to ~2e4 1/s). Accuracy 1e-5 takes more
-# steps (79k) and changes EC; implicit schemes (radau3, implicit_euler) were ~10x slower
-# (finite-difference Jacobians of Python systems).
+# steps (79k) and changes EC; implicit schemes (radau3, implicit_euler) were 16-200x slower
+# on the stiff part (their Newton iterations mostly fail there, so finite-difference
+# Jacobians of the Python systems are recomputed; README, Performance).
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-6
