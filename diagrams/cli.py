@@ -97,10 +97,8 @@ def cmd_list(args) -> int:
 
 def cmd_sweep(args) -> int:
     from ffsm.diagrams.sweep import Interrupted, sweep
-    from ffsm.systems.params import positive_int
     from ffsm.systems.params import positive
-    if args.workers is not None:
-        positive_int("--workers", args.workers)
+    _check_workers("--workers", args.workers)
     positive("--connect-timeout", args.connect_timeout)
     out = Path(args.out) if args.out else Path("results") / "sweeps" / Path(args.spec).stem
     try:
@@ -178,9 +176,16 @@ def _check_jobs(jobs):
         positive_int("--jobs", jobs)
 
 
+def _check_workers(flag, n):
+    """Worker processes of the engine: a positive count, or 0 for this process without Dask."""
+    from ffsm.systems.params import ParameterError
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 0):
+        raise ParameterError(flag, "must be an integer >= 0 (0: run in this process, without Dask)", n)
+
+
 def cmd_reproduce(args) -> int:
     from ffsm.diagrams.report import reproduce
-    _check_jobs(args.jobs)
+    _check_workers("--jobs", args.jobs)
     return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon, check_accuracy=args.check_accuracy,
                      overrides=_overrides(argparse.Namespace(set=args.set)), run_plots=not args.no_run_plots,
                      study=Path(args.study) if args.study else None, scheduler=args.scheduler, only=args.only)
@@ -234,7 +239,7 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("spec", help="a sweep spec (YAML) or a shipped study name (see `ffsm list`)")
     p.add_argument("--out", help="output folder (default results/sweeps/<spec name>/)")
     p.add_argument("--workers", type=int, default=None,
-                   help="worker processes of the local cluster (default: one per core)")
+                   help="worker processes of the local cluster (default: one per core; 0: in this process)")
     p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:port")
     p.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
     p.add_argument("--no-logs", action="store_true", help="keep metrics only, no log.npz per case")
@@ -247,7 +252,7 @@ def make_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="run every Section-4 scenario and write report.md/.html")
     p.add_argument("--out", default="results/reproduce")
     p.add_argument("--jobs", type=int, default=None,
-                   help="worker processes of the local Dask cluster (default: one per core)")
+                   help="worker processes of the local Dask cluster (default: one per core; 0: in this process)")
     p.add_argument("--scheduler", default=None, help="run on an existing Dask scheduler, tcp://host:port")
     p.add_argument("--horizon", type=float, default=None)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",

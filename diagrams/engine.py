@@ -6,7 +6,9 @@ sibling renamed into place), so a folder that exists is complete and a worker ki
 mid-run leaves nothing that counts as complete; the scheduler then runs the task again on
 another worker. By default a ``LocalCluster`` of one single-threaded worker process per
 core is started here; ``scheduler="tcp://host:port"`` uses an existing cluster instead
-(every worker then needs ``ffsm`` installed and the output folder on a shared path).
+(every worker then needs ``ffsm`` installed and the output folder on a shared path);
+``workers=0`` runs the tasks one after another in this process, without Dask (for a
+debugger, a profiler, or a platform that cannot start worker processes; no retries).
 """
 
 import contextlib
@@ -156,7 +158,10 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
     failed = sum(o.failed for o in outcomes.values())
     own = None
     interrupted = False
-    if todo:
+    if todo and client is None and workers == 0 and scheduler is None:
+        interrupted = _run_here(todo, outcomes, tick, on_done)
+        failed = sum(o.failed for o in outcomes.values())
+    elif todo:
         if client is None:
             client, own = _cluster_client(workers, scheduler, connect_timeout)
             own = (client, own)
@@ -201,6 +206,23 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                 outcomes[t.key] = Outcome.from_folder(t.key, t.out)
     tick(len(outcomes), 0, failed, final=True)
     return [outcomes[t.key] for t in tasks if t.key in outcomes], interrupted
+
+
+def _run_here(todo: list[Task], outcomes: dict, tick: Callable, on_done: Callable | None) -> bool:
+    """``workers=0``: the tasks in this process, in order; returns True when interrupted
+    (Ctrl-C: the running case writes nothing, the finished ones stay complete on disk)."""
+    failed = sum(o.failed for o in outcomes.values())
+    for i, t in enumerate(todo):
+        tick(len(outcomes), 1, failed)
+        try:
+            o = run_task(t)
+        except KeyboardInterrupt:
+            return True
+        outcomes[t.key] = o
+        failed += o.failed
+        if on_done is not None:
+            on_done(o)
+    return False
 
 
 def _noop(i):

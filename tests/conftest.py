@@ -5,3 +5,16 @@ import pytest
 @pytest.fixture
 def rng():
     return np.random.default_rng(20231001)
+
+
+@pytest.fixture(scope="session")
+def dask_client():
+    """One LocalCluster of two single-threaded worker processes for every engine test
+    (a cluster start-up costs seconds on two cores)."""
+    from distributed import Client, LocalCluster
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                           silence_logs=50, env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"})
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()

@@ -93,7 +93,7 @@ def test_bad_files(tmp_path, capsys):
     a_file.write_text("x")
     cases.append((["run", "healthy-proposed", "--horizon", "0.01", "--out", str(a_file / "sub")], "out:"))
     cases.append((["graph", "healthy-proposed", "--out", str(a_file / "g.dot")], "--out:"))
-    cases.append((["reproduce", "--jobs", "0", "--out", str(tmp_path / "r")], "--jobs: must be a positive integer"))
+    cases.append((["reproduce", "--jobs", "-1", "--out", str(tmp_path / "r")], "--jobs: must be an integer >= 0"))
     cases.append((["bench", "--json", str(a_file / "b.json")], "--json:"))
     cases.append((["bench", "no-such-scenario"], "scenario: unknown scenario name"))
     cases.append((["bench", "healthy-afsmtc", "--set", "controller.proposed.gamma1=-1"], "controller.proposed.gamma1"))

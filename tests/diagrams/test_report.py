@@ -1,8 +1,6 @@
 """`ffsm reproduce --horizon 0.2` builds the whole report; metrics against closed forms."""
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 from numpy.testing import assert_allclose
@@ -45,14 +43,12 @@ def test_html_from_markdown_library_tables_escapes_images_links():
     assert '<img src="figures/a.png" alt="fig"' in out and '<a href="runs/a/metrics.json">run</a>' in out
 
 
-def test_reproduce_short_horizon_builds_whole_report(tmp_path):
+def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     """Every run of the reproduction (Section 4, half-peak, the FTSMC readings) on the Dask
     engine, 0.1 s, no per-run PNGs: all complete, so exit 0."""
+    from ffsm.diagrams.report import reproduce
     out = tmp_path / "rep"
-    r = subprocess.run([sys.executable, "-m", "ffsm.diagrams", "reproduce", "--horizon", "0.1", "--out", str(out),
-                        "--jobs", "2", "--no-run-plots"], capture_output=True, text=True,
-                       timeout=600)
-    assert r.returncode == 0, r.stderr + r.stdout
+    assert reproduce(out, horizon=0.1, run_plots=False, client=dask_client) == 0
     md = (out / "report.md").read_text()
     for section in ("## Runs", "## Claims of Section 4", "## Tables 4-6", "### IAE", "### ITAE", "### EC",
                     "## FTSMC readings", "## Settling-time bounds", "## Reading choices", "## Figures"):
@@ -101,34 +97,34 @@ def test_reproduction_plan_with_accuracy_check():
                                                        "simulator_config.accuracy": "1e-06"}
 
 
-def test_reproduce_exit_codes(tmp_path):
-    """3 when a run fails (--set on_bound_violation=stop stops AFSMTC at its crossing, ~0.22 s),
-    with the report still written; 2 for an unknown --only; 130 on Ctrl-C."""
+def test_reproduce_exit_codes(tmp_path, capsys, monkeypatch):
+    """In this process (--jobs 0): 3 when a run fails (--set on_bound_violation=stop stops
+    AFSMTC at its crossing, ~0.22 s), with the report still written; 2 for an unknown --only;
+    130 on Ctrl-C during a run, with no report. (A real SIGINT to a Dask run: test_sweep.)"""
+    from ffsm.diagrams import cli, engine
     out = tmp_path / "rep"
-    r = subprocess.run([sys.executable, "-m", "ffsm.diagrams", "reproduce", "--horizon", "0.3", "--out", str(out),
-                        "--jobs", "1", "--only", "healthy-afsmtc", "--set", "on_bound_violation=stop",
-                        "--no-run-plots"], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 3, r.stderr + r.stdout
+    assert cli.main(["reproduce", "--horizon", "0.3", "--out", str(out), "--jobs", "0", "--only", "healthy-afsmtc",
+                     "--set", "on_bound_violation=stop", "--no-run-plots"]) == 3
     md = (out / "report.md").read_text()
     assert "| healthy-afsmtc | stopped at t = 0.2" in md and "prescribed bound crossed" in md
-    r = subprocess.run([sys.executable, "-m", "ffsm.diagrams", "reproduce", "--out", str(tmp_path / "x"),
-                        "--only", "nope"], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 2 and "--only: must name runs of the reproduction" in r.stderr
+    assert cli.main(["reproduce", "--out", str(tmp_path / "x"), "--only", "nope"]) == 2
+    assert "--only: must name runs of the reproduction" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
-    import signal
-    import time
-    proc = subprocess.Popen([sys.executable, "-m", "ffsm.diagrams", "reproduce", "--horizon", "5", "--jobs", "1",
-                             "--out", str(tmp_path / "int"), "--only", "healthy-proposed", "--no-run-plots"],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            preexec_fn=_default_sigint)
-    for line in proc.stdout:  # wait until the cluster runs the case
-        if "0/1 done, 1 running" in line:
-            break
-    time.sleep(0.3)
-    proc.send_signal(signal.SIGINT)
-    rest = proc.communicate(timeout=120)[0]
-    assert proc.returncode == 130, rest
-    assert not (tmp_path / "int" / "report.md").exists()
+
+    calls = []
+
+    def interrupted_run(task):
+        calls.append(task.key)
+        if len(calls) == 2:
+            raise KeyboardInterrupt   # what Python raises on SIGINT in the main thread
+        return real(task)
+    real = engine.run_task
+    monkeypatch.setattr(engine, "run_task", interrupted_run)
+    assert cli.main(["reproduce", "--horizon", "0.05", "--jobs", "0", "--out", str(tmp_path / "int"),
+                     "--only", "healthy-afsmtc", "--only", "saturated-ftsmc", "--no-run-plots"]) == 130
+    assert len(calls) == 2 and not (tmp_path / "int" / "report.md").exists()
+    assert (tmp_path / "int" / "runs" / calls[0] / "metrics.json").is_file()   # the finished run is kept
+    assert not (tmp_path / "int" / "runs" / calls[1]).exists()
 
 
 def test_main_keyboard_interrupt_branch(monkeypatch, capsys):
@@ -139,11 +135,3 @@ def test_main_keyboard_interrupt_branch(monkeypatch, capsys):
     monkeypatch.setattr(cli, "cmd_list", boom)
     assert cli.main(["list"]) == 130
     assert "interrupted" in capsys.readouterr().err
-
-
-def _default_sigint():
-    """Child processes of a non-interactive shell's background job inherit SIGINT ignored (as
-    under some CI runners); restore the default so that the child's Python turns it into
-    KeyboardInterrupt, as a terminal's Ctrl-C would."""
-    import signal as _signal
-    _signal.signal(_signal.SIGINT, _signal.SIG_DFL)

@@ -19,15 +19,9 @@ from ffsm.systems.params import ParameterError
 WALL = {"wall_time_s", "realtime_factor"}
 
 
-@pytest.fixture(scope="module")
-def client():
-    from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=50)
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
+@pytest.fixture
+def client(dask_client):
+    return dask_client
 
 
 def _same_metrics(a: dict, b: dict):
@@ -124,38 +118,33 @@ def test_invalid_draw_is_a_row_with_its_message(client, tmp_path):
     assert not any(p.name.startswith("invalid") for p in (tmp_path / "sw" / "cases").iterdir())
 
 
-def test_killed_worker_loses_no_case(tmp_path):
-    """A worker process killed while it runs a case: every case still completes, once."""
-    from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=3, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=50)
-    c = Client(cluster)
-    spec = {"scenario": "healthy-afsmtc", "overrides": {"horizon": 0.6},
-            "grid": {"disturbance.scale": [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]}}
+def test_killed_worker_loses_no_case(dask_client, tmp_path):
+    """A worker process killed while it runs a case: every case still completes, once (the
+    scheduler reruns it on the other worker; the nanny restarts the killed one)."""
+    c = dask_client
+    spec = {"scenario": "healthy-afsmtc", "overrides": {"horizon": 0.5},
+            "grid": {"disturbance.scale": [0.5, 1.0, 1.5, 2.0]}}
     result = {}
     thread = threading.Thread(target=lambda: result.setdefault("df", sweep(spec, tmp_path / "sw", client=c,
                                                                              plots=False)))
-    try:
-        thread.start()
-        killed = None
-        deadline = time.time() + 60
-        while killed is None and time.time() < deadline:
-            busy = [w for w, keys in c.processing().items() if keys]
-            if busy:
-                pid = c.run(os.getpid, workers=[busy[0]])[busy[0]]
-                time.sleep(0.3)  # inside its case
-                os.kill(pid, signal.SIGKILL)
-                killed = pid
-            time.sleep(0.05)
-        thread.join(timeout=240)
-        assert killed is not None and not thread.is_alive()
-        df = result["df"]
-        assert len(df) == 6 and set(df["status"]) == {"ok"} and df["id"].is_unique
-        assert all((tmp_path / "sw" / "cases" / i / "metrics.json").is_file() for i in df["id"])
-        assert not [p for p in (tmp_path / "sw" / "cases").iterdir() if p.name.startswith(".")]
-    finally:
-        c.close()
-        cluster.close()
+    thread.start()
+    killed = None
+    deadline = time.time() + 60
+    while killed is None and time.time() < deadline:
+        busy = [w for w, keys in c.processing().items() if keys]
+        if busy:
+            pid = c.run(os.getpid, workers=[busy[0]])[busy[0]]
+            time.sleep(0.3)  # inside its case
+            os.kill(pid, signal.SIGKILL)
+            killed = pid
+        time.sleep(0.05)
+    thread.join(timeout=240)
+    assert killed is not None and not thread.is_alive()
+    df = result["df"]
+    assert len(df) == 4 and set(df["status"]) == {"ok"} and df["id"].is_unique
+    assert all((tmp_path / "sw" / "cases" / i / "metrics.json").is_file() for i in df["id"])
+    assert not [p for p in (tmp_path / "sw" / "cases").iterdir() if p.name.startswith(".")]
+    c.wait_for_workers(2, timeout=60)  # the cluster is shared: leave it whole
 
 
 def test_draws_follow_their_distributions():
@@ -178,11 +167,6 @@ def test_draws_follow_their_distributions():
     assert {x["controller.kind"] for x in d} == {"ftsmc", "anftsmc"}
     again = draws(rnd)  # the same seed gives the same draws
     assert again[5]["horizon"] == d[5]["horizon"] and np.array_equal(again[5]["initial.v"][1], d[5]["initial.v"][1])
-
-
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "ffsm.diagrams", "sweep", *args], capture_output=True, text=True,
-                          timeout=120)
 
 
 @pytest.mark.parametrize("body, message", [
@@ -208,24 +192,30 @@ def test_bad_specs_exit_2_with_one_line_and_write_nothing(tmp_path, capsys, body
     assert not (tmp_path / "out").exists()
 
 
-def test_cli_exits_0_and_says_how_many_failed(tmp_path):
+def test_cli_exits_0_and_says_how_many_failed(tmp_path, capsys):
+    """In this process (--workers 0: no Dask), the same rows as on a cluster."""
+    from ffsm.diagrams.cli import main
     spec = tmp_path / "spec.yaml"
     spec.write_text("scenario: healthy-afsmtc\noverrides: {horizon: 0.3}\n"
                     "grid: {on_bound_violation: [record, stop]}\n")
-    r = _cli(str(spec), "--out", str(tmp_path / "out"), "--workers", "1")
-    assert r.returncode == 0, r.stderr
-    assert "1 of 2 cases failed or were invalid" in r.stdout
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "--workers", "0"]) == 0
+    assert "1 of 2 cases failed or were invalid" in capsys.readouterr().out
     import pandas as pd
     df = pd.read_csv(tmp_path / "out" / "summary.csv")
     assert sorted(df["status"]) == ["failed", "ok"]
 
 
-def test_unreachable_scheduler_is_bad_input(tmp_path):
+def test_unreachable_scheduler_is_bad_input(tmp_path, capsys):
+    from ffsm.diagrams.cli import main
     spec = tmp_path / "spec.yaml"
     spec.write_text("scenario: healthy-afsmtc\noverrides: {horizon: 0.01}\n")
-    r = _cli(str(spec), "--out", str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1")
-    assert r.returncode == 2 and "--scheduler: cannot reach the scheduler" in r.stderr, r.stderr
-    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+    code = main(["sweep", str(spec), "--out", str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9",
+                 "--connect-timeout", "1"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--scheduler: cannot reach the scheduler" in err, err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+    assert main(["sweep", str(spec), "--workers", "-1"]) == 2
+    assert "--workers: must be an integer >= 0 (0: run in this process" in capsys.readouterr().err
 
 
 def test_ctrl_c_stops_cleanly_with_exit_130(tmp_path):

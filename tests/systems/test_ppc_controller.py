@@ -261,10 +261,10 @@ def test_closed_loop_obeys_eq33():
 
     def run(with_N):
         s = scenario_from_dict({
-            "name": "eq33", "horizon": 0.3, "model": {"nominal_mass_scale": 1.0},
+            "name": "eq33", "horizon": 0.05, "model": {"nominal_mass_scale": 1.0},
             "disturbance": {"enabled": False},
             "controller": {"proposed": {"ueq_with_N": with_N, "Omega_init": [0.01, -0.02, 0.03, 0, 0, 0.01, 0]}},
-            "simulator_config": {"accuracy": 1e-10, "max_step_size": 1e-3}})
+            "simulator_config": {"accuracy": 1e-8, "max_step_size": 1e-3}})
         return simulate(s, handle_sigint=False).logs
 
     def residual(L):
@@ -283,8 +283,10 @@ def test_closed_loop_obeys_eq33():
                - np.array(GAMMA4) * z[k] * np.tan(np.pi * z[k] / 2) * sk - (adapt + 0.5) * sk - 0.1 * L["Omega"][k])
         return np.max(np.abs(sdot - rhs)) / np.max(np.abs(rhs))
 
-    assert residual(run(True)) < 2e-4  # measured 2.5e-5
-    assert residual(run(False)) > 2e-3  # measured 1.1e-2
+    # 0.05 s at accuracy 1e-8 is the shortest, cheapest run that separates the two readings
+    # by > 100x (measured 2.5e-5, the differencing error, at 1e-8 and 1e-10 alike; 7.1e-3)
+    assert residual(run(True)) < 2e-4
+    assert residual(run(False)) > 2e-3
 
 
 @pytest.mark.parametrize("field,value", [
