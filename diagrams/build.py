@@ -12,12 +12,11 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from ffsm.models.plant import make_nominal_plant, make_plant
-from ffsm.systems.baselines import ANFTSMCController, FTSMCController
 from ffsm.systems.bound import PerformanceBound
 from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.disturbance import Disturbance
 from ffsm.systems.params import ParameterError
-from ffsm.systems.ppc_controller import FixedTimePPCController
+from ffsm.systems.registry import resolve_kind
 from ffsm.systems.saturation import ActuatorSaturation
 from ffsm.systems.trajectory import DesiredTrajectory
 
@@ -32,9 +31,6 @@ class Handles:
     saturation: object
     disturbance: object
     loggers: dict
-
-
-CONTROLLERS = {"proposed": FixedTimePPCController, "ftsmc": FTSMCController, "anftsmc": ANFTSMCController}
 
 
 def _load_model(url: str, mass_scale: float):
@@ -53,10 +49,10 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     builder = DiagramBuilder()
     plant, nominal = _load_model(scenario.model.url, scenario.model.nominal_mass_scale)
     builder.AddNamedSystem("plant", plant)
-    kind = scenario.controller.kind
-    controller = builder.AddSystem(CONTROLLERS[kind](getattr(scenario.controller, kind), nominal=nominal,
-                                                     sample_period=scenario.controller.sample_period,
-                                                     compute_delay=scenario.controller.compute_delay))
+    kind = resolve_kind(scenario.controller.kind)   # a shipped kind, an entry point or an import path
+    controller = builder.AddSystem(kind.cls(scenario.controller_params(kind), nominal=nominal,
+                                            sample_period=scenario.controller.sample_period,
+                                            compute_delay=scenario.controller.compute_delay))
     traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory))
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max))

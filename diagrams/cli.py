@@ -92,6 +92,11 @@ def cmd_list(args) -> int:
     print("studies (ffsm sweep NAME):")
     for name in shipped_studies():
         print(f"  {name:30s} {load_spec(name).description}")
+    from ffsm.systems.registry import kinds
+    print("controller kinds (controller.kind; or an import path package.module:Class):")
+    for k in kinds():
+        where = k.target or "cannot be loaded"
+        print(f"  {k.name:30s} {k.summary}  [{where}; {k.source}]")
     return EXIT_OK
 
 

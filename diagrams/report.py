@@ -35,6 +35,9 @@ ALTERNATIVES = {
     "saturated-ftsmc-u2-abs": ("saturated-ftsmc", {"controller.ftsmc.u2_form": "abs_2ma"}),
     "saturated-ftsmc-unit-vector": ("saturated-ftsmc", {"controller.ftsmc.boundary_layer": "0.0"}),
 }
+#: Beyond the paper: a controller of the extension point (controller.kind by name) in the same
+#: loop, reported beside the proposed one and in no claim.
+BEYOND = ["saturated-computed-torque"]
 #: Slowest runs first (measured wall times), so that few workers do not end on a long run.
 LONGEST_FIRST = ["saturated-ftsmc-unit-vector", "halfpeak-anftsmc", "halfpeak-proposed", "halfpeak-no-compensator",
                  "healthy-proposed", "saturated-proposed", "saturated-no-compensator", "halfpeak-ftsmc",
@@ -89,6 +92,7 @@ def reproduction_runs(overrides: dict, check_accuracy: bool) -> list[tuple[str, 
     again at 10x tighter accuracy. Bad names or overrides raise ParameterError here."""
     runs = [(name, name, dict(overrides)) for name in [*SECTION4, *HALF_PEAK.values()]]
     runs += [(key, scen, {**over, **overrides}) for key, (scen, over) in ALTERNATIVES.items()]
+    runs += [(name, name, dict(overrides)) for name in BEYOND]
     if check_accuracy:
         runs += [(key + TIGHT, scen, tighter(over, load_scenario(scen, over).simulator_config.accuracy))
                  for key, scen, over in list(runs)]
@@ -346,6 +350,33 @@ def claims(runs):
     return rows
 
 
+def beyond_the_paper(runs) -> list[str]:
+    """Markdown: each BEYOND run's indices (1 ms sums) beside the saturated proposed run's."""
+    L = []
+    for key in BEYOND:
+        idx, T = window_indices(runs, ["saturated-proposed", key])
+        if idx is None:
+            continue
+        r, p = runs[key].metrics, runs["saturated-proposed"].metrics
+        if not L:
+            L += ["## Beyond the paper: another controller in the same loop", "",
+                  "Not in the paper and in no claim: a controller named by `controller.kind` through the extension "
+                  "point (README, *Your own controller*), under the same limits, disturbance and trajectory.", ""]
+        verdict = lambda m: ("held" if m["bound_held"] else f"crossed at t = {m['first_violation_t']:.4g} s")  # noqa: E731
+        L += [f"`{key}` ({r['controller']}, {runs[key].status()}): bound {verdict(r)}, max |z| "
+              f"{max(r['max_abs_z']):.4g}, final |e1| max {max(r['final_abs_e1']):.3g} rad; saturated-proposed: bound "
+              f"{verdict(p)}, max |z| {max(p['max_abs_z']):.4g}, final |e1| max {max(p['final_abs_e1']):.3g} rad. "
+              f"Window 0-{T:.4g} s, 1 ms sums:", "",
+              "| joint | IAE proposed | IAE " + key + " | ITAE proposed | ITAE " + key + " | EC proposed | EC " + key
+              + " |", "|---|---|---|---|---|---|---|"]
+        for i in range(7):
+            cells = [f"{idx[k][m + '_sum1ms'][i]:.4g}" for m in ("IAE", "ITAE", "EC")
+                     for k in ("saturated-proposed", key)]
+            L.append(f"| {i + 1} | " + " | ".join(cells) + " |")
+        L.append("")
+    return L
+
+
 def alternative_readings(runs) -> list[str]:
     """Markdown: Tables 4-6 (1 ms sums) and claims (d), (e) with FTSMC under each reading."""
     base = [k for _, k in COMPARED]
@@ -592,6 +623,7 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None) 
     alt = alternative_readings(runs)
     if alt:
         L.extend(alt)
+    L.extend(beyond_the_paper(runs))
     if treatment is not None:
         L.extend(treatment_section(treatment, runs))
     add("## Settling-time bounds (Table 2 gains)")

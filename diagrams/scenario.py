@@ -23,12 +23,13 @@ from ffsm.models.plant import BASE_POSE0, MODEL_URL, Q0_JOINTS
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
-                                 PPCParams, check_initial_error, check_sampling, finite, positive,
-                                 vector)
-from ffsm.systems.trajectory import ExponentialTrajectory
+                                 PPCParams, check_initial_error, check_raw, check_sampling,
+                                 dataclass_fields, finite, is_dataclass_type, positive, vector)
+from ffsm.systems.registry import SHIPPED, resolve_kind
+from ffsm.systems.trajectory import TrajectoryConfig
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
-CONTROLLER_KINDS = ("proposed", "ftsmc", "anftsmc")
+CONTROLLER_KINDS = tuple(SHIPPED)   # the shipped kinds, each with its own block below
 ON_BOUND_VIOLATION = ("record", "stop")
 
 
@@ -40,7 +41,10 @@ class ModelConfig:
 
 @dc.dataclass
 class ControllerConfig:
-    kind: str = "proposed"           # proposed | ftsmc | anftsmc
+    # A shipped kind (proposed | ftsmc | anftsmc, parameters in the block of that name), a kind
+    # registered by an installed package (entry points `ffsm.controllers`, e.g. the shipped
+    # example computed-torque), or an import path package.module:Class (`ffsm list` shows them).
+    kind: str = "proposed"
     proposed: PPCParams = dc.field(default_factory=PPCParams)        # Table 2 + options
     ftsmc: FTSMCParams = dc.field(default_factory=FTSMCParams)       # Table 3, eqs. (56)-(57)
     anftsmc: ANFTSMCParams = dc.field(default_factory=ANFTSMCParams)  # Table 3, eq. (58)
@@ -48,6 +52,9 @@ class ControllerConfig:
     # the paper's model); the command computed from the sample at t_k applied from t_k + delay.
     sample_period: Optional[float] = None   # s
     compute_delay: float = 0.0              # s, in [0, sample_period]
+    # Parameters of a kind that is not shipped: a mapping loaded into the kind's Params dataclass
+    # (same typed loader and messages); after loading, that dataclass.
+    params: Optional[Any] = None
 
 
 @dc.dataclass
@@ -84,7 +91,7 @@ class Scenario:
     description: str = ""
     model: ModelConfig = dc.field(default_factory=ModelConfig)
     controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
-    trajectory: ExponentialTrajectory = dc.field(default_factory=ExponentialTrajectory)
+    trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
     bound: BoundParams = dc.field(default_factory=BoundParams)
     disturbance: DisturbanceParams = dc.field(default_factory=DisturbanceParams)
     actuators: ActuatorParams = dc.field(default_factory=ActuatorParams)
@@ -100,10 +107,14 @@ class Scenario:
         if not isinstance(self.name, str) or not self.name.replace("-", "").replace("_", "").isalnum():
             raise ParameterError("name", "must be letters, digits, '-' or '_'", self.name)
         positive("model.nominal_mass_scale", self.model.nominal_mass_scale)
-        if self.controller.kind not in CONTROLLER_KINDS:
-            raise ParameterError("controller.kind", f"must be one of {', '.join(CONTROLLER_KINDS)}",
-                                 self.controller.kind)
-        getattr(self.controller, self.controller.kind).validate(f"controller.{self.controller.kind}.")
+        kind = resolve_kind(self.controller.kind)
+        if kind.shipped:
+            if self.controller.params is not None:
+                raise ParameterError("controller.params", f"is for kinds that are not shipped; the parameters of "
+                                     f"{kind.name} are in controller.{kind.name}")
+            getattr(self.controller, kind.name).validate(f"controller.{kind.name}.")
+        else:
+            self.controller.params = self.controller_params(kind)
         T = self.controller.sample_period
         check_sampling(T, self.controller.compute_delay)
         if T is not None and T > self.horizon:
@@ -150,8 +161,33 @@ class Scenario:
             check_initial_error("initial.q", e1_0, np.full(7, float(bound_rho(self.bound, t0))))
         return self
 
+    def controller_params(self, kind=None):
+        """The parameter dataclass of the scenario's controller kind (validated)."""
+        kind = kind or resolve_kind(self.controller.kind)
+        if kind.shipped:
+            return getattr(self.controller, kind.name)
+        p = self.controller.params
+        if p is None or isinstance(p, dict):
+            return kind.params_from(p, "controller.params.")
+        if not isinstance(p, kind.params_type):
+            raise ParameterError("controller.params", f"must be a {kind.params_type.__name__} (or a mapping of its "
+                                 "fields)", type(p).__name__)
+        if hasattr(p, "validate"):
+            p.validate("controller.params.")
+        return p
+
     def to_yaml(self) -> str:
-        return yaml_dump_typed(self)
+        params = self.controller.params
+        if params is None:
+            return yaml_dump_typed(self)
+        self.controller.params = None
+        try:
+            raw = yaml_load(data=yaml_dump_typed(self))
+        finally:
+            self.controller.params = params
+        raw.setdefault("controller", {})["params"] = _plain(dc.asdict(params) if dc.is_dataclass(params)
+                                                             else dict(params))
+        return yaml_dump(raw)
 
 
 # ---------------------------------------------------------------------- loading
@@ -169,56 +205,6 @@ def resolve(name_or_path: str | Path) -> Path:
         return path
     raise ParameterError("scenario", f"unknown scenario name or file; shipped: {', '.join(shipped)}",
                          str(name_or_path))
-
-
-def _is_dataclass_type(t) -> bool:
-    return isinstance(t, type) and (dc.is_dataclass(t) or hasattr(t, "__fields__"))
-
-
-def _fields(t) -> dict[str, Any]:
-    if dc.is_dataclass(t):
-        return typing.get_type_hints(t)
-    return {f.name: f.type for f in t.__fields__}
-
-
-def _check(path: str, value, t) -> None:
-    """Walks raw YAML ``value`` against type ``t``; raises ParameterError naming ``path``."""
-    origin = typing.get_origin(t)
-    if origin is typing.Union:  # Optional[X]
-        if value is None:
-            return
-        (t,) = [a for a in typing.get_args(t) if a is not type(None)]
-        origin = typing.get_origin(t)
-    if _is_dataclass_type(t):
-        if not isinstance(value, dict):
-            raise ParameterError(path, "must be a mapping of fields", value)
-        fields = _fields(t)
-        for key, sub in value.items():
-            if key not in fields:
-                raise ParameterError(f"{path}.{key}".lstrip("."), "unknown key; allowed: " + ", ".join(fields))
-            _check(f"{path}.{key}".lstrip("."), sub, fields[key])
-        return
-    if origin is list:
-        (item,) = typing.get_args(t)
-        if not isinstance(value, list):
-            raise ParameterError(path, "must be a list", value)
-        for i, sub in enumerate(value):
-            _check(f"{path}[{i}]", sub, item)
-        return
-    if t is bool:
-        if not isinstance(value, bool):
-            raise ParameterError(path, "must be true or false", value)
-    elif t is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ParameterError(path, "must be an integer", value)
-    elif t is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(path, "must be a number", value)
-        if not math.isfinite(value):
-            raise ParameterError(path, "must be a finite number (no NaN or inf; no limit is `null`)", value)
-    elif t is str:
-        if not isinstance(value, str):
-            raise ParameterError(path, "must be a string", value)
 
 
 def _floats(value):
@@ -251,9 +237,11 @@ def key_path(key: str) -> list[str]:
     parts = str(key).split(".")
     t = Scenario
     for i, part in enumerate(parts):
-        if not _is_dataclass_type(t) or part not in _fields(t):
+        if parts[:i] == ["controller", "params"]:  # the kind's own fields: checked when it loads them
+            return parts
+        if not is_dataclass_type(t) or part not in dataclass_fields(t):
             raise ParameterError(".".join(parts[:i + 1]), "unknown key")
-        t = _fields(t)[part]
+        t = dataclass_fields(t)[part]
         if typing.get_origin(t) is typing.Union:
             t = [a for a in typing.get_args(t) if a is not type(None)][0]
     return parts
@@ -292,6 +280,10 @@ def load_raw(name_or_path: str | Path, _seen=()) -> dict:
         raise ParameterError("scenario", f"{path} is not valid YAML: {str(err).splitlines()[0]}") from None
     if not isinstance(raw, dict):
         raise ParameterError("scenario", f"{path} must hold a mapping of fields")
+    traj = raw.get("trajectory")
+    if isinstance(traj, dict) and isinstance(traj.get("file"), str) and traj["file"] \
+            and not Path(traj["file"]).is_absolute():   # relative to the scenario file that names it
+        traj["file"] = str((path.parent / traj["file"]).resolve())
     if "base" in raw:
         base = raw.pop("base")
         if not isinstance(base, str) or str(base) in _seen:
@@ -315,11 +307,33 @@ def load_scenario(name_or_path: str | Path = "healthy-proposed", overrides: dict
     return scenario_from_dict(raw)
 
 
+def _plain(value):
+    """numpy scalars and arrays as Python numbers and lists (for yaml_dump)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
 def scenario_from_dict(raw: dict) -> Scenario:
-    _check("", raw, Scenario)
+    raw = dict(raw)
+    controller = dict(raw.get("controller") or {}) if isinstance(raw.get("controller"), dict) else raw.get("controller")
+    params = None
+    if isinstance(controller, dict) and "params" in controller:  # typed by the kind, loaded in validate
+        params = controller.pop("params")
+        if params is not None and not isinstance(params, dict):
+            raise ParameterError("controller.params", "must be a mapping of the kind's parameters", params)
+        raw["controller"] = controller
+    check_raw("", raw, Scenario)
     try:
         scenario = yaml_load_typed(schema=Scenario, data=yaml_dump(raw), defaults=Scenario())
     except Exception as err:  # the walk above should have caught it; keep one line anyway
         raise ParameterError("scenario", str(err).splitlines()[0]) from None
+    scenario.controller.params = params
     return scenario.validate()
 

@@ -44,8 +44,8 @@ from typing import Optional
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load
 
-from ffsm.diagrams.scenario import (Scenario, _parse_override, apply_overrides, key_path, load_raw, resolve,
-                                    scenario_from_dict)
+from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _parse_override, apply_overrides, key_path,
+                                    load_raw, resolve, scenario_from_dict)
 from ffsm.systems.params import ParameterError
 
 STUDY_DIR = Path(__file__).resolve().parent / "studies"
@@ -340,7 +340,7 @@ def case_id(scenario: Scenario) -> str:
     s = copy.deepcopy(scenario)
     s.name, s.description = "case", ""
     raw = yaml_load(data=s.to_yaml())
-    for kind in ("proposed", "ftsmc", "anftsmc"):
+    for kind in CONTROLLER_KINDS:
         if kind != raw["controller"]["kind"]:
             raw["controller"].pop(kind, None)
     return hashlib.sha256(yaml_dump(raw).encode()).hexdigest()[:12]

@@ -84,6 +84,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ffsm.systems.controller_base import JointSpaceController
+from ffsm.systems.registry import register
 from ffsm.systems.params import (N_JOINTS, ParameterError, nonnegative, odd_ratio, positive,
                                  vector)
 from ffsm.systems.sliding_surface import rho_switch_constants, s_rho_terms, sig, switch_power
@@ -178,6 +179,7 @@ class FTSMCController(JointSpaceController):
     """Fixed-time terminal sliding-mode controller, eqs. (56)-(57) (no states).
     Outputs ``u_c``, ``s``, ``e1``, ``z``, ``u1``, ``u2``, ``u3``, ``bound_crossed``."""
 
+    Params = FTSMCParams
     OUTPUTS = {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u1": 7, "u2": 7, "u3": 7, "bound_crossed": 1}
 
     def __init__(self, params: FTSMCParams | None = None, **kwargs):
@@ -229,6 +231,7 @@ class ANFTSMCController(JointSpaceController):
     """Adaptive non-singular fast terminal sliding-mode controller, eq. (58), states ĉ1-ĉ3.
     Outputs ``u_c``, ``s``, ``e1``, ``z``, ``u1``, ``u2``, ``u3``, ``c_hat`` (3, ĉ1-ĉ3), ``bound_crossed``."""
 
+    Params = ANFTSMCParams
     OUTPUTS = {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u1": 7, "u2": 7, "u3": 7, "c_hat": 3,
                "bound_crossed": 1}
     STATE_OUTPUTS = {"c_hat": slice(0, 3)}
@@ -273,3 +276,7 @@ class ANFTSMCController(JointSpaceController):
 
     def state_derivative(self, law, xc, delta_c):
         return self._eta1 * (law.regressor - self._eta2 * xc)
+
+
+register("ftsmc", FTSMCController)
+register("anftsmc", ANFTSMCController)

@@ -1,8 +1,9 @@
 """The common controller interface shared by the PPC controller and the baselines.
 
 Inputs: ``x`` (27, the plant state), ``q_d``, ``qdot_d``, ``qddot_d``, ``rho`` (7 each),
-``delta_c`` (7, saturation degree δc of eq. 10). Outputs: ``u_c`` and ``s`` (7 each), plus
-each controller's own diagnostics. The law is computed once per context in one cache
+``delta_c`` (7, saturation degree δc of eq. 10). Outputs: ``u_c``, ``e1``, ``z`` (7 each)
+and ``bound_crossed`` (1) for every kind, plus each kind's own (the shipped three: ``s``
+and their terms). The law is computed once per context in one cache
 entry that depends on every input but ``delta_c`` and on the continuous state; every
 output reads that entry, so no output feeds through from ``delta_c`` (the saturation
 feedback is no algebraic loop). Only the state derivatives read ``delta_c``.
@@ -27,6 +28,8 @@ the command held over [(k−1)T, kT).
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
@@ -39,14 +42,39 @@ X_JOINT_V = slice(NQ + JOINT_V.start, NQ + JOINT_V.stop)  # joint rates inside x
 
 
 class JointSpaceController(LeafSystem):
-    """Base class. Subclasses set ``OUTPUTS`` (name → size; ``u_c`` and ``s`` first),
-    implement ``compute(x, q_d, qdot_d, qddot_d, rho, xc) -> law`` (an object with an
-    attribute per output but ``bound_crossed``, which this class sets from ``law.z``) and,
-    with states, ``state_derivative(law, xc, delta_c)``, where ``delta_c()`` returns δc: it is
-    evaluated only when called, so that the saturation block is not run for a state equation
-    that does not read δc (e.g. Ω̇ inside its dead zone)."""
+    """Base class of every controller kind (the shipped three and a user's: see
+    ``ffsm.systems.registry``). A subclass sets
 
-    OUTPUTS: dict[str, int] = {"u_c": N_JOINTS, "s": N_JOINTS}
+    - ``Params``: its parameter dataclass (the scenario's ``controller.<kind>`` block for a
+      shipped kind, ``controller.params`` for any other), optionally with ``validate(prefix)``;
+    - ``OUTPUTS``: name → size of its outputs; ``u_c`` (first), ``e1``, ``z`` (7 each) and
+      ``bound_crossed`` (1) are added when missing: every kind has them;
+    - ``compute(x, q_d, qdot_d, qddot_d, rho, xc) -> law``: an object (or a mapping) with
+      an entry per output but ``bound_crossed``; ``e1`` and ``z`` may be omitted (the base
+      fills them from ``errors``). It reads no ``delta_c``: the law is cached on the other
+      inputs and the state, so no output feeds through from the saturation block;
+    - with continuous states, ``initial_state`` passed to ``__init__`` and
+      ``state_derivative(law, xc, delta_c)``, where ``delta_c()`` returns δc: it is
+      evaluated only when called, so that the saturation block is not run for a state
+      equation that does not read δc (e.g. Ω̇ inside its dead zone).
+
+    Its constructor is ``Kind(params, *, nominal, sample_period, compute_delay)``, the
+    keywords passed on to this ``__init__``; ``sample_period`` makes any kind a sampled-data
+    controller without code of its own."""
+
+    Params: type | None = None
+    OUTPUTS: dict[str, int] = {"u_c": N_JOINTS}
+    #: added to every kind's OUTPUTS when missing
+    STANDARD_OUTPUTS = {"u_c": N_JOINTS, "e1": N_JOINTS, "z": N_JOINTS, "bound_crossed": 1}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        outputs = {"u_c": cls.OUTPUTS.get("u_c", N_JOINTS)}
+        outputs.update(cls.OUTPUTS)
+        for name, size in cls.STANDARD_OUTPUTS.items():
+            outputs.setdefault(name, size)
+        cls.OUTPUTS = outputs
+
     #: A non-finite u_c (only ever seen in an integrator's wild trial stage) is replaced by
     #: ±U_C_GUARD N·m (NaN by +U_C_GUARD), so that error control rejects the stage instead of
     #: the plant aborting the run on a NaN actuation. The simulator's monitor treats
@@ -117,12 +145,19 @@ class JointSpaceController(LeafSystem):
     def _compute_from(self, context):
         """The law at ``context`` (inputs and continuous state), counted; guarded u_c."""
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
+        inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
+                  self._qddot_d.Eval(context), self._rho.Eval(context), xc)
         self.evaluations += 1
-        law = self.compute(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                           self._qddot_d.Eval(context), self._rho.Eval(context), xc)
-        return self._finish(law)
+        return self._finish(self.compute(*inputs), inputs)
 
-    def _finish(self, law):
+    def _finish(self, law, inputs):
+        """The law completed: a mapping made an object, e1 and z filled when the kind's
+        ``compute`` left them out, ``bound_crossed`` set and a non-finite u_c guarded."""
+        if isinstance(law, dict):
+            law = SimpleNamespace(**law)
+        if not (hasattr(law, "e1") and hasattr(law, "z")):
+            _, _, e1, _, z = self.errors(inputs[0], inputs[1], inputs[2], inputs[4])
+            law.e1, law.z = getattr(law, "e1", e1), getattr(law, "z", z)
         law.bound_crossed = np.array([float(np.abs(law.z).max() >= 1.0)])
         law.guarded = not (np.abs(law.u_c) < self.U_C_GUARD).all()
         if law.guarded:
@@ -204,7 +239,7 @@ class JointSpaceController(LeafSystem):
             value.set_value(self._last[1])
             return
         self.evaluations += 1
-        law = self._finish(self.compute(*inputs))
+        law = self._finish(self.compute(*inputs), inputs)
         self._last = (key, law)
         value.set_value(law)
 

@@ -9,7 +9,8 @@ rule and its message exist in one place. Every failure is a :class:`ParameterErr
 
 import dataclasses as dc
 import math
-from typing import Optional, Sequence
+import typing
+from typing import Any, Optional, Sequence
 
 import numpy as np
 
@@ -121,8 +122,60 @@ def odd_ratio(prefix: str, num_name: str, num, den_name: str, den, *, relation: 
 
 
 # --------------------------------------------------------------------------------------
-# Parameter dataclasses: the scenario YAML loads straight into these (yaml_load_typed).
+# Raw YAML against a dataclass schema (the scenario's loader and controllers' Params).
+
+def is_dataclass_type(t) -> bool:
+    return isinstance(t, type) and (dc.is_dataclass(t) or hasattr(t, "__fields__"))
+
+
+def dataclass_fields(t) -> dict[str, Any]:
+    if dc.is_dataclass(t):
+        return typing.get_type_hints(t)
+    return {f.name: f.type for f in t.__fields__}
+
+
+def check_raw(path: str, value, t) -> None:
+    """Walks raw YAML ``value`` against type ``t``; raises ParameterError naming ``path``."""
+    origin = typing.get_origin(t)
+    if origin is typing.Union:  # Optional[X]
+        if value is None:
+            return
+        (t,) = [a for a in typing.get_args(t) if a is not type(None)]
+        origin = typing.get_origin(t)
+    if is_dataclass_type(t):
+        if not isinstance(value, dict):
+            raise ParameterError(path, "must be a mapping of fields", value)
+        fields = dataclass_fields(t)
+        for key, sub in value.items():
+            if key not in fields:
+                raise ParameterError(f"{path}.{key}".lstrip("."), "unknown key; allowed: " + ", ".join(fields))
+            check_raw(f"{path}.{key}".lstrip("."), sub, fields[key])
+        return
+    if origin is list:
+        (item,) = typing.get_args(t)
+        if not isinstance(value, list):
+            raise ParameterError(path, "must be a list", value)
+        for i, sub in enumerate(value):
+            check_raw(f"{path}[{i}]", sub, item)
+        return
+    if t is bool:
+        if not isinstance(value, bool):
+            raise ParameterError(path, "must be true or false", value)
+    elif t is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParameterError(path, "must be an integer", value)
+    elif t is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(path, "must be a number", value)
+        if not math.isfinite(value):
+            raise ParameterError(path, "must be a finite number (no NaN or inf; no limit is `null`)", value)
+    elif t is str:
+        if not isinstance(value, str):
+            raise ParameterError(path, "must be a string", value)
+
+
 # --------------------------------------------------------------------------------------
+# Parameter dataclasses: the scenario YAML loads straight into these (yaml_load_typed).
 
 @dc.dataclass
 class BoundParams:

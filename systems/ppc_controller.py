@@ -35,6 +35,7 @@ import numpy as np
 
 from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.params import N_JOINTS, PPCParams
+from ffsm.systems.registry import register
 from ffsm.systems.sliding_surface import SurfaceConstants, sig, surface, switch_power
 
 
@@ -43,6 +44,7 @@ class FixedTimePPCController(JointSpaceController):
     AFSMTC and the no-compensator case). Outputs: ``u_c``, ``s``, ``e1``, ``z``, ``u_eq``,
     ``u_r``, ``u_s``, ``chat`` (3), ``Omega`` (7), ``bound_crossed`` (1)."""
 
+    Params = PPCParams
     OUTPUTS = {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u_eq": 7, "u_r": 7, "u_s": 7,
                "chat": 3, "Omega": 7, "bound_crossed": 1}
     STATE_OUTPUTS = {"chat": slice(0, 3), "Omega": slice(3, 10)}
@@ -104,3 +106,6 @@ class FixedTimePPCController(JointSpaceController):
         gain = (abs(float(law.s @ B_delta)) + 0.5 * p.b4 * float(delta_c @ delta_c)) / nO ** 2
         return (-p.b1 * sig(Omega, 1.0 + sigma2) - p.b2 * sig(Omega, p.beta1) - p.b3 * Omega
                 - gain * Omega + p.b4 * delta_c)
+
+
+register("proposed", FixedTimePPCController)

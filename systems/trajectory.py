@@ -1,14 +1,19 @@
 """DesiredTrajectory: q_d, q̇_d, q̈_d (Section 4).
 
 By default the paper's seven exponentials, q_d,i(t) = offset_i + Σ_k A_ik e^(−λ_k t),
-with analytic derivatives (the paper's "s0.17" is read as 0.17). Any Drake ``Trajectory``
-(e.g. a ``PiecewisePolynomial``) may be given instead. Both are Drake C++ primitives
-(``TrajectorySource``): no Python runs per evaluation. ``exponential_sum`` is the same
-formula in numpy, for checks and for the scenario's initial-error test.
+with analytic derivatives (the paper's "s0.17" is read as 0.17). A scenario's
+``trajectory.kind`` may instead be ``waypoints`` (times and joint positions) or ``file``
+(an .npz or .csv of t and q), both splined by Drake's ``PiecewisePolynomial`` as a cubic
+with continuous second derivatives (so q̈_d is continuous), with zero velocity at both ends
+(``end_velocity: zero``, the arm starts and ends at rest) or Drake's not-a-knot ends
+(``not_a_knot``). Any Drake ``Trajectory`` may be given from Python. All are Drake C++
+primitives (``TrajectorySource``): no Python runs per evaluation. ``exponential_sum`` is the
+same formula in numpy, for checks and for the scenario's initial-error test.
 """
 
 
 import dataclasses as dc
+from pathlib import Path
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
@@ -42,6 +47,124 @@ class ExponentialTrajectory:
         return tuple(exponential_sum(*args, order) for order in range(3))
 
 
+TRAJECTORY_KINDS = ("exponential", "waypoints", "file")
+END_VELOCITY = ("zero", "not_a_knot")
+
+
+@dc.dataclass
+class TrajectoryConfig(ExponentialTrajectory):
+    """A scenario's q_d(t): ``kind`` exponential (the paper's: ``offset``, ``rate``,
+    ``amplitude``), waypoints (``times`` in s, ``positions``: one list of 7 joint angles in
+    rad per time) or file (``file``: an .npz with arrays ``t`` (N) and ``q`` (N×7), or a .csv
+    of 8 columns t, q1…q7, an optional header line; a relative path is relative to the
+    scenario file). Splined as the module says; outside the times the last value is held
+    with zero derivatives."""
+    kind: str = "exponential"
+    times: list[float] = dc.field(default_factory=list)
+    positions: list[list[float]] = dc.field(default_factory=list)
+    file: str = ""
+    end_velocity: str = "zero"
+
+    def validate(self, prefix: str = "trajectory.") -> "TrajectoryConfig":
+        if self.kind not in TRAJECTORY_KINDS:
+            raise ParameterError(prefix + "kind", f"must be one of {', '.join(TRAJECTORY_KINDS)}", self.kind)
+        if self.kind == "exponential":
+            return super().validate(prefix)
+        if self.end_velocity not in END_VELOCITY:
+            raise ParameterError(prefix + "end_velocity", f"must be one of {', '.join(END_VELOCITY)}",
+                                 self.end_velocity)
+        self.spline(prefix)
+        return self
+
+    def samples(self, prefix: str = "trajectory.") -> tuple[np.ndarray, np.ndarray, str]:
+        """(t (N), q (N×7), the field they come from), checked: finite, N ≥ 2 (4 for
+        not-a-knot ends), times strictly increasing, 7 joint columns."""
+        if self.kind == "waypoints":
+            field = prefix + "times"
+            t = vector(field, self.times, len(self.times)) if len(self.times) else np.zeros(0)
+            q = matrix(prefix + "positions", self.positions, len(t), N_JOINTS) if len(t) else np.zeros((0, 7))
+        else:
+            field = prefix + "file"
+            t, q = read_trajectory_file(self.file, field)
+        need = 4 if self.end_velocity == "not_a_knot" else 2
+        if len(t) < need:
+            raise ParameterError(field, f"must give at least {need} samples (end_velocity {self.end_velocity})",
+                                 len(t))
+        if np.any(np.diff(t) <= 0):
+            i = int(np.argmax(np.diff(t) <= 0))
+            raise ParameterError(field, f"times must increase strictly (t[{i + 1}] = {t[i + 1]:g} after "
+                                 f"t[{i}] = {t[i]:g})")
+        return t, q, field
+
+    def spline(self, prefix: str = "trajectory.") -> PiecewisePolynomial:
+        """The Drake ``PiecewisePolynomial`` of q_d (waypoints, file), q̈_d checked finite."""
+        t, q, field = self.samples(prefix)
+        if self.end_velocity == "zero":
+            zero = np.zeros((N_JOINTS, 1))
+            pp = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, zero, zero)
+        else:
+            pp = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, False)
+        acc = pp.derivative(2)
+        if not all(np.all(np.isfinite(acc.value(ti))) for ti in t):
+            raise ParameterError(field, "gives a non-finite q̈_d (samples too close in time?)")
+        return pp
+
+    def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_d, q̇_d, q̈_d) at time t (floats; AutoDiffXd for the exponential kind)."""
+        if self.kind == "exponential":
+            return super().evaluate(t)
+        pp = self.spline()
+        if not pp.start_time() <= t <= pp.end_time():
+            hold = pp.value(min(max(t, pp.start_time()), pp.end_time())).reshape(-1)
+            return hold, np.zeros(N_JOINTS), np.zeros(N_JOINTS)
+        return tuple(pp.derivative(k).value(t).reshape(-1) if k else pp.value(t).reshape(-1) for k in range(3))
+
+
+def read_trajectory_file(path: str, field: str = "trajectory.file") -> tuple[np.ndarray, np.ndarray]:
+    """(t, q) of an .npz (arrays ``t``, ``q``) or a .csv (columns t, q1…q7, optional header)."""
+    p = Path(path)
+    if not path or not p.is_file():
+        raise ParameterError(field, "must name an existing .npz or .csv file", path)
+    if p.suffix == ".npz":
+        try:
+            data = np.load(p, allow_pickle=False)
+        except Exception as err:
+            raise ParameterError(field, f"cannot read the .npz ({type(err).__name__})", path) from None
+        missing = [k for k in ("t", "q") if k not in data.files]
+        if missing:
+            raise ParameterError(field, f"the .npz has no array {', '.join(missing)} (needs t (N) and q (N x 7))",
+                                 path)
+        t, q = np.asarray(data["t"], float).reshape(-1), np.asarray(data["q"], float)
+    elif p.suffix == ".csv":
+        lines = [ln for ln in p.read_text().splitlines() if ln.strip()]
+        if lines and not _numeric(lines[0].split(",")[0]):
+            lines = lines[1:]  # a header
+        try:
+            rows = [[float(v) for v in ln.split(",")] for ln in lines]
+        except ValueError:
+            raise ParameterError(field, "every row of the .csv after its header must be numbers", path) from None
+        if not rows or any(len(r) != N_JOINTS + 1 for r in rows):
+            bad = next((len(r) for r in rows if len(r) != N_JOINTS + 1), 0)
+            raise ParameterError(field, f"the .csv needs 8 columns t, q1..q7 in every row (found {bad})", path)
+        arr = np.array(rows)
+        t, q = arr[:, 0], arr[:, 1:]
+    else:
+        raise ParameterError(field, "must be an .npz or a .csv file", path)
+    if q.ndim != 2 or q.shape != (len(t), N_JOINTS):
+        raise ParameterError(field, f"q must be N x 7 with N = len(t) = {len(t)}", tuple(q.shape))
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))):
+        raise ParameterError(field, "holds a NaN or an infinite value", path)
+    return t, q
+
+
+def _numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def exponential_sum(offset, rate, A, t, order=0):
     """The ``order``-th time derivative (0, 1, 2) of q = offset + A e^(−rate t)."""
     ex = np.exp(-rate * t)
@@ -64,7 +187,7 @@ def exponential_source(K: np.ndarray, rate: np.ndarray, constant: np.ndarray) ->
     return TrajectorySource(ExponentialPlusPiecewisePolynomial(np.asarray(K, float), A, alpha, hold))
 
 
-def DesiredTrajectory(params: ExponentialTrajectory | None = None, trajectory=None) -> Diagram:
+def DesiredTrajectory(params: ExponentialTrajectory | TrajectoryConfig | None = None, trajectory=None) -> Diagram:
     """A Diagram with outputs ``q_d``, ``qdot_d``, ``qddot_d`` (7 each), functions of time only.
 
     ``DesiredTrajectory(ExponentialTrajectory())`` (the paper's, default): one Drake
@@ -78,6 +201,8 @@ def DesiredTrajectory(params: ExponentialTrajectory | None = None, trajectory=No
     """
     if params is not None and trajectory is not None:
         raise ValueError("trajectory: give params or a Drake trajectory, not both")
+    if params is not None and getattr(params, "kind", "exponential") != "exponential":
+        trajectory, params = params.spline(), None   # waypoints or file: the checked spline
     builder = DiagramBuilder()
     if trajectory is None:
         p = (params or ExponentialTrajectory()).validate()

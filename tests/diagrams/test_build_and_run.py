@@ -16,8 +16,12 @@ SHIPPED = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturate
 HALF_PEAK = ["halfpeak-proposed", "halfpeak-no-compensator", "halfpeak-ftsmc", "halfpeak-anftsmc"]
 
 
+# the extension point's example (tests/diagrams/test_extension.py)
+EXTENSION = ["saturated-computed-torque"]
+
+
 def test_shipped_names():
-    assert sorted(shipped_scenarios()) == sorted(SHIPPED + HALF_PEAK)
+    assert sorted(shipped_scenarios()) == sorted(SHIPPED + HALF_PEAK + EXTENSION)
 
 
 @pytest.mark.parametrize("name", SHIPPED)

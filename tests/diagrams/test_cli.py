@@ -24,11 +24,16 @@ def test_help_list_and_graph_ports(tmp_path):
     assert r.returncode == 0
     out = r.stdout.split("studies (ffsm sweep NAME):")
     scen = [ln.split()[0] for ln in out[0].splitlines()[1:] if ln.strip()]
-    studies = [ln.split()[0] for ln in out[1].splitlines() if ln.strip()]
+    out = out[1].split("controller kinds (controller.kind; or an import path package.module:Class):")
+    studies = [ln.split()[0] for ln in out[0].splitlines() if ln.strip()]
+    kinds = {ln.split()[0]: ln for ln in out[1].splitlines() if ln.strip()}
     from ffsm.diagrams.scenario import shipped_scenarios
     from ffsm.diagrams.sweep_spec import shipped_studies
-    assert scen == list(shipped_scenarios()) and len(scen) == 10 and "halfpeak-anftsmc" in scen
+    assert scen == list(shipped_scenarios()) and len(scen) == 11 and "halfpeak-anftsmc" in scen
     assert studies == list(shipped_studies()) and {"barrier-margin", "robustness-mc", "sample-rate"} <= set(studies)
+    assert list(kinds)[:3] == ["proposed", "ftsmc", "anftsmc"]   # registered like any other, then entry points
+    assert "ffsm.systems.examples.computed_torque:ComputedTorqueController; entry point of ffsm" in \
+        kinds["computed-torque"]
     r = ffsm("graph", "saturated-proposed", "--ports", "--out", str(tmp_path / "g.dot"))
     assert r.returncode == 0, r.stderr
     assert "ppc_controller" in r.stdout and "in  delta_c" in r.stdout and "out u_c" in r.stdout
@@ -65,7 +70,23 @@ BAD = [
     (["--set", "simulator_config.integration_scheme=rk9"], "simulator_config.integration_scheme: must be one of"),
     (["--set", "simulator_config.accuracy=-1"], "simulator_config.accuracy: must be > 0"),
     (["--set", "model.url=/nonexistent/robot.urdf"], "model.url: cannot load the URDF"),
-    (["--set", "controller.kind=pid"], "controller.kind: must be one of"),
+    (["--set", "controller.kind=pid"], "controller.kind: unknown kind; known: proposed, ftsmc, anftsmc, "
+                                        "computed-torque; or an import path"),
+    (["--set", "controller.kind=no_such_module:C"], "controller.kind: cannot import 'no_such_module'"),
+    (["--set", "controller.kind=ffsm.systems.params:vector"], "controller.kind: must name a JointSpaceController"),
+    (["--set", "controller.kind=computed-torque", "--set", "controller.params.Kq=1"],
+     "controller.params.Kq: unknown key; allowed: Kp, Kd"),
+    (["--set", "controller.kind=computed-torque", "--set", "controller.params.Kp=3"],
+     "controller.params.Kp: must be a list"),
+    (["--set", "controller.kind=computed-torque", "--set", "controller.params.Kd=[1, 1, 1, 1, 1, 1, -1]"],
+     "controller.params.Kd: must be 7 numbers > 0"),
+    (["--set", "controller.params.Kp=1"], "controller.params: is for kinds that are not shipped"),
+    (["--set", "trajectory.kind=spline"], "trajectory.kind: must be one of exponential, waypoints, file"),
+    (["--set", "trajectory.kind=file", "--set", "trajectory.file=/nonexistent.npz"],
+     "trajectory.file: must name an existing .npz or .csv file"),
+    (["--set", "trajectory.kind=waypoints", "--set", "trajectory.times=[0, 1, 1]", "--set",
+      "trajectory.positions=[[0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0]]"],
+     "trajectory.times: times must increase strictly (t[2] = 1 after t[1] = 1)"),
     (["--set", "on_bound_violation=ignore"], "on_bound_violation: must be 'record' or 'stop'"),
     (["--set", "horizon"], "--set: must be key=value"),
 ]

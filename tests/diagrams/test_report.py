@@ -77,7 +77,8 @@ def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     srcs = re.findall(r'<img src="([^"]+)"', html)
     assert len(srcs) == len(figs) and all((out / src).is_file() for src in srcs)  # every image resolves
     runs = {p.name for p in (out / "runs").iterdir()}
-    assert {"healthy-proposed", "halfpeak-anftsmc", "saturated-ftsmc-u2-abs"} <= runs and len(runs) == 12
+    assert {"healthy-proposed", "halfpeak-anftsmc", "saturated-ftsmc-u2-abs", "saturated-computed-torque"} <= runs
+    assert len(runs) == 13 and "## Beyond the paper" in md
     assert not any((out / "runs" / n / "position_errors.png").exists() for n in runs)
     # the half-peak runs use the frozen limits at the proposed controller's accuracy
     ran = load_scenario(str(out / "runs" / "halfpeak-anftsmc" / "scenario.yaml"))
@@ -89,7 +90,7 @@ def test_reproduction_plan_with_accuracy_check():
     """--check-accuracy adds each run again at 10x its own accuracy, overrides kept."""
     from ffsm.diagrams.report import reproduction_runs
     plan = {k: (s, o) for k, s, o in reproduction_runs({"horizon": "2.0"}, True)}
-    assert len(plan) == 24
+    assert len(plan) == 26
     assert plan["saturated-anftsmc@tight"] == ("saturated-anftsmc", {"horizon": "2.0",
                                                                      "simulator_config.accuracy": "1e-06"})
     assert plan["halfpeak-anftsmc@tight"][1]["simulator_config.accuracy"] == "1e-07"

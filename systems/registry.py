@@ -1,0 +1,165 @@
+"""Controller kinds by name: what a scenario's ``controller.kind`` is looked up in.
+
+A kind is a :class:`~ffsm.systems.controller_base.JointSpaceController` subclass whose class
+attribute ``Params`` is its parameter dataclass (optionally with ``validate(prefix)``), and
+whose constructor is ``Kind(params, *, nominal, sample_period, compute_delay)`` (the base
+class's keywords). A name is resolved, in this order:
+
+1. a kind registered in this process with :func:`register` (the shipped ``proposed``,
+   ``ftsmc`` and ``anftsmc`` register so, from their own modules);
+2. an entry point of the group ``ffsm.controllers`` of an installed package, its name the
+   kind's (``[project.entry-points."ffsm.controllers"] my-ctl = "mypkg.mod:MyController"``);
+3. an import path ``package.module:Class`` (the module importable from ``sys.path``).
+
+Every failure is a one-line :class:`ParameterError` naming ``controller.kind``.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import importlib
+import importlib.metadata
+
+from ffsm.systems.params import ParameterError, check_raw
+
+ENTRY_POINT_GROUP = "ffsm.controllers"
+#: the shipped kinds and the modules that register them
+SHIPPED = {"proposed": "ffsm.systems.ppc_controller", "ftsmc": "ffsm.systems.baselines",
+           "anftsmc": "ffsm.systems.baselines"}
+
+
+@dc.dataclass(frozen=True)
+class ControllerKind:
+    name: str
+    cls: type | None
+    source: str          # "registered", "entry point of <dist>", "import path" or "broken entry point"
+    error: str = ""      # why a broken entry point cannot be loaded
+
+    @property
+    def target(self) -> str:
+        return f"{self.cls.__module__}:{self.cls.__qualname__}" if self.cls is not None else ""
+
+    @property
+    def shipped(self) -> bool:
+        return self.name in SHIPPED and self.source == "registered"
+
+    @property
+    def params_type(self) -> type:
+        return self.cls.Params
+
+    @property
+    def summary(self) -> str:
+        if self.cls is None:
+            return self.error
+        text = " ".join((self.cls.__doc__ or "").strip().split("\n\n")[0].split())
+        return text if len(text) <= 100 else text[:97] + "..."
+
+    def params_from(self, raw: dict | None, prefix: str):
+        """The kind's parameter dataclass from a raw mapping, validated (``prefix`` names the fields)."""
+        params = load_params(self.params_type, raw or {}, prefix)
+        if hasattr(params, "validate"):
+            params.validate(prefix)
+        return params
+
+
+_REGISTRY: dict[str, ControllerKind] = {}
+
+
+def check_kind_class(cls, name: str) -> None:
+    from ffsm.systems.controller_base import JointSpaceController
+    if not (isinstance(cls, type) and issubclass(cls, JointSpaceController)):
+        raise ParameterError("controller.kind", "must name a JointSpaceController subclass", name)
+    params = getattr(cls, "Params", None)
+    if not (isinstance(params, type) and dc.is_dataclass(params)):
+        raise ParameterError("controller.kind", f"{cls.__name__}.Params must be a dataclass of its parameters",
+                             name)
+
+
+def register(name: str, cls: type, source: str = "registered") -> ControllerKind:
+    """Registers ``cls`` as controller kind ``name`` in this process (replacing one of that name)."""
+    if not isinstance(name, str) or not name or ":" in name or "." in name:
+        raise ParameterError("controller.kind", "a registered name has no ':' or '.'", name)
+    check_kind_class(cls, name)
+    kind = _REGISTRY[name] = ControllerKind(name, cls, source)
+    return kind
+
+
+def _load_shipped() -> None:
+    for module in dict.fromkeys(SHIPPED.values()):
+        importlib.import_module(module)
+
+
+def _entry_points() -> dict:
+    return {ep.name: ep for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
+
+
+def _from_import_path(path: str) -> type:
+    module, _, attr = path.partition(":")
+    if not module or not attr:
+        raise ParameterError("controller.kind", "an import path is package.module:Class", path)
+    try:
+        mod = importlib.import_module(module)
+    except Exception as err:  # ModuleNotFoundError, or the module's own error
+        raise ParameterError("controller.kind", f"cannot import {module!r} ({type(err).__name__}: "
+                             f"{' '.join(str(err).split())[:160]})", path) from None
+    obj = mod
+    for part in attr.split("."):
+        if not hasattr(obj, part):
+            raise ParameterError("controller.kind", f"module {module!r} has no {attr!r}", path)
+        obj = getattr(obj, part)
+    return obj
+
+
+def resolve_kind(name: str) -> ControllerKind:
+    """The controller kind ``name`` (registered, entry point or import path)."""
+    if not isinstance(name, str) or not name:
+        raise ParameterError("controller.kind", "must be a kind's name or an import path package.module:Class",
+                             name)
+    _load_shipped()
+    if name in _REGISTRY:
+        return _REGISTRY[name]
+    eps = _entry_points()
+    if name in eps:
+        ep = eps[name]
+        dist = getattr(getattr(ep, "dist", None), "name", "an installed package")
+        try:
+            cls = ep.load()
+        except Exception as err:
+            raise ParameterError("controller.kind", f"entry point {name!r} of {dist} ({ep.value}) cannot be "
+                                 f"loaded ({type(err).__name__}: {' '.join(str(err).split())[:160]})", name) from None
+        check_kind_class(cls, name)
+        return ControllerKind(name, cls, f"entry point of {dist}")
+    if ":" in name:
+        cls = _from_import_path(name)
+        check_kind_class(cls, name)
+        return ControllerKind(name, cls, "import path")
+    known = ", ".join([n for n in SHIPPED if n in _REGISTRY] + [n for n in _REGISTRY if n not in SHIPPED]
+                      + [n for n in eps if n not in _REGISTRY])
+    raise ParameterError("controller.kind", f"unknown kind; known: {known}; or an import path "
+                         "package.module:Class", name)
+
+
+def kinds() -> list[ControllerKind]:
+    """Every kind known by name: registered ones, then entry points (loaded; a broken entry
+    point is listed with its error as the summary)."""
+    _load_shipped()
+    out = [_REGISTRY[n] for n in SHIPPED if n in _REGISTRY] + [k for n, k in _REGISTRY.items() if n not in SHIPPED]
+    for name, ep in _entry_points().items():
+        if name not in _REGISTRY:
+            try:
+                out.append(resolve_kind(name))
+            except ParameterError as err:
+                out.append(ControllerKind(name, None, "broken entry point", str(err)))
+    return out
+
+
+def load_params(schema: type, raw: dict, prefix: str):
+    """``schema`` (a dataclass) from the raw mapping, with the scenario's typed loader and
+    its one-line messages (unknown key, wrong type) naming ``prefix`` + field."""
+    from pydrake.common.yaml import yaml_dump, yaml_load_typed
+
+    check_raw(prefix.rstrip("."), raw, schema)
+    try:
+        return yaml_load_typed(schema=schema, data=yaml_dump(raw), defaults=schema())
+    except Exception as err:  # the walk should have caught it; keep one line anyway
+        raise ParameterError(prefix.rstrip("."), str(err).splitlines()[0]) from None
