@@ -67,7 +67,7 @@ def cmd_run(args) -> int:
     out = Path(args.out) if args.out else Path("results") / scenario.name
     progress = Progress(scenario.name)
     try:
-        result = simulate(scenario, out, progress=progress, plots=not args.no_plots)
+        result = simulate(scenario, out, progress=progress, plots=not args.no_plots, replay=args.replay)
     finally:
         progress.done()
     m = result.metrics
@@ -79,6 +79,18 @@ def cmd_run(args) -> int:
         print(f"{scenario.name}: simulation failed at t = {f['t']:.6g} s: {f['cause']} "
               f"(partial log kept in {result.out})", file=sys.stderr)
         return EXIT_INTERRUPTED if f.get("interrupted") else EXIT_FAILED
+    return EXIT_OK
+
+
+def cmd_replay(args) -> int:
+    from ffsm.diagrams.replay import replay, serve
+    if args.meshcat:
+        if args.out:
+            from ffsm.systems.params import ParameterError
+            raise ParameterError("--out", "cannot be combined with --meshcat (served live, nothing written)")
+        return serve(args.run_dir, fps=args.fps, base_scale=args.base_scale)
+    path = replay(args.run_dir, args.out, fps=args.fps, base_scale=args.base_scale)
+    print(f"wrote {path} (open it in a browser; it needs no server and no network)")
     return EXIT_OK
 
 
@@ -228,7 +240,17 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override one scenario field, dotted key (repeatable)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.add_argument("--replay", action="store_true", help="also write replay.html, the 3-D replay (ffsm replay)")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("replay", help="a run's motion in 3-D: one self-contained Meshcat HTML file")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="a run folder (ffsm run, reproduce's runs/, a sweep case)")
+    p.add_argument("--out", help="output .html (default RUN_DIR/replay.html)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per simulated second (default 30)")
+    p.add_argument("--base-scale", type=float, default=1.0,
+                   help="magnify the base's displacement and rotation about the start (default 1: true scale)")
+    p.add_argument("--meshcat", action="store_true", help="serve it live on localhost instead (prints the URL)")
+    p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("graph", help="write the diagram as Graphviz (.dot, and .svg/.png with dot)")
     p.add_argument("scenario")

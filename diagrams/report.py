@@ -38,6 +38,8 @@ ALTERNATIVES = {
 #: Beyond the paper: a controller of the extension point (controller.kind by name) in the same
 #: loop, reported beside the proposed one and in no claim.
 BEYOND = ["saturated-computed-torque"]
+#: Runs the report links a 3-D replay of (``ffsm replay``, written into the run's folder).
+REPLAYED = ["healthy-proposed", "saturated-proposed"]
 #: Slowest runs first (measured wall times), so that few workers do not end on a long run.
 LONGEST_FIRST = ["saturated-ftsmc-unit-vector", "halfpeak-anftsmc", "halfpeak-proposed", "halfpeak-no-compensator",
                  "healthy-proposed", "saturated-proposed", "saturated-no-compensator", "halfpeak-ftsmc",
@@ -142,11 +144,24 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
         print("ffsm reproduce: interrupted; no report written", flush=True)
         return 130
     figures = make_figures(runs, out / "figures")
-    md = write_markdown(runs, figures, horizon, check_accuracy, treatment)
+    replays = write_replays(runs)
+    md = write_markdown(runs, figures, horizon, check_accuracy, treatment, replays)
     _atomic_write(out / "report.md", md)
     _atomic_write(out / "report.html", markdown_to_html(md, title="ffsm: reproduction of Section 4"))
     print(f"wrote {out / 'report.md'} and {out / 'report.html'}")
     return 3 if any(o.failed for o in outcomes) else 0
+
+
+def write_replays(runs) -> dict:
+    """``replay.html`` in the folder of each REPLAYED run that has a log; key -> path
+    relative to the report."""
+    from ffsm.diagrams.replay import replay
+    done = {}
+    for key in REPLAYED:
+        if key in runs and runs[key].usable:
+            path = replay(runs[key].outcome.out)
+            done[key] = f"runs/{Path(runs[key].outcome.out).name}/{path.name}"
+    return done
 
 
 def _atomic_write(path: Path, text: str) -> None:
@@ -529,7 +544,7 @@ def _fmt(v, digits=4):
     return "—" if v is None else f"{v:.{digits}g}"
 
 
-def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None) -> str:
+def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, replays=None) -> str:
     from importlib.metadata import version
     from ffsm.systems.params import SurfaceParams
     sp = SurfaceParams()
@@ -640,6 +655,15 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None) 
     for item in READING_CHOICES:
         add(f"- {item}")
     add("")
+    if replays:
+        add("## 3-D replays")
+        add("")
+        add("The logged motion on the URDF's geometry (Meshcat, one self-contained HTML file each, true scale; "
+            "`ffsm replay RUN_DIR --base-scale 100` magnifies the base's drift):")
+        add("")
+        for key, rel in replays.items():
+            add(f"- [{key}]({rel})")
+        add("")
     add("## Figures")
     add("")
     for name in figures.values():

@@ -127,9 +127,10 @@ def check_writable(out: Path, field: str = "out") -> None:
 
 
 def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
-             plots: bool = True, handle_sigint: bool = True) -> RunResult:
+             plots: bool = True, handle_sigint: bool = True, replay: bool = False) -> RunResult:
     """Runs ``scenario`` to its horizon (or to its failure). With ``out``, writes
-    ``log.npz``, ``scenario.yaml``, ``metrics.json`` and plots there. Returns a RunResult."""
+    ``log.npz``, ``scenario.yaml``, ``metrics.json``, plots and (``replay``) ``replay.html``
+    there. Returns a RunResult."""
     from ffsm.diagrams import metrics as metrics_mod
 
     scenario.validate()
@@ -197,11 +198,11 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     metrics = metrics_mod.compute(scenario, logs, handles.plant, watch, sim_stats, wall)
     result = RunResult(scenario, logs, metrics, watch.failure)
     if out is not None:
-        result.out = write_run(result, Path(out), plots=plots)
+        result.out = write_run(result, Path(out), plots=plots, replay=replay)
     return result
 
 
-def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = True) -> Path:
+def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = True, replay: bool = False) -> Path:
     """Writes every file of a run into ``out`` atomically: into a temporary sibling folder,
     then renamed into place. A previous ``out`` is first moved aside (into a fresh hidden
     sibling) and deleted only once the new folder is in place; if anything fails before
@@ -219,6 +220,9 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
         (tmp / "metrics.json").write_text(json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
         if plots:
             plots_mod.plot_run(result.scenario, result.logs, tmp)
+        if replay and len(result.logs["t"]):
+            from ffsm.diagrams.replay import replay as write_replay
+            write_replay(result, tmp / "replay.html")
         if out.exists():
             aside = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
             os.replace(out, aside / out.name)

@@ -1,0 +1,235 @@
+"""``ffsm replay``: a run's logged plant state on the URDF's visual geometry, in Meshcat.
+
+Drake's own tools only: the URDF parsed into a ``MultibodyPlant`` registered with a
+``SceneGraph`` (visual geometry, illustration role), the logged positions fed frame by
+frame into ``MultibodyPositionToGeometryPose``, a ``MeshcatVisualizer`` on the SceneGraph,
+Meshcat's recording (``StartRecording`` at ``fps``, one frame per 1/fps s of simulated time,
+the positions interpolated linearly between 1 ms log samples and the quaternion
+renormalised), and ``Meshcat.StaticHtml()``: one self-contained HTML file (Meshcat's
+JavaScript and every command inline) with the animation and its time slider. The World frame
+is drawn as a triad; the end effector's path (the origin of the last link's frame, over every
+log sample) as a line; the camera frames every body over the run.
+
+The floating base drifts by millimetres and milliradians. ``base_scale`` k magnifies the
+base's displacement and rotation about its initial pose (p0 + k (p − p0), and the rotation
+R R0ᵀ of angle θ scaled to k θ about its axis); the joint angles stay true, so the drawn arm
+and its end-effector path are those of the magnified base. The page's title states k.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ffsm.systems.params import ParameterError
+
+DEFAULT_FPS = 30.0
+MAX_PATH_POINTS = 4000   # the end-effector line: at most this many log samples (evenly strided)
+
+
+def _load(run) -> tuple[dict, object, str, Path | None]:
+    """(logs, scenario, name, folder) of a run folder or a ``RunResult``; ParameterError
+    (field ``RUN_DIR``) for what cannot be replayed."""
+    from ffsm.diagrams.simulate import RunResult
+    if isinstance(run, RunResult):
+        if run.logs is None or "x" not in run.logs or len(run.logs.get("t", [])) < 1:
+            raise ParameterError("RUN_DIR", "the run has no log of the plant state")
+        return run.logs, run.scenario, run.scenario.name, run.out
+    folder = Path(run)
+    if not folder.is_dir() or not (folder / "scenario.yaml").is_file() or not (folder / "metrics.json").is_file():
+        raise ParameterError("RUN_DIR", "is not a run folder (it needs scenario.yaml and metrics.json)", str(run))
+    if not (folder / "log.npz").is_file():
+        raise ParameterError("RUN_DIR", "has no log.npz (a sweep case run with --no-logs keeps metrics only)",
+                             str(run))
+    from ffsm.diagrams.scenario import load_scenario
+    try:
+        logs = dict(np.load(folder / "log.npz"))
+    except Exception as err:
+        raise ParameterError("RUN_DIR", f"log.npz cannot be read ({type(err).__name__})", str(run)) from None
+    if "x" not in logs or "t" not in logs or logs["x"].ndim != 2 or logs["x"].shape[1] < 14 or not len(logs["t"]):
+        raise ParameterError("RUN_DIR", "log.npz holds no plant state x (27 per sample)", str(run))
+    scenario = load_scenario(str(folder / "scenario.yaml"))
+    return logs, scenario, scenario.name, folder
+
+
+def check_fps(fps) -> float:
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not math.isfinite(fps) \
+            or not 0.0 < fps <= 1000.0:
+        raise ParameterError("--fps", "must be a number in (0, 1000] (frames per simulated second)", fps)
+    return float(fps)
+
+
+def magnified_positions(q: np.ndarray, k: float) -> np.ndarray:
+    """Plant positions [quaternion wxyz, position, 7 joints] (N×14) with the base's
+    displacement and rotation about the first sample magnified k times."""
+    from pydrake.common.eigen_geometry import AngleAxis, Quaternion
+    from pydrake.math import RotationMatrix
+    if k == 1.0:
+        return np.array(q, float)
+    out = np.array(q, float)
+    R0 = RotationMatrix(Quaternion(q[0, :4] / np.linalg.norm(q[0, :4])))
+    p0 = q[0, 4:7]
+    for i in range(len(q)):
+        dR = RotationMatrix(Quaternion(q[i, :4] / np.linalg.norm(q[i, :4]))).multiply(R0.inverse())
+        aa = dR.ToAngleAxis()
+        R = RotationMatrix(AngleAxis(k * aa.angle(), aa.axis())).multiply(R0)
+        out[i, :4] = R.ToQuaternion().wxyz()
+        out[i, 4:7] = p0 + k * (q[i, 4:7] - p0)
+    return out
+
+
+def _frames(t: np.ndarray, q: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Frame times k/fps over [t0, t_end] and the positions there (linear, quaternion renormalised)."""
+    n = int(math.floor((t[-1] - t[0]) * fps + 1e-9)) + 1
+    times = t[0] + np.arange(n) / fps
+    qf = np.stack([np.interp(times, t, q[:, j]) for j in range(q.shape[1])], 1)
+    qf[:, :4] /= np.linalg.norm(qf[:, :4], axis=1, keepdims=True)
+    return times, qf
+
+
+def _diagram(url: str, meshcat):
+    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
+    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.rendering import MultibodyPositionToGeometryPose
+    from pydrake.visualization import AddFrameTriadIllustration
+
+    from ffsm.models.plant import add_manipulator
+
+    builder = DiagramBuilder()
+    scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
+    plant = MultibodyPlant(0.0)
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    try:
+        instance = add_manipulator(plant, url)
+    except Exception as err:
+        raise ParameterError("model.url", f"cannot load the URDF: {str(err).strip().splitlines()[0]}", url) from None
+    plant.Finalize()
+    AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=0.5,
+                              radius=0.008)
+    to_pose = builder.AddNamedSystem("positions_to_poses", MultibodyPositionToGeometryPose(plant))
+    builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
+    builder.ExportInput(to_pose.get_input_port(), "positions")
+    MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
+    bodies = [plant.get_body(b) for b in plant.GetBodyIndices(instance)]
+    return builder.Build(), plant, bodies
+
+
+def body_origins(plant, bodies, q: np.ndarray) -> np.ndarray:
+    """World positions (N × len(bodies) × 3) of the bodies' frame origins at positions q (N×14)."""
+    ctx = plant.CreateDefaultContext()
+    out = np.empty((len(q), len(bodies), 3))
+    for i, qi in enumerate(q):
+        plant.SetPositions(ctx, qi)
+        out[i] = [b.EvalPoseInWorld(ctx).translation() for b in bodies]
+    return out
+
+
+def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=None):
+    """Builds the scene and records the animation on ``meshcat`` (a new ``Meshcat`` when
+    None); returns (meshcat, info dict: frames, t_end, base_scale, name)."""
+    from pydrake.geometry import Meshcat, Rgba
+
+    fps = check_fps(fps)
+    if isinstance(base_scale, bool) or not isinstance(base_scale, (int, float)) or not math.isfinite(base_scale) \
+            or base_scale < 1.0:
+        raise ParameterError("--base-scale", "must be a number >= 1 (1: true scale)", base_scale)
+    logs, scenario, name, _ = _load(run)
+    t = np.asarray(logs["t"], float)
+    q = magnified_positions(np.asarray(logs["x"], float)[:, :14], float(base_scale))
+    if meshcat is None:
+        import logging
+        drake_log = logging.getLogger("drake")
+        level = drake_log.level
+        drake_log.setLevel(logging.WARNING)   # no "listening at" line for a file that needs no server
+        try:
+            meshcat = Meshcat()
+        finally:
+            drake_log.setLevel(level)
+    diagram, plant, bodies = _diagram(scenario.model.url, meshcat)
+    ctx = diagram.CreateDefaultContext()
+    times, qf = _frames(t, q, fps)
+    idx = np.unique(np.r_[np.arange(0, len(t), max(1, int(math.ceil(len(t) / MAX_PATH_POINTS)))), len(t) - 1])
+    path = body_origins(plant, bodies[-1:], q[idx])[:, 0]   # the last link's frame origin
+    meshcat.SetLine("/ffsm/end_effector_path", path.T, line_width=3.0, rgba=Rgba(0.9, 0.35, 0.05, 1.0))
+    pts = body_origins(plant, bodies, qf[:: max(1, len(qf) // 50)]).reshape(-1, 3)
+    lo, hi = pts.min(0), pts.max(0)
+    target = 0.5 * (lo + hi)
+    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.3)
+    direction = np.array([1.0, -1.2, 0.7]) / np.linalg.norm([1.0, -1.2, 0.7])
+    meshcat.SetCameraPose(target + direction * (2.4 * radius + 0.5), target)
+    meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
+    port = diagram.get_input_port(0)
+    for tk, qk in zip(times, qf):
+        ctx.SetTime(float(tk))
+        port.FixValue(ctx, qk)
+        diagram.ForcedPublish(ctx)
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    info = {"name": name, "frames": len(times), "t_end": float(t[-1]), "base_scale": float(base_scale), "fps": fps}
+    return meshcat, info
+
+
+def title(info: dict) -> str:
+    scale = info["base_scale"]
+    base = ("base at true scale" if scale == 1.0 else
+            f"base displacement and rotation magnified {scale:g}x about the start (joints true)")
+    return f"ffsm replay: {info['name']}, 0-{info['t_end']:.4g} s, {info['frames']} frames at {info['fps']:g} fps; {base}"
+
+
+def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0) -> Path:
+    """Writes the replay of ``run`` (a run folder or a ``RunResult``) as one self-contained
+    HTML file (default ``RUN_DIR/replay.html``), atomically; returns its path."""
+    fps = check_fps(fps)
+    logs, scenario, name, folder = _load(run)   # bad input before anything is written
+    if out is None:
+        if folder is None:
+            raise ParameterError("--out", "is needed for a run that was not written to a folder")
+        out = Path(folder) / "replay.html"
+    out = Path(out)
+    if out.suffix != ".html":
+        raise ParameterError("--out", "must be an .html file", str(out))
+    from ffsm.diagrams.simulate import check_writable
+    check_writable(out.parent, field="--out")
+    meshcat, info = record(run, fps=fps, base_scale=base_scale)
+    html = meshcat.StaticHtml()
+    html = re.sub(r"<title>.*?</title>", f"<title>{_escape(title(info))}</title>", html, count=1, flags=re.S)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(html)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)   # mkstemp's 0600 otherwise
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return out
+
+
+def serve(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, stream=None) -> int:
+    """``--meshcat``: the replay served live on localhost until Ctrl-C; prints the URL."""
+    import sys
+    import time
+
+    from pydrake.geometry import Meshcat
+    stream = stream or sys.stdout
+    _load(run)   # bad input before a server starts
+    meshcat, info = record(run, fps=fps, base_scale=base_scale, meshcat=Meshcat())
+    print(f"{title(info)}\nopen {meshcat.web_url()} (Ctrl-C to stop)", file=stream, flush=True)
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        return 0
+
+
+def _escape(text: str) -> str:
+    import html
+    return html.escape(text, quote=False)

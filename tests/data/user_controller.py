@@ -1,0 +1,38 @@
+"""A user's controller, as a test would write one: named by import path
+(``user_controller:IntegralComputedTorque``) with this folder on sys.path."""
+
+import dataclasses as dc
+
+import numpy as np
+
+from ffsm.systems.controller_base import JointSpaceController
+
+
+@dc.dataclass
+class IntegralParams:
+    Kp: float = 100.0
+    Kd: float = 20.0
+    Ki: float = 0.0
+    label: str = "pid"
+
+
+class IntegralComputedTorque(JointSpaceController):
+    """Computed torque with integral action: u_c = H0 (q̈_d − Kd e2 − Kp e1 − Ki ξ) + c0, ξ̇ = e1."""
+
+    Params = IntegralParams
+    OUTPUTS = {"u_c": 7, "xi": 7}
+    STATE_OUTPUTS = {"xi": slice(0, 7)}
+
+    def __init__(self, params, **kwargs):
+        self.p = params
+        super().__init__(initial_state=np.zeros(7), **kwargs)
+
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
+        H0, c0 = self.nominal_dynamics(x)
+        # a mapping, without e1 and z: the base class fills them
+        return {"u_c": H0 @ (qddot_d - self.p.Kd * e2 - self.p.Kp * e1 - self.p.Ki * xc) + c0, "xi": xc,
+                "e1_for_state": e1}
+
+    def state_derivative(self, law, xc, delta_c):
+        return law.e1_for_state

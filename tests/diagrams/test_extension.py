@@ -1,0 +1,138 @@
+"""The extension point: a user's controller by import path and by entry point, its
+parameters validated like the shipped ones, and the shipped computed-torque example."""
+
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from ffsm.diagrams import load_scenario, simulate
+from ffsm.diagrams.cli import main
+from ffsm.diagrams.scenario import scenario_from_dict
+from ffsm.systems.params import ParameterError
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+USER_KIND = "user_controller:IntegralComputedTorque"
+
+
+@pytest.fixture
+def user_path(monkeypatch):
+    monkeypatch.syspath_prepend(str(DATA))
+
+
+def test_import_path_kind_runs_through_ffsm_run(user_path, tmp_path, capsys):
+    """`ffsm run` with the kind named by import path: exit 0, its own output and state logged,
+    ξ (the kind's continuous state, ξ̇ = e1) equal to the integral of the logged e1."""
+    out = tmp_path / "run"
+    assert main(["run", "saturated-ftsmc", "--horizon", "0.2", "--out", str(out), "--no-plots",
+                 "--set", f"controller.kind={USER_KIND}", "--set", "controller.params={Kp: 100, Kd: 20, Ki: 5}"]) == 0
+    ran = load_scenario(str(out / "scenario.yaml"))   # the folder's scenario reloads as it ran
+    assert ran.controller.kind == USER_KIND and ran.controller.params.Ki == 5.0
+    L = np.load(out / "log.npz")
+    assert {"xi", "e1", "z", "u_c"} <= set(L.files)
+    t, e1, xi = L["t"], L["e1"], L["xi"]
+    trapezoid = np.concatenate([np.zeros((1, 7)), np.cumsum(0.5 * (e1[1:] + e1[:-1]) * np.diff(t)[:, None], 0)])
+    assert_allclose(xi, trapezoid, atol=2e-7)          # 1 ms trapezoid error ~ h² |ë1| t / 12
+    assert np.abs(xi[-1]).min() > 1e-3                  # a real integral, not zeros
+    assert_allclose(L["z"], L["e1"] / L["rho"], rtol=1e-12)   # the base filled e1 and z
+
+
+def test_import_path_kind_in_a_two_case_sweep(user_path, dask_client, tmp_path):
+    """The same kind on the Dask workers (they import it by path too), one case per Ki."""
+    from ffsm.diagrams.sweep import sweep
+    dask_client.run(lambda p=str(DATA): __import__("sys").path.insert(0, p))
+    spec = {"scenario": "saturated-ftsmc",
+            "overrides": {"horizon": 0.1, "controller.kind": USER_KIND},
+            "grid": {"controller.params.Ki": [0.0, 50.0]}}
+    df = sweep(spec, tmp_path / "sw", client=dask_client, plots=False)
+    assert list(df["status"]) == ["ok", "ok"] and df["id"].is_unique
+    iae = [np.load(tmp_path / "sw" / "cases" / i / "log.npz")["e1"] for i in df["id"]]
+    assert not np.array_equal(iae[0], iae[1])   # Ki reached the controller
+
+
+@pytest.mark.parametrize("over, message", [
+    ({"controller.params.Kq": 1}, "controller.params.Kq: unknown key; allowed: Kp, Kd, Ki, label"),
+    ({"controller.params.Ki": "high"}, "controller.params.Ki: must be a number"),
+    ({"controller.params.label": 3}, "controller.params.label: must be a string"),
+    ({"controller.params": [1, 2]}, "controller.params: must be a mapping"),
+])
+def test_user_params_validated_like_shipped_ones(user_path, tmp_path, capsys, over, message):
+    args = ["run", "saturated-ftsmc", "--out", str(tmp_path / "o"), "--set", f"controller.kind={USER_KIND}"]
+    for k, v in over.items():
+        args += ["--set", f"{k}={v}"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_registered_and_bad_kinds():
+    from ffsm.systems.controller_base import JointSpaceController
+    from ffsm.systems.registry import register, resolve_kind
+    k = resolve_kind("computed-torque")
+    assert k.source == "entry point of ffsm" and k.cls.__name__ == "ComputedTorqueController"
+    with pytest.raises(ParameterError, match="controller.kind: .*Params must be a dataclass"):
+        register("bad", type("NoParams", (JointSpaceController,), {}))
+    with pytest.raises(ParameterError, match="has no 'Nope'"):
+        resolve_kind("ffsm.systems.params:Nope")
+
+
+# ------------------------------------------------------------------ the shipped example
+
+def _example(**params):
+    from ffsm.models.plant import make_nominal_plant
+    from ffsm.systems.examples.computed_torque import ComputedTorqueController, ComputedTorqueParams
+    return ComputedTorqueController(ComputedTorqueParams(**params), nominal=make_nominal_plant(0.9))
+
+
+def test_example_command_equals_its_formula(rng):
+    """u_c = H0 (q̈_d − Kd e2 − Kp e1) + c0 at two states, with per-joint gains; H0, c0 of the
+    nominal model (cross-checked against Pinocchio in tests/models/test_dynamics.py)."""
+    from ffsm.models.plant import BASE_POSE0, Q0_JOINTS
+    Kp, Kd = [100.0, 80, 60, 50, 40, 30, 20], [20.0, 18, 16, 14, 12, 10, 8]
+    c = _example(Kp=Kp, Kd=Kd)
+    ctx = c.CreateDefaultContext()
+    for _ in range(2):
+        q = np.asarray(Q0_JOINTS) + rng.uniform(-0.1, 0.1, 7)
+        x = np.concatenate([BASE_POSE0, q, rng.uniform(-0.05, 0.05, 6), rng.uniform(-0.3, 0.3, 7)])
+        q_d, qd_d, qdd_d = q + rng.uniform(-0.05, 0.05, 7), rng.uniform(-0.2, 0.2, 7), rng.uniform(-1, 1, 7)
+        for name, val in (("x", x), ("q_d", q_d), ("qdot_d", qd_d), ("qddot_d", qdd_d), ("rho", np.full(7, 0.15)),
+                          ("delta_c", np.zeros(7))):
+            c.GetInputPort(name).FixValue(ctx, val)
+        e1, e2 = q - q_d, x[20:27] - qd_d
+        H0, c0 = c.nominal_dynamics(x)
+        expected = H0 @ (qdd_d - np.array(Kd) * e2 - np.array(Kp) * e1) + c0
+        assert_allclose(c.GetOutputPort("u_c").Eval(ctx), expected, rtol=1e-12, atol=1e-12)
+        assert_allclose(c.GetOutputPort("v_cmd").Eval(ctx), qdd_d - np.array(Kd) * e2 - np.array(Kp) * e1,
+                        rtol=1e-13)
+        assert_allclose(c.GetOutputPort("z").Eval(ctx), e1 / 0.15, rtol=1e-13)
+
+
+@pytest.mark.parametrize("scale, bound", [(1.0, 2e-4), (0.9, None)])
+def test_example_closed_loop_is_the_linear_error_dynamics(scale, bound):
+    """H0 = H*, healthy actuators, no disturbance: ë1 + Kd ė1 + Kp e1 = 0 along 0.2 s (central
+    differences of ė1 = e2 on the 1 ms log; measured 4.9e-5 of max |Kp e1|). With the 90 %
+    nominal model the identity breaks (measured 0.11)."""
+    s = scenario_from_dict({"name": "ct", "horizon": 0.2, "model": {"nominal_mass_scale": scale},
+                            "disturbance": {"enabled": False}, "controller": {"kind": "computed-torque"},
+                            "simulator_config": {"accuracy": 1e-8, "max_step_size": 1e-3}})
+    L = simulate(s, handle_sigint=False).logs
+    t, e1, e2 = L["t"], L["e1"], L["x"][:, 20:27] - L["dqd"]
+    de2 = (e2[2:] - e2[:-2]) / (t[2:] - t[:-2])[:, None]
+    r = np.abs(de2 + 20 * e2[1:-1] + 100 * e1[1:-1]).max() / np.abs(100 * e1).max()
+    assert r < bound if bound else r > 1e-2, r
+
+
+def test_law_as_a_mapping_gets_e1_and_z():
+    """A compute() that returns a mapping without e1, z: the base completes it."""
+    from ffsm.systems.controller_base import JointSpaceController
+    c = _example()
+    law = JointSpaceController._finish(c, {"u_c": np.ones(7)},
+                                       (np.concatenate([np.zeros(7), np.arange(7.0), np.zeros(13)]),
+                                        np.ones(7), np.zeros(7), np.zeros(7), np.full(7, 2.0), np.zeros(0)))
+    assert isinstance(law, SimpleNamespace)
+    assert_allclose(law.e1, np.arange(7.0) - 1)
+    assert_allclose(law.z, (np.arange(7.0) - 1) / 2)
+    assert law.bound_crossed[0] == 1.0 and not law.guarded
