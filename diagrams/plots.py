@@ -92,8 +92,16 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     return files
 
 
+def fixed_margins(fig, left=1.05, right=0.2, bottom=0.55, top=0.75, hspace=0.3, wspace=0.38) -> None:
+    """Margins in inches (titles and tick labels fit at the figure sizes used here): the
+    tight_layout they replace measured ~45 % of the drawing time of the 7-row figures."""
+    w, h = fig.get_figwidth(), fig.get_figheight()
+    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                        hspace=hspace, wspace=wspace)
+
+
 def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
+    fixed_margins(fig)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

@@ -7,8 +7,8 @@ Meshcat's recording (``StartRecording`` at ``fps``, one frame per 1/fps s of sim
 the positions interpolated linearly between 1 ms log samples and the quaternion
 renormalised), and ``Meshcat.StaticHtml()``: one self-contained HTML file (Meshcat's
 JavaScript and every command inline) with the animation and its time slider. The World frame
-is drawn as a triad; the end effector's path (the origin of the last link's frame, over every
-log sample) as a line; the camera frames every body over the run.
+is drawn as a triad; the end effector's path (``END_EFFECTOR_IN_B7``, 0.6 m along the last
+link's z, over every log sample) as a line; the camera frames every body over the run.
 
 The floating base drifts by millimetres and milliradians. ``base_scale`` k magnifies the
 base's displacement and rotation about its initial pose (p0 + k (p − p0), and the rotation
@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ffsm.models.plant import END_EFFECTOR_IN_B7
 from ffsm.systems.params import ParameterError
 
 DEFAULT_FPS = 30.0
@@ -110,8 +111,9 @@ def _diagram(url: str, meshcat):
     except Exception as err:
         raise ParameterError("model.url", f"cannot load the URDF: {str(err).strip().splitlines()[0]}", url) from None
     plant.Finalize()
-    AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=0.5,
-                              radius=0.008)
+    # long enough to reach out of the base body, whose centre starts at the World origin
+    AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6,
+                              radius=0.012)
     to_pose = builder.AddNamedSystem("positions_to_poses", MultibodyPositionToGeometryPose(plant))
     builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
     builder.ExportInput(to_pose.get_input_port(), "positions")
@@ -120,13 +122,13 @@ def _diagram(url: str, meshcat):
     return builder.Build(), plant, bodies
 
 
-def body_origins(plant, bodies, q: np.ndarray) -> np.ndarray:
-    """World positions (N × len(bodies) × 3) of the bodies' frame origins at positions q (N×14)."""
+def body_points(plant, bodies, q: np.ndarray, point=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """World positions (N × len(bodies) × 3) of ``point`` (in each body's frame) at positions q (N×14)."""
     ctx = plant.CreateDefaultContext()
     out = np.empty((len(q), len(bodies), 3))
     for i, qi in enumerate(q):
         plant.SetPositions(ctx, qi)
-        out[i] = [b.EvalPoseInWorld(ctx).translation() for b in bodies]
+        out[i] = [b.EvalPoseInWorld(ctx).multiply(np.asarray(point, float)) for b in bodies]
     return out
 
 
@@ -155,14 +157,14 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
     ctx = diagram.CreateDefaultContext()
     times, qf = _frames(t, q, fps)
     idx = np.unique(np.r_[np.arange(0, len(t), max(1, int(math.ceil(len(t) / MAX_PATH_POINTS)))), len(t) - 1])
-    path = body_origins(plant, bodies[-1:], q[idx])[:, 0]   # the last link's frame origin
+    path = body_points(plant, bodies[-1:], q[idx], END_EFFECTOR_IN_B7)[:, 0]
     meshcat.SetLine("/ffsm/end_effector_path", path.T, line_width=3.0, rgba=Rgba(0.9, 0.35, 0.05, 1.0))
-    pts = body_origins(plant, bodies, qf[:: max(1, len(qf) // 50)]).reshape(-1, 3)
+    pts = np.vstack([body_points(plant, bodies, qf[:: max(1, len(qf) // 50)]).reshape(-1, 3), path])
     lo, hi = pts.min(0), pts.max(0)
     target = 0.5 * (lo + hi)
     radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.3)
-    direction = np.array([1.0, -1.2, 0.7]) / np.linalg.norm([1.0, -1.2, 0.7])
-    meshcat.SetCameraPose(target + direction * (2.4 * radius + 0.5), target)
+    direction = np.array([1.2, 1.0, 0.7]) / np.linalg.norm([1.2, 1.0, 0.7])   # x and y axes in view
+    meshcat.SetCameraPose(target + direction * (2.1 * radius + 0.8), target)   # the base body reaches ~0.75 m below B0
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     port = diagram.get_input_port(0)
     for tk, qk in zip(times, qf):

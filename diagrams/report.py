@@ -257,9 +257,8 @@ def make_figures(runs, folder: Path) -> dict:
 
 
 def _save(fig, path):
-    # fixed margins for the 7-row figures: tight_layout measured ~45 % of the drawing time
-    w = fig.get_figwidth()
-    fig.subplots_adjust(left=1.05 / w, right=1 - 0.2 / w, bottom=0.045, top=0.935, hspace=0.3, wspace=0.38)
+    from ffsm.diagrams.plots import fixed_margins
+    fixed_margins(fig, bottom=0.6, top=0.85)
     fig.savefig(path, dpi=100)
     import matplotlib.pyplot as plt
     plt.close(fig)

@@ -27,6 +27,8 @@ MODEL_URL = f"package://{PACKAGE_NAME}/space_manipulator.urdf"
 #: Section 4: base initial state [0, 0, 0, 1, 0, 0, 0] read as position (0, 0, 0) and the
 #: identity quaternion; here in Drake's order [qw, qx, qy, qz, x, y, z].
 BASE_POSE0 = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+#: The end effector: a point of B7, 0.6 m along its z axis (models/README.md, Table 1); not a body.
+END_EFFECTOR_IN_B7 = (0.0, 0.0, 0.6)
 #: Section 4: joint initial configuration (rad), at rest.
 Q0_JOINTS = np.array([0.0, np.pi / 3, 0.0, np.pi / 4, np.pi / 4, 0.0, np.pi / 6])
 V0_JOINTS = np.zeros(N_JOINTS)

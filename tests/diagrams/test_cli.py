@@ -137,8 +137,8 @@ def test_bad_input_through_a_real_subprocess(tmp_path):
 
 def test_run_then_sigint_keeps_partial_log(tmp_path):
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "ffsm.diagrams", "run", "healthy-proposed", "--out", str(out),
-                             "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([sys.executable, "-m", "ffsm.diagrams", "run", "healthy-afsmtc", "--out", str(out),
+                             "--horizon", "4", "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     # wait for the first progress line (10 % of the horizon), then interrupt
     seen = []
     for line in proc.stderr:
@@ -152,7 +152,7 @@ def test_run_then_sigint_keeps_partial_log(tmp_path):
     m = json.loads((out / "metrics.json").read_text())
     assert m["partial"] is True and "interrupted" in m["failure"]["cause"]
     log = np.load(out / "log.npz")
-    assert 1.0 <= log["t"][-1] < 10.0
+    assert 0.4 <= log["t"][-1] < 4.0
     assert len(m["failure"]["last_state"]) == 27
 
 

@@ -75,13 +75,15 @@ def test_replay_is_self_contained_and_records_the_logged_motion(half_second_run,
         p, R = pinocchio_pose(x, "B7")
         assert_allclose(keys[".position"][frame]["value"], p, atol=1e-5)
         assert_allclose(quat_xyzw_to_matrix(keys[".quaternion"][frame]["value"]), R, atol=1e-5)
-    # the end-effector path: the last link's origin at every log sample
+    # the end-effector path: 0.6 m along B7's z (models/README.md) at every log sample
     (line,) = [c for c in cmds if c.get("type") == "set_object" and c["path"] == "/ffsm/end_effector_path"]
     geom = line["object"]["geometries"][0]["data"]["attributes"]["position"]
     raw = getattr(geom["array"], "data", geom["array"])      # a msgpack extension of float32 (little-endian)
     pts = np.frombuffer(raw, dtype="<f4").reshape(-1, 3)
     assert len(pts) == len(L["t"])
-    assert_allclose(pts[-1], pinocchio_pose(L["x"][-1], "B7")[0], atol=1e-5)
+    for i in (0, len(pts) - 1):
+        p, R = pinocchio_pose(L["x"][i], "B7")
+        assert_allclose(pts[i], p + R @ [0.0, 0.0, 0.6], atol=1e-5)
 
 
 def test_base_magnification_moves_the_base_k_times(half_second_run, tmp_path):

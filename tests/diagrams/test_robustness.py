@@ -101,7 +101,7 @@ def test_momentum_invariant_saturated_1s():
 def test_rerun_replaces_folder_atomically(tmp_path):
     out = tmp_path / "r"
     s = load_scenario("healthy-afsmtc", {"horizon": 0.05})
-    simulate(s, out, handle_sigint=False)
+    simulate(s, out, plots=False, handle_sigint=False)
     (out / "stale.txt").write_text("from an older run")
     simulate(s, out, plots=False, handle_sigint=False)
     assert not (out / "stale.txt").exists()  # the folder holds one run only
