@@ -41,6 +41,22 @@ from ffsm.systems.params import N_JOINTS, check_sampling, positive
 X_JOINT_V = slice(NQ + JOINT_V.start, NQ + JOINT_V.stop)  # joint rates inside x
 
 
+class Held(tuple):
+    """(applied law, latest computed law) of the sampled mode: the abstract state. The laws
+    are never changed once made, so a copy is the same object: Drake copies abstract state
+    (``copy.deepcopy`` of a Python value) whenever it clones a State for an event, which
+    otherwise deep-copied both laws' arrays at every sample (measured ~6 % of a 1 kHz run)."""
+
+    def __new__(cls, applied, pending):
+        return super().__new__(cls, (applied, pending))
+
+    def __copy__(self):
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
+
+
 class JointSpaceController(LeafSystem):
     """Base class of every controller kind (the shipped three and a user's: see
     ``ffsm.systems.registry``). A subclass sets
@@ -126,7 +142,7 @@ class JointSpaceController(LeafSystem):
                     prerequisites_of_calc={self._law.ticket()})
             return
         # sampled mode: abstract state [applied law, pending law]
-        self._held = self.DeclareAbstractState(AbstractValue.Make([None, None]))
+        self._held = self.DeclareAbstractState(AbstractValue.Make(Held(None, None)))
         self.DeclareInitializationUnrestrictedUpdateEvent(self._on_init)
         self.DeclarePeriodicUnrestrictedUpdateEvent(sample_period, 0.0, self._on_sample)
         if self.compute_delay > 0:
@@ -167,7 +183,7 @@ class JointSpaceController(LeafSystem):
 
     def _on_init(self, context, state):
         law = self._compute_from(context)
-        state.get_mutable_abstract_state(int(self._held)).set_value([law, law])
+        state.get_mutable_abstract_state(int(self._held)).set_value(Held(law, law))
 
     def _on_sample(self, context, state):
         # reads the applied law from the context (before this time's updates): an apply
@@ -176,12 +192,12 @@ class JointSpaceController(LeafSystem):
         law = self._compute_from(context)
         held = state.get_mutable_abstract_state(int(self._held))
         applied = held.get_value()[0] if self.compute_delay > 0 else law
-        held.set_value([applied, law])
+        held.set_value(Held(applied, law))
 
     def _on_apply(self, context, state):
         pending = context.get_abstract_state(int(self._held)).get_value()[1]
         held = state.get_mutable_abstract_state(int(self._held))
-        held.set_value([pending, held.get_value()[1]])
+        held.set_value(Held(pending, held.get_value()[1]))
 
     def held_law(self, context, which: int = 0):
         """The applied (0) or latest computed (1) law in sampled mode; computed on the spot
