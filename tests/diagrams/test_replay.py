@@ -136,3 +136,19 @@ def test_bad_input_exit_2_one_line_nothing_written(half_second_run, tmp_path, ca
         err = capsys.readouterr().err
         assert message in err and err.count("\n") == 1, err
         assert sorted(p.name for p in tmp_path.rglob("*")) == before   # nothing written
+
+
+def test_meshcat_serves_live_and_prints_the_url(half_second_run, monkeypatch, capsys):
+    """--meshcat: the same recording on a live Meshcat server; the URL printed; Ctrl-C ends it
+    with exit 0 (here the wait loop is interrupted at once), and nothing is written."""
+    import time
+    before = sorted(p.name for p in half_second_run.iterdir())
+
+    def interrupted(_):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(time, "sleep", interrupted)
+    assert main(["replay", str(half_second_run), "--meshcat", "--fps", "10"]) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"open http://localhost:\d+ \(Ctrl-C to stop\)", out), out
+    assert sorted(p.name for p in half_second_run.iterdir()) == before
+    assert main(["replay", str(half_second_run), "--meshcat", "--out", "x.html"]) == 2

@@ -80,6 +80,8 @@ def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     assert {"healthy-proposed", "halfpeak-anftsmc", "saturated-ftsmc-u2-abs", "saturated-computed-torque"} <= runs
     assert len(runs) == 13 and "## Beyond the paper" in md
     assert not any((out / "runs" / n / "position_errors.png").exists() for n in runs)
+    for n in ("healthy-proposed", "saturated-proposed"):   # the 3-D replays, linked from the report
+        assert (out / "runs" / n / "replay.html").is_file() and f"](runs/{n}/replay.html)" in md
     # the half-peak runs use the frozen limits at the proposed controller's accuracy
     ran = load_scenario(str(out / "runs" / "halfpeak-anftsmc" / "scenario.yaml"))
     assert ran.simulator_config.accuracy == 1e-6 and ran.actuators.u_max == [4.97049, 1.87885, 6.11174, 8.84704,
