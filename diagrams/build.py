@@ -16,7 +16,7 @@ from ffsm.systems.bound import PerformanceBound
 from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.disturbance import Disturbance
 from ffsm.systems.params import ParameterError
-from ffsm.systems.registry import resolve_kind
+from ffsm.systems.registry import construct, resolve_kind
 from ffsm.systems.saturation import ActuatorSaturation
 from ffsm.systems.trajectory import DesiredTrajectory
 
@@ -50,9 +50,9 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     plant, nominal = _load_model(scenario.model.url, scenario.model.nominal_mass_scale)
     builder.AddNamedSystem("plant", plant)
     kind = resolve_kind(scenario.controller.kind)   # a shipped kind, an entry point or an import path
-    controller = builder.AddSystem(kind.cls(scenario.controller_params(kind), nominal=nominal,
-                                            sample_period=scenario.controller.sample_period,
-                                            compute_delay=scenario.controller.compute_delay))
+    controller = builder.AddSystem(construct(kind, scenario.controller_params(kind), nominal=nominal,
+                                             sample_period=scenario.controller.sample_period,
+                                             compute_delay=scenario.controller.compute_delay))
     traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory))
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max))

@@ -218,6 +218,8 @@ def _run_here(todo: list[Task], outcomes: dict, tick: Callable, on_done: Callabl
             o = run_task(t)
         except KeyboardInterrupt:
             return True
+        except Exception as err:  # as on a worker: one failed case, not a stopped sweep
+            o = Outcome(t.key, Path(t.out), 3, None, error=f"{type(err).__name__}: {' '.join(str(err).split())[:300]}")
         outcomes[t.key] = o
         failed += o.failed
         if on_done is not None:

@@ -81,7 +81,7 @@ def invariants(plant, x: np.ndarray) -> dict:
     dP = float(np.max(np.linalg.norm(P - P[0], axis=1))) if len(P) else 0.0
     qn = np.abs(np.linalg.norm(x[:, :4], axis=1) - 1.0)
     att = base_attitude_change(x) if len(x) else np.zeros(0)
-    pos = np.linalg.norm(x[:, 4:7] - x[0, 4:7], axis=1)
+    pos = np.linalg.norm(x[:, 4:7] - x[0, 4:7], axis=1) if len(x) else np.zeros(0)
     return {
         "angular_momentum_drift": dL, "linear_momentum_drift": dP,
         "momentum_scale": peak,

@@ -30,32 +30,41 @@ from ffsm.models.plant import END_EFFECTOR_IN_B7
 from ffsm.systems.params import ParameterError
 
 DEFAULT_FPS = 30.0
+_UMASK = os.umask(0o022)   # read once (setting it is the only way to read it), then restored
+os.umask(_UMASK)
 MAX_PATH_POINTS = 4000   # the end-effector line: at most this many log samples (evenly strided)
 
 
-def _load(run) -> tuple[dict, object, str, Path | None]:
-    """(logs, scenario, name, folder) of a run folder or a ``RunResult``; ParameterError
-    (field ``RUN_DIR``) for what cannot be replayed."""
+def _load(run) -> tuple[dict, str, str, Path | None]:
+    """(logs, model URL, name, folder) of a run folder or a ``RunResult``; ParameterError
+    (field ``RUN_DIR``) for what cannot be replayed. Only the model URL and the name are read
+    from the folder's scenario.yaml (raw), so that a run replays even where its controller
+    kind or trajectory file cannot be loaded any more."""
     from ffsm.diagrams.simulate import RunResult
+    from ffsm.models.plant import MODEL_URL
     if isinstance(run, RunResult):
         if run.logs is None or "x" not in run.logs or len(run.logs.get("t", [])) < 1:
             raise ParameterError("RUN_DIR", "the run has no log of the plant state")
-        return run.logs, run.scenario, run.scenario.name, run.out
+        return run.logs, run.scenario.model.url, run.scenario.name, run.out
     folder = Path(run)
     if not folder.is_dir() or not (folder / "scenario.yaml").is_file() or not (folder / "metrics.json").is_file():
         raise ParameterError("RUN_DIR", "is not a run folder (it needs scenario.yaml and metrics.json)", str(run))
     if not (folder / "log.npz").is_file():
         raise ParameterError("RUN_DIR", "has no log.npz (a sweep case run with --no-logs keeps metrics only)",
                              str(run))
-    from ffsm.diagrams.scenario import load_scenario
+    from ffsm.diagrams.scenario import load_raw
     try:
         logs = dict(np.load(folder / "log.npz"))
     except Exception as err:
         raise ParameterError("RUN_DIR", f"log.npz cannot be read ({type(err).__name__})", str(run)) from None
     if "x" not in logs or "t" not in logs or logs["x"].ndim != 2 or logs["x"].shape[1] < 14 or not len(logs["t"]):
         raise ParameterError("RUN_DIR", "log.npz holds no plant state x (27 per sample)", str(run))
-    scenario = load_scenario(str(folder / "scenario.yaml"))
-    return logs, scenario, scenario.name, folder
+    raw = load_raw(folder / "scenario.yaml")
+    model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
+    url = model.get("url") or MODEL_URL
+    if not isinstance(url, str):
+        raise ParameterError("model.url", "must be a string", url)
+    return logs, url, str(raw.get("name", folder.name)), folder
 
 
 def check_fps(fps) -> float:
@@ -85,9 +94,14 @@ def magnified_positions(q: np.ndarray, k: float) -> np.ndarray:
 
 
 def _frames(t: np.ndarray, q: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
-    """Frame times k/fps over [t0, t_end] and the positions there (linear, quaternion renormalised)."""
+    """Frame times k/fps over [t0, t_end] and the positions there: linear between log
+    samples, the quaternion's sign made continuous first (q and −q are one rotation, and
+    ``ToQuaternion`` picks w ≥ 0) and the result renormalised."""
     n = int(math.floor((t[-1] - t[0]) * fps + 1e-9)) + 1
     times = t[0] + np.arange(n) / fps
+    q = np.array(q, float)
+    flips = np.cumsum(np.r_[0, np.sum(q[1:, :4] * q[:-1, :4], axis=1) < 0]) % 2 == 1
+    q[flips, :4] *= -1.0
     qf = np.stack([np.interp(times, t, q[:, j]) for j in range(q.shape[1])], 1)
     qf[:, :4] /= np.linalg.norm(qf[:, :4], axis=1, keepdims=True)
     return times, qf
@@ -132,16 +146,21 @@ def body_points(plant, bodies, q: np.ndarray, point=(0.0, 0.0, 0.0)) -> np.ndarr
     return out
 
 
-def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=None):
-    """Builds the scene and records the animation on ``meshcat`` (a new ``Meshcat`` when
-    None); returns (meshcat, info dict: frames, t_end, base_scale, name)."""
-    from pydrake.geometry import Meshcat, Rgba
-
-    fps = check_fps(fps)
+def check_base_scale(base_scale) -> float:
     if isinstance(base_scale, bool) or not isinstance(base_scale, (int, float)) or not math.isfinite(base_scale) \
             or base_scale < 1.0:
         raise ParameterError("--base-scale", "must be a number >= 1 (1: true scale)", base_scale)
-    logs, scenario, name, _ = _load(run)
+    return float(base_scale)
+
+
+def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=None, loaded=None):
+    """Builds the scene and records the animation on ``meshcat`` (a new ``Meshcat`` when
+    None); returns (meshcat, info dict: frames, t_end, base_scale, name). ``loaded``: what
+    ``_load(run)`` returned, when the caller has it already."""
+    from pydrake.geometry import Meshcat, Rgba
+
+    fps, base_scale = check_fps(fps), check_base_scale(base_scale)
+    logs, url, name, _ = loaded or _load(run)
     t = np.asarray(logs["t"], float)
     q = magnified_positions(np.asarray(logs["x"], float)[:, :14], float(base_scale))
     if meshcat is None:
@@ -153,7 +172,7 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
             meshcat = Meshcat()
         finally:
             drake_log.setLevel(level)
-    diagram, plant, bodies = _diagram(scenario.model.url, meshcat)
+    diagram, plant, bodies = _diagram(url, meshcat)
     ctx = diagram.CreateDefaultContext()
     times, qf = _frames(t, q, fps)
     idx = np.unique(np.r_[np.arange(0, len(t), max(1, int(math.ceil(len(t) / MAX_PATH_POINTS)))), len(t) - 1])
@@ -167,8 +186,10 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
     meshcat.SetCameraPose(target + direction * (2.1 * radius + 0.8), target)   # the base body reaches ~0.75 m below B0
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     port = diagram.get_input_port(0)
-    for tk, qk in zip(times, qf):
-        ctx.SetTime(float(tk))
+    for k, qk in enumerate(qf):
+        # Meshcat files a frame under floor(t·fps): at t = k/fps rounding can land it in
+        # frame k − 1, so publish a quarter frame in (the pose is the one at k/fps)
+        ctx.SetTime(times[0] + (k + 0.25) / fps)
         port.FixValue(ctx, qk)
         diagram.ForcedPublish(ctx)
     meshcat.StopRecording()
@@ -187,8 +208,9 @@ def title(info: dict) -> str:
 def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0) -> Path:
     """Writes the replay of ``run`` (a run folder or a ``RunResult``) as one self-contained
     HTML file (default ``RUN_DIR/replay.html``), atomically; returns its path."""
-    fps = check_fps(fps)
-    logs, scenario, name, folder = _load(run)   # bad input before anything is written
+    fps, base_scale = check_fps(fps), check_base_scale(base_scale)
+    loaded = _load(run)   # bad input before anything is written
+    folder = loaded[3]
     if out is None:
         if folder is None:
             raise ParameterError("--out", "is needed for a run that was not written to a folder")
@@ -198,16 +220,17 @@ def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base
         raise ParameterError("--out", "must be an .html file", str(out))
     from ffsm.diagrams.simulate import check_writable
     check_writable(out.parent, field="--out")
-    meshcat, info = record(run, fps=fps, base_scale=base_scale)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    meshcat, info = record(run, fps=fps, base_scale=base_scale, loaded=loaded)
     html = meshcat.StaticHtml()
+    del meshcat
+    _release()
     html = re.sub(r"<title>.*?</title>", f"<title>{_escape(title(info))}</title>", html, count=1, flags=re.S)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
     try:
         with os.fdopen(fd, "w") as f:
             f.write(html)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)   # mkstemp's 0600 otherwise
+        os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp's 0600 otherwise
         os.replace(tmp, out)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -222,14 +245,26 @@ def serve(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, stream=None
 
     from pydrake.geometry import Meshcat
     stream = stream or sys.stdout
-    _load(run)   # bad input before a server starts
-    meshcat, info = record(run, fps=fps, base_scale=base_scale, meshcat=Meshcat())
+    fps, base_scale = check_fps(fps), check_base_scale(base_scale)
+    loaded = _load(run)   # bad input before a server starts
+    meshcat, info = record(run, fps=fps, base_scale=base_scale, meshcat=Meshcat(), loaded=loaded)
     print(f"{title(info)}\nopen {meshcat.web_url()} (Ctrl-C to stop)", file=stream, flush=True)
     try:
         while True:
             time.sleep(0.5)
     except KeyboardInterrupt:
         return 0
+    finally:
+        del meshcat
+        _release()
+
+
+def _release() -> None:
+    """Frees the Meshcat server (and the diagram that holds it, a reference cycle) now, on this
+    thread: Drake's Meshcat aborts the process when it is destroyed on another thread, which
+    is where a later garbage collection may run (e.g. a Dask client's thread)."""
+    import gc
+    gc.collect()
 
 
 def _escape(text: str) -> str:

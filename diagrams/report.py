@@ -159,7 +159,12 @@ def write_replays(runs) -> dict:
     done = {}
     for key in REPLAYED:
         if key in runs and runs[key].usable:
-            path = replay(runs[key].outcome.out)
+            try:
+                path = replay(runs[key].outcome.out)
+            except Exception as err:  # the report matters more than its replays
+                print(f"ffsm reproduce: warning: no replay of {key} ({type(err).__name__}: "
+                      f"{' '.join(str(err).split())[:200]})", file=sys.stderr)
+                continue
             done[key] = f"runs/{Path(runs[key].outcome.out).name}/{path.name}"
     return done
 

@@ -11,6 +11,7 @@ LeafSystems). Every failure is a ``ParameterError`` (a ``ValueError``).
 
 import dataclasses as dc
 import math
+import re
 import typing
 from pathlib import Path
 from typing import Any, Optional
@@ -25,7 +26,7 @@ from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
                                  PPCParams, check_initial_error, check_raw, check_sampling,
                                  dataclass_fields, finite, is_dataclass_type, positive, vector)
-from ffsm.systems.registry import SHIPPED, resolve_kind
+from ffsm.systems.registry import SHIPPED, resolve_kind, validated
 from ffsm.systems.trajectory import TrajectoryConfig
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
@@ -155,7 +156,8 @@ class Scenario:
         if cfg.target_realtime_rate != 0.0:
             raise ParameterError("simulator_config.target_realtime_rate", "must be 0 (run as fast as possible)",
                                  cfg.target_realtime_rate)
-        if self.controller.kind == "proposed" and self.controller.proposed.ppc_term:
+        law = self.controller_params(kind)
+        if isinstance(law, PPCParams) and law.ppc_term:   # the barrier needs |e1(0)| < ρ(0), by any name
             qd0 = self.trajectory.evaluate(t0)[0]
             e1_0 = np.asarray(self.initial.q, float) - qd0
             check_initial_error("initial.q", e1_0, np.full(7, float(bound_rho(self.bound, t0))))
@@ -172,9 +174,7 @@ class Scenario:
         if not isinstance(p, kind.params_type):
             raise ParameterError("controller.params", f"must be a {kind.params_type.__name__} (or a mapping of its "
                                  "fields)", type(p).__name__)
-        if hasattr(p, "validate"):
-            p.validate("controller.params.")
-        return p
+        return validated(p, "controller.params.")
 
     def to_yaml(self) -> str:
         params = self.controller.params
@@ -296,7 +296,7 @@ def load_raw(name_or_path: str | Path, _seen=()) -> dict:
         parent.pop("name", None)
         parent.pop("description", None)
         raw = _merge(parent, raw)
-    raw.setdefault("name", path.stem)
+    raw.setdefault("name", re.sub(r"[^A-Za-z0-9_-]+", "-", path.stem).strip("-") or "custom")
     return raw
 
 
@@ -308,9 +308,9 @@ def load_scenario(name_or_path: str | Path = "healthy-proposed", overrides: dict
 
 
 def _plain(value):
-    """numpy scalars and arrays as Python numbers and lists (for yaml_dump)."""
+    """numpy scalars and arrays as Python numbers and lists, keys as strings (for yaml_dump)."""
     if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
+        return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
     if isinstance(value, np.ndarray):
@@ -322,6 +322,10 @@ def _plain(value):
 
 def scenario_from_dict(raw: dict) -> Scenario:
     raw = dict(raw)
+    traj = raw.get("trajectory")
+    if isinstance(traj, dict) and isinstance(traj.get("file"), str) and traj["file"] \
+            and not Path(traj["file"]).is_absolute():   # from --set or a sweep: relative to this directory
+        raw["trajectory"] = {**traj, "file": str(Path(traj["file"]).resolve())}
     controller = dict(raw.get("controller") or {}) if isinstance(raw.get("controller"), dict) else raw.get("controller")
     params = None
     if isinstance(controller, dict) and "params" in controller:  # typed by the kind, loaded in validate

@@ -12,6 +12,7 @@ import json
 import os
 import shutil
 import signal
+import sys
 import tempfile
 import threading
 import time
@@ -222,7 +223,11 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
             plots_mod.plot_run(result.scenario, result.logs, tmp)
         if replay and len(result.logs["t"]):
             from ffsm.diagrams.replay import replay as write_replay
-            write_replay(result, tmp / "replay.html")
+            try:
+                write_replay(result, tmp / "replay.html")
+            except Exception as err:  # e.g. no free port for Meshcat: the run itself stays
+                print(f"ffsm: warning: no replay.html ({type(err).__name__}: {' '.join(str(err).split())[:200]})",
+                      file=sys.stderr)
         if out.exists():
             aside = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
             os.replace(out, aside / out.name)

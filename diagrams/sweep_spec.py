@@ -44,8 +44,8 @@ from typing import Optional
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load
 
-from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _parse_override, apply_overrides, key_path,
-                                    load_raw, resolve, scenario_from_dict)
+from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _parse_override, _plain, apply_overrides,
+                                    key_path, load_raw, resolve, scenario_from_dict)
 from ffsm.systems.params import ParameterError
 
 STUDY_DIR = Path(__file__).resolve().parent / "studies"
@@ -84,16 +84,6 @@ class SweepSpec:
     def to_yaml(self) -> str:
         data = {k: getattr(self, k) for k in SPEC_KEYS if getattr(self, k) not in (None, {}, "")}
         return yaml_dump(_plain(data))
-
-
-def _plain(value):
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 # ---------------------------------------------------------------------- loading
@@ -343,7 +333,20 @@ def case_id(scenario: Scenario) -> str:
     for kind in CONTROLLER_KINDS:
         if kind != raw["controller"]["kind"]:
             raw["controller"].pop(kind, None)
+    traj = raw.get("trajectory", {})
+    kind = traj.get("kind", "exponential")
+    for key in UNUSED_TRAJECTORY_FIELDS[kind]:
+        traj.pop(key, None)
+    if kind == "file":  # the samples, not where they are kept
+        traj["file"] = hashlib.sha256(Path(scenario.trajectory.file).read_bytes()).hexdigest()
     return hashlib.sha256(yaml_dump(raw).encode()).hexdigest()[:12]
+
+
+#: per trajectory kind, the fields it does not read (left out of a case id; the exponential
+#: kind's id is the one it had before the other kinds existed)
+UNUSED_TRAJECTORY_FIELDS = {"exponential": ("kind", "times", "positions", "file", "end_velocity"),
+                            "waypoints": ("offset", "rate", "amplitude", "file"),
+                            "file": ("offset", "rate", "amplitude", "times", "positions")}
 
 
 def expand(spec: SweepSpec) -> list[Case]:

@@ -171,6 +171,9 @@ class JointSpaceController(LeafSystem):
         ``compute`` left them out, ``bound_crossed`` set and a non-finite u_c guarded."""
         if isinstance(law, dict):
             law = SimpleNamespace(**law)
+        if np.shape(getattr(law, "u_c", None)) != (N_JOINTS,):
+            raise ValueError(f"{type(self).__name__}.compute must return u_c of 7 numbers "
+                             f"(got {type(law).__name__} with u_c of shape {np.shape(getattr(law, 'u_c', None))})")
         if not (hasattr(law, "e1") and hasattr(law, "z")):
             _, _, e1, _, z = self.errors(inputs[0], inputs[1], inputs[2], inputs[4])
             law.e1, law.z = getattr(law, "e1", e1), getattr(law, "z", z)

@@ -56,10 +56,7 @@ class ControllerKind:
 
     def params_from(self, raw: dict | None, prefix: str):
         """The kind's parameter dataclass from a raw mapping, validated (``prefix`` names the fields)."""
-        params = load_params(self.params_type, raw or {}, prefix)
-        if hasattr(params, "validate"):
-            params.validate(prefix)
-        return params
+        return validated(load_params(self.params_type, raw or {}, prefix), prefix)
 
 
 _REGISTRY: dict[str, ControllerKind] = {}
@@ -97,6 +94,10 @@ def _from_import_path(path: str) -> type:
     module, _, attr = path.partition(":")
     if not module or not attr:
         raise ParameterError("controller.kind", "an import path is package.module:Class", path)
+    import os
+    import sys
+    if os.getcwd() not in sys.path and "" not in sys.path:
+        sys.path.append(os.getcwd())   # as `python -m` has it, so that `ffsm` and `python3 -m ffsm.diagrams` agree
     try:
         mod = importlib.import_module(module)
     except Exception as err:  # ModuleNotFoundError, or the module's own error
@@ -153,13 +154,46 @@ def kinds() -> list[ControllerKind]:
     return out
 
 
+def validated(params, prefix: str):
+    """``params.validate(prefix)`` when it has one; a user's ValueError or TypeError there
+    becomes the same one-line ParameterError (named by ``prefix``) as the shipped rules'."""
+    if hasattr(params, "validate"):
+        try:
+            params.validate(prefix)
+        except ParameterError:
+            raise
+        except (ValueError, TypeError) as err:
+            raise ParameterError(prefix.rstrip("."), " ".join(str(err).split())[:200]) from None
+    return params
+
+
+def construct(kind: ControllerKind, params, **kwargs):
+    """``kind.cls(params, **kwargs)``; a constructor that does not take that form is named."""
+    try:
+        return kind.cls(params, **kwargs)
+    except ParameterError:
+        raise
+    except (TypeError, ValueError) as err:
+        raise ParameterError("controller.kind", f"{kind.cls.__name__}(params, *, nominal, sample_period, "
+                             f"compute_delay) failed ({type(err).__name__}: {' '.join(str(err).split())[:160]})",
+                             kind.name) from None
+
+
 def load_params(schema: type, raw: dict, prefix: str):
     """``schema`` (a dataclass) from the raw mapping, with the scenario's typed loader and
     its one-line messages (unknown key, wrong type) naming ``prefix`` + field."""
     from pydrake.common.yaml import yaml_dump, yaml_load_typed
 
     check_raw(prefix.rstrip("."), raw, schema)
+    required = [f.name for f in dc.fields(schema) if f.default is dc.MISSING and f.default_factory is dc.MISSING]
+    missing = [name for name in required if name not in raw]
+    if missing:
+        raise ParameterError(prefix + missing[0], f"must be given ({schema.__name__} has no default for it)")
     try:
-        return yaml_load_typed(schema=schema, data=yaml_dump(raw), defaults=schema())
+        # the fields without a default start from the raw values (their types checked above)
+        defaults = schema(**{name: raw[name] for name in required})
+        return yaml_load_typed(schema=schema, data=yaml_dump(raw), defaults=defaults)
+    except ParameterError:
+        raise
     except Exception as err:  # the walk should have caught it; keep one line anyway
-        raise ParameterError(prefix.rstrip("."), str(err).splitlines()[0]) from None
+        raise ParameterError(prefix.rstrip("."), " ".join(str(err).split())[:200]) from None

@@ -99,11 +99,14 @@ class TrajectoryConfig(ExponentialTrajectory):
     def spline(self, prefix: str = "trajectory.") -> PiecewisePolynomial:
         """The Drake ``PiecewisePolynomial`` of q_d (waypoints, file), q̈_d checked finite."""
         t, q, field = self.samples(prefix)
-        if self.end_velocity == "zero":
-            zero = np.zeros((N_JOINTS, 1))
-            pp = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, zero, zero)
-        else:
-            pp = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, False)
+        try:
+            if self.end_velocity == "zero":
+                zero = np.zeros((N_JOINTS, 1))
+                pp = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, zero, zero)
+            else:
+                pp = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, False)
+        except RuntimeError as err:  # e.g. samples closer in time than Drake's spline accepts
+            raise ParameterError(field, f"cannot be splined ({' '.join(str(err).split())[:160]})") from None
         acc = pp.derivative(2)
         if not all(np.all(np.isfinite(acc.value(ti))) for ti in t):
             raise ParameterError(field, "gives a non-finite q̈_d (samples too close in time?)")
@@ -134,9 +137,15 @@ def read_trajectory_file(path: str, field: str = "trajectory.file") -> tuple[np.
         if missing:
             raise ParameterError(field, f"the .npz has no array {', '.join(missing)} (needs t (N) and q (N x 7))",
                                  path)
-        t, q = np.asarray(data["t"], float).reshape(-1), np.asarray(data["q"], float)
+        try:
+            t, q = np.asarray(data["t"], float).reshape(-1), np.asarray(data["q"], float)
+        except (TypeError, ValueError):
+            raise ParameterError(field, "the .npz arrays t and q must hold numbers", path) from None
     elif p.suffix == ".csv":
-        lines = [ln for ln in p.read_text().splitlines() if ln.strip()]
+        try:
+            lines = [ln for ln in p.read_text().splitlines() if ln.strip()]
+        except UnicodeDecodeError:
+            raise ParameterError(field, "the .csv is not text", path) from None
         if lines and not _numeric(lines[0].split(",")[0]):
             lines = lines[1:]  # a header
         try:

@@ -36,3 +36,18 @@ class IntegralComputedTorque(JointSpaceController):
 
     def state_derivative(self, law, xc, delta_c):
         return law.e1_for_state
+
+
+@dc.dataclass
+class RequiredParams:
+    gain: float            # no default: must be given in controller.params
+    Kd: float = 20.0
+
+
+class RequiredGain(IntegralComputedTorque):
+    """The same law with a parameter that has no default."""
+
+    Params = RequiredParams
+
+    def __init__(self, params, **kwargs):
+        super().__init__(IntegralParams(Kp=params.gain, Kd=params.Kd), **kwargs)

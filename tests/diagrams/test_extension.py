@@ -36,7 +36,8 @@ def test_import_path_kind_runs_through_ffsm_run(user_path, tmp_path, capsys):
     trapezoid = np.concatenate([np.zeros((1, 7)), np.cumsum(0.5 * (e1[1:] + e1[:-1]) * np.diff(t)[:, None], 0)])
     assert_allclose(xi, trapezoid, atol=2e-7)          # 1 ms trapezoid error ~ h² |ë1| t / 12
     assert np.abs(xi[-1]).min() > 1e-3                  # a real integral, not zeros
-    assert_allclose(L["z"], L["e1"] / L["rho"], rtol=1e-12)   # the base filled e1 and z
+    assert_allclose(L["e1"], L["x"][:, 7:14] - L["qd"], atol=1e-15)   # the base filled e1 and z
+    assert_allclose(L["z"], L["e1"] / L["rho"], rtol=1e-12)
 
 
 def test_import_path_kind_in_a_two_case_sweep(user_path, dask_client, tmp_path):
@@ -66,6 +67,53 @@ def test_user_params_validated_like_shipped_ones(user_path, tmp_path, capsys, ov
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_user_kind_sampled_at_200_hz(user_path):
+    """controller.sample_period works for a user's kind with no code of its own: the law once
+    per sample (plus the initial one), its command held between samples."""
+    s = load_scenario("saturated-ftsmc", {"horizon": 0.05, "controller.kind": USER_KIND,
+                                          "controller.sample_period": 5e-3})
+    r = simulate(s, handle_sigint=False)
+    assert r.ok and r.metrics["simulator"]["samples"] == 10
+    assert r.metrics["simulator"]["law_evaluations"] == 11
+    # the 1 ms log holds each command for five log samples; Drake publishes the log at kT
+    # before the update at kT, so a new command shows from kT + 1 ms (k = 1 … 9 within 0.05 s)
+    t, u = r.logs["t"], r.logs["u_c"]
+    changed = t[1:][np.any(np.diff(u, axis=0) != 0, axis=1)]
+    assert_allclose(changed, 5e-3 * np.arange(1, 10) + 1e-3, atol=1e-9)
+
+
+def test_register_and_a_broken_entry_point(monkeypatch):
+    from ffsm.systems import registry
+    from ffsm.systems.examples.computed_torque import ComputedTorqueController
+
+    class Broken:
+        name, value, dist = "broken-ctl", "nowhere.module:X", None
+
+        def load(self):
+            raise ImportError("No module named 'nowhere'")
+    monkeypatch.setattr(registry, "_entry_points", lambda: {"broken-ctl": Broken()})
+    monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
+    with pytest.raises(ParameterError, match=r"controller.kind: entry point 'broken-ctl' of an installed package "
+                                             r"\(nowhere.module:X\) cannot be loaded \(ImportError"):
+        registry.resolve_kind("broken-ctl")
+    listed = {k.name: k for k in registry.kinds()}
+    assert listed["broken-ctl"].source == "broken entry point" and "cannot be loaded" in listed["broken-ctl"].summary
+    registry.register("my-ct", ComputedTorqueController)
+    s = load_scenario("saturated-ftsmc", {"horizon": 0.01, "controller.kind": "my-ct", "controller.params.Kp":
+                                          "[50, 50, 50, 50, 50, 50, 50]"})
+    assert s.controller.params.Kp == [50.0] * 7 and registry.resolve_kind("my-ct").source == "registered"
+
+
+def test_params_without_defaults_must_be_given(user_path, capsys, tmp_path):
+    s = load_scenario("saturated-ftsmc", {"controller.kind": "user_controller:RequiredGain",
+                                          "controller.params.gain": "40"})
+    assert s.controller.params.gain == 40.0 and s.controller.params.Kd == 20.0
+    assert main(["run", "saturated-ftsmc", "--out", str(tmp_path / "o"), "--set",
+                 "controller.kind=user_controller:RequiredGain"]) == 2
+    err = capsys.readouterr().err
+    assert "controller.params.gain: must be given (RequiredParams has no default for it)" in err, err
 
 
 def test_registered_and_bad_kinds():

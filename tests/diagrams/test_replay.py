@@ -94,12 +94,45 @@ def test_base_magnification_moves_the_base_k_times(half_second_run, tmp_path):
     html = out.read_text()
     assert "base displacement and rotation magnified 100x about the start" in html
     (anim,) = [c for c in meshcat_commands(html) if c.get("type") == "set_animation"]
-    (b0,) = [a for a in anim["animations"] if a["path"].endswith("/B0")]
-    pos = {t["name"]: t["keys"] for t in b0["clip"]["tracks"]}[".position"]
+    tracks = {a["path"].rsplit("/", 1)[-1]: {t["name"]: t["keys"] for t in a["clip"]["tracks"]}
+              for a in anim["animations"]}
     L = np.load(half_second_run / "log.npz")
-    p0, p_end = L["x"][0, 4:7], L["x"][-1, 4:7]
+    x0, x1 = L["x"][0], L["x"][-1]
+    p0, p_end = x0[4:7], x1[4:7]
     assert np.linalg.norm(p_end - p0) > 1e-6
-    assert_allclose(np.array(pos[-1]["value"]) - p0, 100 * (p_end - p0), rtol=1e-6, atol=1e-9)
+    assert_allclose(np.array(tracks["B0"][".position"][-1]["value"]) - p0, 100 * (p_end - p0), rtol=1e-6,
+                    atol=1e-9)
+    # the base's rotation from its start: 100 × the logged angle about the same axis
+    R0, R1 = (quat_xyzw_to_matrix(list(x[1:4]) + [x[0]]) for x in (x0, x1))
+    angle = lambda R: np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1))  # noqa: E731
+    R1_shown = quat_xyzw_to_matrix(tracks["B0"][".quaternion"][-1]["value"])
+    assert angle(R1 @ R0.T) > 1e-5
+    assert_allclose(angle(R1_shown @ R0.T), 100 * angle(R1 @ R0.T), rtol=1e-6)
+    # the joints stay true: B7's pose relative to B0 is the logged one
+    def relative(tr, k):
+        R = quat_xyzw_to_matrix(tr[".quaternion"][k]["value"])
+        return R, np.array(tr[".position"][k]["value"])
+    (Rb, pb), (R7, p7) = relative(tracks["B0"], -1), relative(tracks["B7"], -1)
+    (Rb_log, pb_log), (R7_log, p7_log) = pinocchio_pose(x1, "B0")[::-1], pinocchio_pose(x1, "B7")[::-1]
+    assert_allclose(Rb.T @ R7, Rb_log.T @ R7_log, atol=1e-6)
+    assert_allclose(Rb.T @ (p7 - pb), Rb_log.T @ (p7_log - pb_log), atol=1e-6)
+
+
+def test_frames_land_in_their_own_slot_and_quaternions_stay_continuous(half_second_run, tmp_path):
+    """90 fps over 0.3 s: 28 frames, one key per frame index (k/fps can round below k);
+    a log whose quaternion flips sign between samples interpolates through the rotation."""
+    from ffsm.diagrams.replay import _frames
+    out = tmp_path / "r90.html"
+    assert main(["replay", str(half_second_run), "--out", str(out), "--fps", "90"]) == 0
+    (anim,) = [c for c in meshcat_commands(out.read_text()) if c.get("type") == "set_animation"]
+    (b7,) = [a for a in anim["animations"] if a["path"].endswith("/B7")]
+    assert [k["time"] for k in b7["clip"]["tracks"][0]["keys"]] == list(range(46))   # 0.5 s × 90 + 1
+    t = np.array([0.0, 1.0])
+    q = np.zeros((2, 14))
+    q[0, :4] = [np.cos(0.1), np.sin(0.1), 0, 0]
+    q[1, :4] = -np.array([np.cos(0.2), np.sin(0.2), 0, 0])     # the same rotation as +(cos .2, sin .2)
+    _, qf = _frames(t, q, 2.0)
+    assert_allclose(qf[1, :4], [np.cos(0.15), np.sin(0.15), 0, 0], atol=1e-12)   # the half-way rotation
 
 
 def test_a_stopped_run_replays_to_where_it_stopped(tmp_path):
@@ -130,12 +163,16 @@ def test_bad_input_exit_2_one_line_nothing_written(half_second_run, tmp_path, ca
              ([str(half_second_run), "--fps", "nan"], "--fps: must be a number in (0, 1000]"),
              ([str(half_second_run), "--base-scale", "0.5"], "--base-scale: must be a number >= 1"),
              ([str(half_second_run), "--out", str(tmp_path / "r.txt")], "--out: must be an .html file")]
+    default = half_second_run / "replay.html"   # where a bad --fps or --base-scale would write
+    stamp = default.stat().st_mtime_ns
     for args, message in cases:
         before = sorted(p.name for p in tmp_path.rglob("*"))
         assert main(["replay", *args]) == 2
         err = capsys.readouterr().err
         assert message in err and err.count("\n") == 1, err
         assert sorted(p.name for p in tmp_path.rglob("*")) == before   # nothing written
+        assert default.stat().st_mtime_ns == stamp and sorted(p.name for p in half_second_run.iterdir()) == \
+            ["log.npz", "metrics.json", "replay.html", "scenario.yaml"]
 
 
 def test_meshcat_serves_live_and_prints_the_url(half_second_run, monkeypatch, capsys):

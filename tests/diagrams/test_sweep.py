@@ -257,3 +257,25 @@ def _default_sigint():
     KeyboardInterrupt, as a terminal's Ctrl-C would."""
     import signal as _signal
     _signal.signal(_signal.SIGINT, _signal.SIG_DFL)
+
+
+def test_case_ids_ignore_unused_trajectory_fields_and_hash_file_contents(tmp_path):
+    """A case id is the case, not its spelling: the exponential kind's id does not see the
+    waypoint/file fields it does not read (so ids made before those fields existed still
+    resume), and a file trajectory's id follows the file's bytes, not its path."""
+    from ffsm.diagrams.sweep_spec import case_id
+    base = load_scenario("healthy-afsmtc")
+    same = load_scenario("healthy-afsmtc", {"trajectory.times": "[0, 1]", "trajectory.end_velocity": "not_a_knot"})
+    assert case_id(base) == case_id(same)
+    assert case_id(base) != case_id(load_scenario("healthy-afsmtc", {"trajectory.rate": "[1.0, 2.0, 3.5]"}))
+    q0 = [0.0, 1.0471976, 0.0, 0.7853982, 0.7853982, 0.0, 0.5235988]
+    rows = "\n".join(",".join(str(v) for v in (t, *q0)) for t in (0.0, 1.0, 2.0))
+    (tmp_path / "a").mkdir()
+    for p in (tmp_path / "one.csv", tmp_path / "a" / "two.csv"):
+        p.write_text(rows + "\n")
+    ids = [case_id(load_scenario("healthy-afsmtc", {"trajectory.kind": "file", "trajectory.file": str(p)}))
+           for p in (tmp_path / "one.csv", tmp_path / "a" / "two.csv")]
+    assert ids[0] == ids[1]
+    (tmp_path / "one.csv").write_text(rows.replace("2.0,", "2.5,", 1) + "\n")
+    assert case_id(load_scenario("healthy-afsmtc", {"trajectory.kind": "file",
+                                                    "trajectory.file": str(tmp_path / "one.csv")})) != ids[0]

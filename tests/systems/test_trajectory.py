@@ -192,11 +192,13 @@ def test_bad_trajectory_files_exit_2_naming_the_field(tmp_path, capsys, content,
     assert not (tmp_path / "o").exists()
 
 
-def test_waypoints_start_checked_against_rho0(capsys):
+def test_waypoints_start_checked_against_rho0(tmp_path, capsys):
     """The initial error must lie inside ρ(0) for the proposed controller (its barrier)."""
     from ffsm.diagrams.cli import main
     far = [[0.5, 1.05, 0.0, 0.79, 0.79, 0.0, 0.52], [0.5, 1.05, 0.0, 0.79, 0.79, 0.0, 0.52]]
-    code = main(["run", "healthy-proposed", "--set", "trajectory.kind=waypoints", "--set", "trajectory.times=[0, 1]",
+    code = main(["run", "healthy-proposed", "--horizon", "0.01", "--out", str(tmp_path / "o"),
+                 "--set", "trajectory.kind=waypoints", "--set", "trajectory.times=[0, 1]",
                  "--set", f"trajectory.positions={far}"])
     err = capsys.readouterr().err
-    assert code == 2 and "initial.q" in err, err
+    assert code == 2 and "initial.q" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "o").exists()
