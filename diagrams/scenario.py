@@ -113,9 +113,9 @@ class Scenario:
             if self.controller.params is not None:
                 raise ParameterError("controller.params", f"is for kinds that are not shipped; the parameters of "
                                      f"{kind.name} are in controller.{kind.name}")
-            getattr(self.controller, kind.name).validate(f"controller.{kind.name}.")
+            law = getattr(self.controller, kind.name).validate(f"controller.{kind.name}.")
         else:
-            self.controller.params = self.controller_params(kind)
+            law = self.controller.params = self.controller_params(kind)
         T = self.controller.sample_period
         check_sampling(T, self.controller.compute_delay)
         if T is not None and T > self.horizon:
@@ -156,7 +156,6 @@ class Scenario:
         if cfg.target_realtime_rate != 0.0:
             raise ParameterError("simulator_config.target_realtime_rate", "must be 0 (run as fast as possible)",
                                  cfg.target_realtime_rate)
-        law = self.controller_params(kind)
         if isinstance(law, PPCParams) and law.ppc_term:   # the barrier needs |e1(0)| < ρ(0), by any name
             qd0 = self.trajectory.evaluate(t0)[0]
             e1_0 = np.asarray(self.initial.q, float) - qd0

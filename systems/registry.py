@@ -17,6 +17,7 @@ Every failure is a one-line :class:`ParameterError` naming ``controller.kind``.
 from __future__ import annotations
 
 import dataclasses as dc
+import functools
 import importlib
 import importlib.metadata
 
@@ -60,6 +61,7 @@ class ControllerKind:
 
 
 _REGISTRY: dict[str, ControllerKind] = {}
+_FROM_ENTRY_POINTS: dict[str, ControllerKind] = {}   # loaded once per process
 
 
 def check_kind_class(cls, name: str) -> None:
@@ -86,7 +88,10 @@ def _load_shipped() -> None:
         importlib.import_module(module)
 
 
+@functools.lru_cache(maxsize=1)
 def _entry_points() -> dict:
+    """The group's entry points, read once per process (a scan of every installed package's
+    metadata, ~4 ms: a sweep validates every case)."""
     return {ep.name: ep for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
 
 
@@ -119,17 +124,20 @@ def resolve_kind(name: str) -> ControllerKind:
     _load_shipped()
     if name in _REGISTRY:
         return _REGISTRY[name]
+    if name in _FROM_ENTRY_POINTS:
+        return _FROM_ENTRY_POINTS[name]
     eps = _entry_points()
     if name in eps:
         ep = eps[name]
         dist = getattr(getattr(ep, "dist", None), "name", "an installed package")
         try:
-            cls = ep.load()
+            cls = ep.load()   # cached by importlib once imported
         except Exception as err:
             raise ParameterError("controller.kind", f"entry point {name!r} of {dist} ({ep.value}) cannot be "
                                  f"loaded ({type(err).__name__}: {' '.join(str(err).split())[:160]})", name) from None
         check_kind_class(cls, name)
-        return ControllerKind(name, cls, f"entry point of {dist}")
+        kind = _FROM_ENTRY_POINTS[name] = ControllerKind(name, cls, f"entry point of {dist}")
+        return kind
     if ":" in name:
         cls = _from_import_path(name)
         check_kind_class(cls, name)

@@ -93,7 +93,7 @@ def test_register_and_a_broken_entry_point(monkeypatch):
 
         def load(self):
             raise ImportError("No module named 'nowhere'")
-    monkeypatch.setattr(registry, "_entry_points", lambda: {"broken-ctl": Broken()})
+    monkeypatch.setattr(registry, "_entry_points", lambda: {"broken-ctl": Broken()})   # the cached scan, replaced
     monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
     with pytest.raises(ParameterError, match=r"controller.kind: entry point 'broken-ctl' of an installed package "
                                              r"\(nowhere.module:X\) cannot be loaded \(ImportError"):
