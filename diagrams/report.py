@@ -431,14 +431,17 @@ def alternative_readings(runs) -> list[str]:
 
 
 def load_treatment_study(folder):
-    """The summary of the barrier-treatment study (``ffsm sweep barrier-margin``)."""
+    """The summary of the barrier-treatment study (``ffsm sweep barrier-margin``): its
+    summary.parquet, or summary.csv (what the shipped results in diagrams/studies/results keep)."""
     import pandas as pd
     folder = Path(folder)
-    path = folder / "summary.parquet"
-    if not path.is_file():
+    if (folder / "summary.parquet").is_file():
+        df = pd.read_parquet(folder / "summary.parquet")
+    elif (folder / "summary.csv").is_file():
+        df = pd.read_csv(folder / "summary.csv")
+    else:
         raise ParameterError("--study", "must be the output folder of `ffsm sweep barrier-margin` "
-                             "(no summary.parquet there)", str(folder))
-    df = pd.read_parquet(path)
+                             "(no summary.parquet or summary.csv there)", str(folder))
     if TREATMENT_KEY not in df.columns:
         raise ParameterError("--study", f"its summary has no column {TREATMENT_KEY}: not the treatment study",
                              str(folder))

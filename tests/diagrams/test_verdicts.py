@@ -136,3 +136,18 @@ def test_half_peak_rule_on_a_short_healthy_run(tmp_path):
     written = load(str(tmp_path / "scen" / "halfpeak-anftsmc.yaml"))
     assert written.actuators.u_max == got and written.controller.kind == "anftsmc"
     assert written.simulator_config.accuracy == 1e-6 and r.ok
+
+
+def test_treatment_study_loads_from_the_shipped_csv(tmp_path):
+    """`--study diagrams/studies/results/barrier-margin` (the shipped results keep summary.csv):
+    the six margins of the study for each of the five runs that read the margin."""
+    from pathlib import Path
+
+    from ffsm.diagrams.report import TREATED, load_treatment_study
+    from ffsm.systems.params import ParameterError
+    df = load_treatment_study(Path(__file__).resolve().parents[2] / "diagrams" / "studies" / "results"
+                              / "barrier-margin")
+    assert sorted(df[TREATMENT_KEY].unique()) == [1e-6, 3e-6, 5e-6, 1e-5, 1e-4, 1e-3]
+    assert sorted(df["variant"].unique()) == sorted(TREATED) and len(df) == 30
+    with pytest.raises(ParameterError, match="--study: must be the output folder"):
+        load_treatment_study(tmp_path)
