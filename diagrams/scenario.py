@@ -10,7 +10,6 @@ LeafSystems). Every failure is a ``ParameterError`` (a ``ValueError``).
 
 
 import dataclasses as dc
-import math
 import re
 import typing
 from pathlib import Path

@@ -9,5 +9,6 @@ from ffsm.systems.disturbance import Disturbance, Disturbance_  # noqa: F401
 from ffsm.systems.params import (ActuatorParams, BoundParams, DisturbanceParams, ParameterError,  # noqa: F401
                                  PPCParams, SurfaceParams)
 from ffsm.systems.ppc_controller import FixedTimePPCController  # noqa: F401
+from ffsm.systems.registry import kinds, register, resolve_kind  # noqa: F401
 from ffsm.systems.saturation import ActuatorSaturation, ActuatorSaturation_  # noqa: F401
-from ffsm.systems.trajectory import DesiredTrajectory, ExponentialTrajectory  # noqa: F401
+from ffsm.systems.trajectory import DesiredTrajectory, ExponentialTrajectory, TrajectoryConfig  # noqa: F401
