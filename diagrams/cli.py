@@ -204,7 +204,7 @@ def cmd_reproduce(args) -> int:
     from ffsm.diagrams.report import reproduce
     _check_workers("--jobs", args.jobs)
     return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon, check_accuracy=args.check_accuracy,
-                     overrides=_overrides(argparse.Namespace(set=args.set)), run_plots=not args.no_run_plots,
+                     overrides=_overrides(argparse.Namespace(set=args.set)), run_plots=not args.no_run_plots, figures=not args.no_figures,
                      study=Path(args.study) if args.study else None, scheduler=args.scheduler, only=args.only)
 
 
@@ -292,6 +292,8 @@ def make_parser() -> argparse.ArgumentParser:
                    help="run only this run of the reproduction (repeatable; the report then has gaps)")
     p.add_argument("--no-run-plots", action="store_true",
                    help="no PNGs in each run's folder (the report's figures are drawn from the logs anyway)")
+    p.add_argument("--no-figures", action="store_true",
+                   help="no figures in the report (tables, verdicts and replays only; faster)")
     p.set_defaults(func=cmd_reproduce)
 
     p = sub.add_parser("bench", help="time scenarios in fresh processes (a benchmark, not a test)")

@@ -104,7 +104,7 @@ def reproduction_runs(overrides: dict, check_accuracy: bool) -> list[tuple[str, 
 def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
               check_accuracy: bool = False, overrides: dict | None = None, run_plots: bool = True,
               study: Path | None = None, scheduler: str | None = None, client=None,
-              only: list[str] | None = None) -> int:
+              only: list[str] | None = None, figures: bool = True) -> int:
     """Runs the whole reproduction on the sweep engine (a Dask LocalCluster of ``jobs``
     workers, or ``scheduler``) and writes report.md/.html. Returns 0 when every run reached
     its horizon, 3 when one failed, 130 when interrupted."""
@@ -143,9 +143,9 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     if interrupted:
         print("ffsm reproduce: interrupted; no report written", flush=True)
         return 130
-    figures = make_figures(runs, out / "figures")
+    drawn = make_figures(runs, out / "figures") if figures else None
     replays = write_replays(runs)
-    md = write_markdown(runs, figures, horizon, check_accuracy, treatment, replays)
+    md = write_markdown(runs, drawn, horizon, check_accuracy, treatment, replays)
     _atomic_write(out / "report.md", md)
     _atomic_write(out / "report.html", markdown_to_html(md, title="ffsm: reproduction of Section 4"))
     print(f"wrote {out / 'report.md'} and {out / 'report.html'}")
@@ -673,7 +673,10 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
         add("")
     add("## Figures")
     add("")
-    for name in figures.values():
+    if figures is None:
+        add("(not drawn: `--no-figures`)")
+        add("")
+    for name in (figures or {}).values():
         add(f"![{name}](figures/{name})")
         add("")
     return "\n".join(L) + "\n"

@@ -48,7 +48,7 @@ def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     engine, 0.1 s, no per-run PNGs: all complete, so exit 0."""
     from ffsm.diagrams.report import reproduce
     out = tmp_path / "rep"
-    assert reproduce(out, horizon=0.1, run_plots=False, client=dask_client) == 0
+    assert reproduce(out, horizon=0.1, run_plots=False, client=dask_client, figures=False) == 0
     md = (out / "report.md").read_text()
     for section in ("## Runs", "## Claims of Section 4", "## Tables 4-6", "### IAE", "### ITAE", "### EC",
                     "## FTSMC readings", "## Settling-time bounds", "## Reading choices", "## Figures"):
@@ -63,19 +63,12 @@ def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     assert claims.count("held over the whole horizon at accuracy 1e-05 only (--check-accuracy") == 1, claims
     assert "44.6329" in md and "845770" in md  # the paper's numbers beside ours
     assert "T_s ≤ 5.0947 s" in md
-    figs = {p.name for p in (out / "figures").iterdir()}
-    for f in ("fig05_06_position_errors.png", "fig09_10_saturation_compensator.png", "fig13_torques.png",
-              "halfpeak_position_errors.png"):
-        assert f in figs and f in md
+    assert not (out / "figures").exists() and "(not drawn: `--no-figures`)" in md   # drawn in the next test
     html = (out / "report.html").read_text()
     # every Markdown table is an HTML table with as many rows
     tables = [t for t in md.split("\n\n") if t.startswith("|")]
     assert html.count("<table>") == len(tables) > 5
     assert html.count("<tr>") == sum(t.count("\n") + 1 - 1 for t in tables)
-    assert 'src="figures/fig13_torques.png"' in html
-    import re
-    srcs = re.findall(r'<img src="([^"]+)"', html)
-    assert len(srcs) == len(figs) and all((out / src).is_file() for src in srcs)  # every image resolves
     runs = {p.name for p in (out / "runs").iterdir()}
     assert {"healthy-proposed", "halfpeak-anftsmc", "saturated-ftsmc-u2-abs", "saturated-computed-torque"} <= runs
     assert len(runs) == 13 and "## Beyond the paper" in md
@@ -110,6 +103,13 @@ def test_reproduce_exit_codes(tmp_path, capsys, monkeypatch):
                      "--set", "on_bound_violation=stop", "--no-run-plots"]) == 3
     md = (out / "report.md").read_text()
     assert "| healthy-afsmtc | stopped at t = 0.2" in md and "prescribed bound crossed" in md
+    # the figures of the runs there are (this one's: Figs. 5-8), each an image of the HTML that resolves
+    figs = {p.name for p in (out / "figures").iterdir()}
+    assert figs == {"fig05_06_position_errors.png", "fig07_velocity_errors.png", "fig08_torques.png"}
+    assert all(f"](figures/{f})" in md for f in figs)
+    import re
+    srcs = re.findall(r'<img src="([^"]+)"', (out / "report.html").read_text())
+    assert sorted(srcs) == sorted(f"figures/{f}" for f in figs) and all((out / src).is_file() for src in srcs)
     assert cli.main(["reproduce", "--out", str(tmp_path / "x"), "--only", "nope"]) == 2
     assert "--only: must name runs of the reproduction" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
