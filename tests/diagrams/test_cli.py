@@ -17,12 +17,14 @@ def ffsm(*args, **kw):
                           timeout=300, **kw)
 
 
-def test_help_list_and_graph_ports(tmp_path):
-    r = ffsm("run", "--help")
-    assert r.returncode == 0 and "--set" in r.stdout and "--horizon" in r.stdout
-    r = ffsm("list")
-    assert r.returncode == 0
-    out = r.stdout.split("studies (ffsm sweep NAME):")
+def test_help_list_and_graph_ports(tmp_path, capsys):
+    """In process (the console script and `python -m` are run by the tests below)."""
+    with pytest.raises(SystemExit) as done:
+        main(["run", "--help"])
+    stdout = capsys.readouterr().out
+    assert done.value.code == 0 and "--set" in stdout and "--horizon" in stdout and "--replay" in stdout
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out.split("studies (ffsm sweep NAME):")
     scen = [ln.split()[0] for ln in out[0].splitlines()[1:] if ln.strip()]
     out = out[1].split("controller kinds (controller.kind; or an import path package.module:Class):")
     studies = [ln.split()[0] for ln in out[0].splitlines() if ln.strip()]
@@ -34,9 +36,9 @@ def test_help_list_and_graph_ports(tmp_path):
     assert list(kinds)[:3] == ["proposed", "ftsmc", "anftsmc"]   # registered like any other, then entry points
     assert "ffsm.systems.examples.computed_torque:ComputedTorqueController; entry point of ffsm" in \
         kinds["computed-torque"]
-    r = ffsm("graph", "saturated-proposed", "--ports", "--out", str(tmp_path / "g.dot"))
-    assert r.returncode == 0, r.stderr
-    assert "ppc_controller" in r.stdout and "in  delta_c" in r.stdout and "out u_c" in r.stdout
+    assert main(["graph", "saturated-proposed", "--ports", "--out", str(tmp_path / "g.dot")]) == 0
+    stdout = capsys.readouterr().out
+    assert "ppc_controller" in stdout and "in  delta_c" in stdout and "out u_c" in stdout
     assert "digraph" in (tmp_path / "g.dot").read_text()
 
 
@@ -164,11 +166,11 @@ def test_run_success_exit_0(tmp_path):
     assert {p.name for p in out.iterdir()} == {"log.npz", "metrics.json", "scenario.yaml"}
 
 
-def test_graph_svg_with_a_stand_in_dot_and_without_dot(tmp_path):
+def test_graph_svg_with_a_stand_in_dot_and_without_dot(tmp_path, capsys, monkeypatch):
     """`ffsm graph --out g.svg`: with a `dot` on PATH (here a stand-in script that records its
     arguments and writes a file) the SVG is made from the written .dot; without one, an SVG
-    asked for is bad input (exit 2, nothing written) and a .dot alone gets the hint."""
-    import os
+    asked for is bad input (exit 2, nothing written) and a .dot alone gets the hint.
+    In process, PATH set for each call."""
     bindir = tmp_path / "bin"
     bindir.mkdir()
     fake = bindir / "dot"
@@ -177,18 +179,19 @@ def test_graph_svg_with_a_stand_in_dot_and_without_dot(tmp_path):
                     "for last; do :; done\n"
                     "printf '<svg xmlns=\"http://www.w3.org/2000/svg\">stand-in</svg>' > \"$last\"\n")
     fake.chmod(0o755)
-    env = {**os.environ, "PATH": f"{bindir}:/usr/bin:/bin"}
-    env_no_dot = {**os.environ, "PATH": str(tmp_path / "empty")}
-    r = ffsm("graph", "saturated-proposed", "--out", str(tmp_path / "g.svg"), env=env)
-    assert r.returncode == 0, r.stderr
+    monkeypatch.setenv("PATH", f"{bindir}:/usr/bin:/bin")
+    assert main(["graph", "saturated-proposed", "--out", str(tmp_path / "g.svg")]) == 0
+    capsys.readouterr()
     assert "stand-in" in (tmp_path / "g.svg").read_text() and "digraph" in (tmp_path / "g.dot").read_text()
     args = (bindir / "args").read_text().split()
     assert args[0] == "-Tsvg" and args[1] == str(tmp_path / "g.dot")
-    r = ffsm("graph", "saturated-proposed", "--out", str(tmp_path / "n" / "g.svg"), env=env_no_dot)
-    assert r.returncode == 2 and "needs Graphviz's `dot`" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    monkeypatch.setenv("PATH", str(tmp_path / "empty"))
+    assert main(["graph", "saturated-proposed", "--out", str(tmp_path / "n" / "g.svg")]) == 2
+    err = capsys.readouterr().err
+    assert "needs Graphviz's `dot`" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "n").exists()
-    r = ffsm("graph", "saturated-proposed", "--out", str(tmp_path / "m" / "g.dot"), env=env_no_dot)
-    assert r.returncode == 0 and "hint: install Graphviz" in r.stdout and (tmp_path / "m" / "g.dot").is_file()
+    assert main(["graph", "saturated-proposed", "--out", str(tmp_path / "m" / "g.dot")]) == 0
+    assert "hint: install Graphviz" in capsys.readouterr().out and (tmp_path / "m" / "g.dot").is_file()
     assert not (tmp_path / "m" / "g.svg").exists()
 
 
