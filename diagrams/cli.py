@@ -204,7 +204,8 @@ def cmd_reproduce(args) -> int:
     from ffsm.diagrams.report import reproduce
     _check_workers("--jobs", args.jobs)
     return reproduce(Path(args.out), jobs=args.jobs, horizon=args.horizon, check_accuracy=args.check_accuracy,
-                     overrides=_overrides(argparse.Namespace(set=args.set)), run_plots=not args.no_run_plots, figures=not args.no_figures,
+                     overrides=_overrides(argparse.Namespace(set=args.set)), run_plots=not args.no_run_plots,
+                     figures=not args.no_figures,
                      study=Path(args.study) if args.study else None, scheduler=args.scheduler, only=args.only)
 
 

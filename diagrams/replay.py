@@ -194,7 +194,8 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
         diagram.ForcedPublish(ctx)
     meshcat.StopRecording()
     meshcat.PublishRecording()
-    info = {"name": name, "frames": len(times), "t_end": float(t[-1]), "base_scale": float(base_scale), "fps": fps}
+    info = {"name": name, "frames": len(times), "t_start": float(t[0]), "t_end": float(t[-1]),
+            "base_scale": float(base_scale), "fps": fps}
     return meshcat, info
 
 
@@ -202,7 +203,8 @@ def title(info: dict) -> str:
     scale = info["base_scale"]
     base = ("base at true scale" if scale == 1.0 else
             f"base displacement and rotation magnified {scale:g}x about the start (joints true)")
-    return f"ffsm replay: {info['name']}, 0-{info['t_end']:.4g} s, {info['frames']} frames at {info['fps']:g} fps; {base}"
+    return (f"ffsm replay: {info['name']}, {info['t_start']:.4g}-{info['t_end']:.4g} s, {info['frames']} frames at "
+            f"{info['fps']:g} fps; {base}")
 
 
 def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0) -> Path:
