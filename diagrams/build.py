@@ -8,6 +8,8 @@
 
 import dataclasses as dc
 
+import numpy as np
+
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
@@ -74,14 +76,35 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
              "dqd": traj.GetOutputPort("qdot_d"), "ddqd": traj.GetOutputPort("qddot_d"),
              "rho": bound.GetOutputPort("rho"), "u": sat.GetOutputPort("u"),
              "delta_c": sat.GetOutputPort("delta_c"), "d": dist.GetOutputPort("d")}
-    for name in controller.OUTPUTS:
-        if name != "bound_crossed":  # derivable from z; the monitor checks it every step
-            ports.setdefault(name, controller.GetOutputPort(name))
     loggers = {}
     for name, port in ports.items():
         logger = LogVectorOutput(port, builder, period)
         logger.set_name(f"log_{name}")
         loggers[name] = logger
+    # the controller's outputs (all but bound_crossed, derivable from z and checked by the
+    # monitor every step) through one stacked port and one logger: one Python call per
+    # sample instead of one per output
+    logger = LogVectorOutput(controller.GetOutputPort("log"), builder, period)
+    logger.set_name("log_controller")
+    loggers["controller"] = logger
     diagram = builder.Build()
     diagram.set_name(scenario.name)
     return diagram, Handles(plant, controller, traj, bound, sat, dist, loggers)
+
+
+def collect_logs(handles: Handles, root) -> dict:
+    """The logged signals of a run by name (``t`` and each log; the controller's stacked log
+    split into its outputs), cut to the shortest log."""
+    logs = {}
+    for name, logger in handles.loggers.items():
+        log = logger.FindLog(root)
+        if "t" not in logs:
+            logs["t"] = np.array(log.sample_times())
+        data = np.array(log.data()).T
+        if name == "controller":
+            for key, sl in handles.controller.log_layout.items():
+                logs.setdefault(key, data[:, sl])
+        else:
+            logs[name] = data
+    n = min(len(v) for v in logs.values())
+    return {k: v[:n] for k, v in logs.items()}

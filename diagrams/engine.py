@@ -4,7 +4,10 @@ Used by ``ffsm sweep`` and ``ffsm reproduce``. Each task simulates one scenario 
 worker process and writes its folder atomically (``simulate.write_run``: a temporary
 sibling renamed into place), so a folder that exists is complete and a worker killed in
 mid-run leaves nothing that counts as complete; the scheduler then runs the task again on
-another worker. By default a ``LocalCluster`` of one single-threaded worker process per
+another worker. Tasks are handed to the scheduler one per worker thread, the next in the
+given order as one ends (so a list sorted longest first is scheduled longest first: Dask
+would otherwise assign every submitted task to a worker at once, and a worker whose share
+ran out sat idle while the other still had several queued — seen in ``ffsm reproduce``). By default a ``LocalCluster`` of one single-threaded worker process per
 core is started here; ``scheduler="tcp://host:port"`` uses an existing cluster instead
 (every worker then needs ``ffsm`` installed and the output folder on a shared path);
 ``workers=0`` runs the tasks one after another in this process, without Dask (for a
@@ -165,18 +168,32 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
         if client is None:
             client, own = _cluster_client(workers, scheduler, connect_timeout)
             own = (client, own)
+        futures: dict = {}
         try:
-            futures = {client.submit(run_task, t, key=f"ffsm-{t.key}-{os.getpid()}-{time.time_ns()}",
-                                     retries=retries, pure=False): t for t in todo}
-            pending = set(futures)
-            n_threads = max(sum(client.nthreads().values()), 1)
+            queue = list(reversed(todo))   # popped from the end: in the given order
+            pending: set = set()
+
+            def feed():
+                """Keeps one task per worker thread in flight, the next in order as one ends."""
+                n_threads = max(sum(client.nthreads().values()), 1)
+                while queue and len(pending) < n_threads:
+                    t = queue.pop()
+                    fut = client.submit(run_task, t, key=f"ffsm-{t.key}-{os.getpid()}-{time.time_ns()}",
+                                        retries=retries, pure=False)
+                    futures[fut] = t
+                    pending.add(fut)
+                return n_threads
+
+            n_threads = feed()
             tick(len(outcomes), min(len(pending), n_threads), failed)
             while pending:
                 try:
                     finished, pending = wait(pending, timeout=1.0, return_when="FIRST_COMPLETED")
                 except TimeoutError:  # nothing finished within the second: refresh the progress
+                    n_threads = feed()
                     tick(len(outcomes), min(len(pending), n_threads), failed)
                     continue
+                pending = set(pending)
                 for fut in finished:
                     t = futures[fut]
                     try:
@@ -188,6 +205,7 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                     failed += o.failed
                     if on_done is not None:
                         on_done(o)
+                n_threads = feed()
                 tick(len(outcomes), min(len(pending), n_threads), failed)
         except KeyboardInterrupt:
             interrupted = True

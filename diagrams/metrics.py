@@ -73,8 +73,8 @@ def invariants(plant, x: np.ndarray) -> dict:
         L.append(h.rotational())
         P.append(h.translational())
         com.append(p)
-        scale.append(sum(m * np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(ctx, b).translational())
-                         for m, b in zip(masses, bodies)))
+        speeds = [plant.EvalBodySpatialVelocityInWorld(ctx, b).translational() for b in bodies]
+        scale.append(sum(m * math.sqrt(v @ v) for m, v in zip(masses, speeds)))  # = np.linalg.norm
     L, P, com = np.array(L), np.array(P), np.array(com)
     peak = float(max(scale)) if scale else 0.0
     dL = float(np.max(np.linalg.norm(L - L[0], axis=1))) if len(L) else 0.0

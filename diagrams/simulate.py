@@ -9,6 +9,7 @@ stop``, SIGINT) keeps its log up to that moment and ``metrics.json`` says ``part
 
 import dataclasses as dc
 import json
+import math
 import os
 import shutil
 import signal
@@ -23,7 +24,7 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
-from ffsm.diagrams.build import build_diagram
+from ffsm.diagrams.build import build_diagram, collect_logs
 from ffsm.diagrams.scenario import Scenario
 from ffsm.models.plant import initial_state
 from ffsm.systems.params import ParameterError
@@ -60,6 +61,8 @@ class _Watch:
         self._guard = scenario.stall_guard
         self._window_t0 = float(scenario.simulator_config.start_time)
         self._initialize_call = True
+        self._contexts = None   # (root, plant context, controller context), found on the first call
+        self._x_port = handles.plant.get_state_output_port()
 
     def __call__(self, root):
         # Drake calls the monitor once from Simulator.Initialize() (no step taken): not a step
@@ -68,15 +71,17 @@ class _Watch:
         else:
             self.steps += 1
         t = root.get_time()
-        ctx_p = self.h.plant.GetMyContextFromRoot(root)
-        x = self.h.plant.get_state_output_port().Eval(ctx_p)
-        if not np.isfinite(x).all():
+        if self._contexts is None or self._contexts[0] is not root:  # the same root every step
+            self._contexts = (root, self.h.plant.GetMyContextFromRoot(root),
+                              self.h.controller.GetMyContextFromRoot(root))
+        x = self._x_port.Eval(self._contexts[1])
+        if not math.isfinite(x @ x) and not np.isfinite(x).all():
             return self._fail(root, "non-finite plant state (NaN or inf)", t, x)
-        u_c, z, guarded = self.h.controller.monitor_values(self.h.controller.GetMyContextFromRoot(root))
+        u_c, z, guarded = self.h.controller.monitor_values(self._contexts[2])
         if guarded:
             return self._fail(root, "non-finite torque command u_c (NaN or inf) at an accepted step", t, x)
         np.maximum(self.peak_abs_u_c, np.abs(u_c), out=self.peak_abs_u_c)
-        mz = float(np.abs(z).max())
+        mz = float(np.maximum.reduce(np.abs(z)))
         if mz > self.max_abs_z:
             self.max_abs_z = mz
         if mz >= 1.0 and self.first_crossing_t is None:
@@ -101,17 +106,6 @@ class _Watch:
     def _fail(self, root, cause, t, x):
         self.failure = {"cause": cause, "t": float(t), "last_state": [float(v) for v in x]}
         return EventStatus.ReachedTermination(self.diagram, cause)
-
-
-def _collect_logs(diagram, handles, root) -> dict:
-    logs = {}
-    for name, logger in handles.loggers.items():
-        log = logger.FindLog(root)
-        if "t" not in logs:
-            logs["t"] = np.array(log.sample_times())
-        logs[name] = np.array(log.data()).T
-    n = min(len(v) for v in logs.values())
-    return {k: v[:n] for k, v in logs.items()}
 
 
 def check_writable(out: Path, field: str = "out") -> None:
@@ -175,7 +169,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     if watch.interrupted and watch.failure is not None:
         watch.failure["interrupted"] = True
 
-    logs = _collect_logs(diagram, handles, root)
+    logs = collect_logs(handles, root)
     integ = simulator.get_integrator()
     sim_stats = {
         "integrator": scenario.simulator_config.integration_scheme,

@@ -10,6 +10,8 @@ This holds for any base state (the base velocity enters c*).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 
@@ -48,7 +50,7 @@ class ReducedDynamics:
         self.context = plant.CreateDefaultContext() if context is None else context
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if not np.isfinite(x).all():  # an integrator's wild trial stage: Drake would abort
+        if not math.isfinite(x @ x):  # NaN/inf (or |x| > 1e154): an integrator's wild trial stage; Drake would abort
             nan = np.full(7, np.nan)
             return np.full((7, 7), np.nan), nan
         self.plant.SetPositionsAndVelocities(self.context, x)

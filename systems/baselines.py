@@ -89,6 +89,8 @@ from ffsm.systems.params import (N_JOINTS, ParameterError, nonnegative, odd_rati
                                  vector)
 from ffsm.systems.sliding_surface import rho_switch_constants, s_rho_terms, sig, switch_power
 
+_min = np.minimum.reduce
+
 
 U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see above
 
@@ -197,8 +199,11 @@ class FTSMCController(JointSpaceController):
         H0, c0 = self.nominal_dynamics(x)
         abs_e = np.abs(e1)
         sigma = 1.0 / (self._alpha1 * abs_e ** self._gamma + self._beta1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            grad = np.where(abs_e > 0, abs_e ** (self._gamma - 1.0), 0.0) * np.sign(e1)
+        if _min(abs_e) > 0.0:   # the usual case (no joint exactly on its target): no np.where
+            grad = abs_e ** (self._gamma - 1.0) * np.sign(e1)
+        else:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                grad = np.where(abs_e > 0, abs_e ** (self._gamma - 1.0), 0.0) * np.sign(e1)
         Phi = -self._alpha1 * self._gamma * grad * sigma ** 2 * e2
         se2 = sigma * e2
         s = e1 + sig(se2, self._a)
@@ -223,8 +228,10 @@ class FTSMCController(JointSpaceController):
             mu = np.where(inside, np.sin(0.5 * math.pi * g / p.tau), 1.0)
             return np.abs(sigma * e2) ** (2.0 - a) * mu
         s1a = sigma ** (1.0 - a)
-        return np.where(inside, s1a * (0.5 * math.pi / p.tau) * np.sinc(0.5 * g / p.tau),
-                        s1a / np.maximum(g, p.tau))
+        outside = s1a / np.maximum(g, p.tau)
+        if not inside.any():
+            return outside
+        return np.where(inside, s1a * (0.5 * math.pi / p.tau) * np.sinc(0.5 * g / p.tau), outside)
 
 
 class ANFTSMCController(JointSpaceController):

@@ -39,6 +39,8 @@ from ffsm.models.plant import JOINT_Q, JOINT_V, NQ, NV, make_nominal_plant
 from ffsm.systems.params import N_JOINTS, check_sampling, positive
 
 X_JOINT_V = slice(NQ + JOINT_V.start, NQ + JOINT_V.stop)  # joint rates inside x
+_EMPTY = np.zeros(0)
+_max = np.maximum.reduce   # the ufunc's reduce: NaN-propagating max, without ndarray.max's wrappers
 
 
 class Held(tuple):
@@ -135,14 +137,24 @@ class JointSpaceController(LeafSystem):
         self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
         self.samples = 0      # periodic samples taken (sampled mode)
         self._last = None     # (inputs and state, law) of the last computation
+        self._sizes_checked = False
+        #: the ``log`` port: every output but bound_crossed, stacked in OUTPUTS order
+        self.log_layout, start = {}, 0
+        for name, size in self.OUTPUTS.items():
+            if name != "bound_crossed":
+                self.log_layout[name] = slice(start, start + size)
+                start += size
         if sample_period is None:
             for name, size in self.OUTPUTS.items():
                 self.DeclareVectorOutputPort(
                     name, size, self._output_calc(name),
                     prerequisites_of_calc={self._law.ticket()})
+            self.DeclareVectorOutputPort("log", start, self._calc_log_continuous,
+                                         prerequisites_of_calc={self._law.ticket()})
             return
         # sampled mode: abstract state [applied law, pending law]
         self._held = self.DeclareAbstractState(AbstractValue.Make(Held(None, None)))
+        self._held_i = int(self._held)
         self.DeclareInitializationUnrestrictedUpdateEvent(self._on_init)
         self.DeclarePeriodicUnrestrictedUpdateEvent(sample_period, 0.0, self._on_sample)
         if self.compute_delay > 0:
@@ -156,6 +168,9 @@ class JointSpaceController(LeafSystem):
             else:
                 calc, prereq = self._held_output_calc(name), {self.abstract_state_ticket(self._held)}
             self.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=prereq)
+        self.DeclareVectorOutputPort("log", start, self._calc_log_sampled,
+                                     prerequisites_of_calc=error_inputs | {self.abstract_state_ticket(self._held),
+                                                                           self.xc_ticket()})
 
     # ------------------------------------------------------------------ sampled mode
     def _compute_from(self, context):
@@ -171,14 +186,17 @@ class JointSpaceController(LeafSystem):
         ``compute`` left them out, ``bound_crossed`` set and a non-finite u_c guarded."""
         if isinstance(law, dict):
             law = SimpleNamespace(**law)
-        if np.shape(getattr(law, "u_c", None)) != (N_JOINTS,):
-            raise ValueError(f"{type(self).__name__}.compute must return u_c of 7 numbers "
-                             f"(got {type(law).__name__} with u_c of shape {np.shape(getattr(law, 'u_c', None))})")
+        u_c = getattr(law, "u_c", None)
+        if type(u_c) is not np.ndarray or u_c.shape != (N_JOINTS,):
+            if np.shape(u_c) != (N_JOINTS,):
+                raise ValueError(f"{type(self).__name__}.compute must return u_c of 7 numbers "
+                                 f"(got {type(law).__name__} with u_c of shape {np.shape(u_c)})")
+            law.u_c = np.asarray(u_c, float)
         if not (hasattr(law, "e1") and hasattr(law, "z")):
             _, _, e1, _, z = self.errors(inputs[0], inputs[1], inputs[2], inputs[4])
             law.e1, law.z = getattr(law, "e1", e1), getattr(law, "z", z)
-        law.bound_crossed = np.array([float(np.abs(law.z).max() >= 1.0)])
-        law.guarded = not (np.abs(law.u_c) < self.U_C_GUARD).all()
+        law.bound_crossed = np.array([float(_max(np.abs(law.z)) >= 1.0)])
+        law.guarded = not _max(np.abs(law.u_c)) < self.U_C_GUARD   # NaN anywhere: guarded
         if law.guarded:
             self.guarded += 1
             law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
@@ -186,26 +204,26 @@ class JointSpaceController(LeafSystem):
 
     def _on_init(self, context, state):
         law = self._compute_from(context)
-        state.get_mutable_abstract_state(int(self._held)).set_value(Held(law, law))
+        state.get_mutable_abstract_state(self._held_i).set_value(Held(law, law))
 
     def _on_sample(self, context, state):
         # reads the applied law from the context (before this time's updates): an apply
         # event at the same instant (delay = T) writes the applied slot from it
         self.samples += 1
         law = self._compute_from(context)
-        held = state.get_mutable_abstract_state(int(self._held))
+        held = state.get_mutable_abstract_state(self._held_i)
         applied = held.get_value()[0] if self.compute_delay > 0 else law
         held.set_value(Held(applied, law))
 
     def _on_apply(self, context, state):
-        pending = context.get_abstract_state(int(self._held)).get_value()[1]
-        held = state.get_mutable_abstract_state(int(self._held))
+        pending = context.get_abstract_state(self._held_i).get_value()[1]
+        held = state.get_mutable_abstract_state(self._held_i)
         held.set_value(Held(pending, held.get_value()[1]))
 
     def held_law(self, context, which: int = 0):
         """The applied (0) or latest computed (1) law in sampled mode; computed on the spot
         (not stored) in a context whose initialization event has not run."""
-        law = context.get_abstract_state(int(self._held)).get_value()[which]
+        law = context.get_abstract_state(self._held_i).get_value()[which]
         return law if law is not None else self._compute_from(context)
 
     def _held_output_calc(self, name):
@@ -225,6 +243,36 @@ class JointSpaceController(LeafSystem):
         def calc(context, out):
             out.SetFromVector(context.get_continuous_state_vector().CopyToVector()[sl])
         return calc
+
+    def _check_sizes(self, law):
+        """Once per controller: every output the stacked log reads from the law has its
+        OUTPUTS size (so that no output's values land in another's columns)."""
+        for name in self.log_layout:
+            if self.sample_period is not None and name in (*self.STATE_OUTPUTS, *self.LIVE_OUTPUTS):
+                continue   # read from the live state or errors when sampled
+            got = np.shape(getattr(law, name, None))
+            if got != (self.OUTPUTS[name],):
+                raise ValueError(f"{type(self).__name__}.compute must return {name} of "
+                                 f"{self.OUTPUTS[name]} numbers (OUTPUTS), got shape {got}")
+        self._sizes_checked = True
+
+    def _calc_log_continuous(self, context, out):
+        law = self._law.Eval(context)
+        if not self._sizes_checked:
+            self._check_sizes(law)
+        out.SetFromVector(np.concatenate([getattr(law, name) for name in self.log_layout]))
+
+    def _calc_log_sampled(self, context, out):
+        law = self.held_law(context)
+        if not self._sizes_checked:
+            self._check_sizes(law)
+        _, _, e1, _, z = self.errors(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
+                                     self._rho.Eval(context))
+        live = {"e1": e1, "z": z}
+        xc = context.get_continuous_state_vector().CopyToVector() if self.STATE_OUTPUTS else None
+        out.SetFromVector(np.concatenate([
+            live[name] if name in live else xc[self.STATE_OUTPUTS[name]] if name in self.STATE_OUTPUTS
+            else getattr(law, name) for name in self.log_layout]))
 
     def monitor_values(self, context):
         """(u_c, z, guarded) at an accepted step, for the simulator's monitor: the cached law
@@ -249,13 +297,14 @@ class JointSpaceController(LeafSystem):
         reused: an error-controlled integrator rewrites the step's initial state before
         each attempt, which invalidates Drake's cache although nothing changed, and the law
         there was already computed for the log and the monitor at the end of the last step."""
-        xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
+        xc = context.get_continuous_state_vector().CopyToVector() if self._nx else _EMPTY
         inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                   self._qddot_d.Eval(context), self._rho.Eval(context), xc)
-        key = np.concatenate(inputs)
-        if self._last is not None and np.array_equal(key, self._last[0]):
+        key = np.concatenate(inputs).tobytes()   # bit for bit (NaN equals its own bits)
+        last = self._last
+        if last is not None and key == last[0]:
             self.reused += 1
-            value.set_value(self._last[1])
+            value.set_value(last[1])
             return
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)

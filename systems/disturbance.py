@@ -26,6 +26,7 @@ def Disturbance_(T):
             scale = float(self._params.scale) if self._params.enabled else 0.0
             self._a = scale * np.asarray(self._params.amplitude, float)
             self._w = np.asarray(self._params.frequency, float)
+            self._ones = np.ones(self._a.shape[1])  # row sums as one matmul (this runs per stage)
             self._d = self.DeclareVectorOutputPort(
                 "d", N_JOINTS, self._calc, prerequisites_of_calc={self.time_ticket()})
 
@@ -33,7 +34,7 @@ def Disturbance_(T):
             Impl._construct(self, params=other._params, converter=converter)
 
         def _calc(self, context, out):
-            out.SetFromVector(np.sum(self._a * np.sin(self._w * context.get_time()), axis=1))
+            out.SetFromVector((self._a * np.sin(self._w * context.get_time())) @ self._ones)
 
     return Impl
 

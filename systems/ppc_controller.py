@@ -38,6 +38,8 @@ from ffsm.systems.params import N_JOINTS, PPCParams
 from ffsm.systems.registry import register
 from ffsm.systems.sliding_surface import SurfaceConstants, sig, surface, switch_power
 
+_max = np.maximum.reduce
+
 
 class FixedTimePPCController(JointSpaceController):
     """Adaptive fixed-time PPC controller (the paper's proposed scheme; options give
@@ -75,23 +77,31 @@ class FixedTimePPCController(JointSpaceController):
 
         k_terms = (srf.N * srf.A if p.ueq_with_N else srf.A) + srf.Ndot * srf.W
         u_eq = c0 + H0 @ (qddot_d - k_terms)
-        high = sig(s, 1.0 + sigma2) if sigma2 else s          # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
-        acc_r = G * (p.gamma1 * high + p.gamma2 * sig(s, p.beta1) + p.gamma3 * s) \
+        abs_s, sgn_s = np.abs(s), np.sign(s)
+        high = abs_s ** (1.0 + sigma2) * sgn_s if sigma2 else s   # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
+        acc_r = G * (p.gamma1 * high + p.gamma2 * (abs_s ** p.beta1 * sgn_s) + p.gamma3 * s) \
             + (float(chat @ Theta) * self._inv2eps2) * s
         if p.ppc_term:
-            zc = z if np.abs(z).max() <= self._zmax else np.clip(z, -self._zmax, self._zmax)
+            zc = z if _max(np.abs(z)) <= self._zmax else np.minimum(np.maximum(z, -self._zmax), self._zmax)
             acc_r = acc_r + self._Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
         u_r = -(H0 @ acc_r)
         u_s = -(H0 @ (p.gamma5 * Omega + 0.5 * s)) if p.compensator else np.zeros(N_JOINTS)
         return SimpleNamespace(
             u_c=u_eq + u_r + u_s, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s,
             chat=chat, Omega=Omega,
-            H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2)
+            H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2,
+            chat_drive=Theta * (ns ** 2 * self._inv2eps2))   # Θ‖s‖²/(2ε_N²) of eq. (31)
 
     def state_derivative(self, law, xc, delta_c):
         """[ĉ̇m (eq. 31), Ω̇ (eq. 32)]."""
-        dchat = self._eta * (law.Theta * (law.s_norm ** 2 * self._inv2eps2) - self._zeta * xc[:3])
-        return np.concatenate([dchat, self.omega_derivative(law, xc[3:], delta_c)])
+        out = np.empty(10)
+        out[:3] = self._eta * (law.chat_drive - self._zeta * xc[:3])
+        Omega = xc[3:]
+        if not self.params.compensator or math.sqrt(float(Omega @ Omega)) <= self.params.Omega0:
+            out[3:] = 0.0   # inside the dead zone (the usual case: Ω(0) = 0): Ω̇ = 0
+        else:
+            out[3:] = self.omega_derivative(law, Omega, delta_c)
+        return out
 
     def omega_derivative(self, law, Omega, delta_c):
         """Ω̇ of eq. (32); zero inside the dead zone ‖Ω‖ ≤ Ω0 and with the compensator off.

@@ -22,6 +22,7 @@ def ActuatorSaturation_(T):
             LeafSystem_[T].__init__(self, converter)
             ActuatorParams(u_max=None if u_max is None else list(np.asarray(u_max, float))).validate("u_max")
             self._u_max = None if u_max is None else np.asarray(u_max, float)
+            self._u_min = None if u_max is None else -self._u_max
             self._u_c = self.DeclareVectorInputPort("u_c", N_JOINTS)
             dep = {self._u_c.ticket()}
             self._u = self.DeclareVectorOutputPort("u", N_JOINTS, self._calc_u, prerequisites_of_calc=dep)
@@ -36,7 +37,8 @@ def ActuatorSaturation_(T):
             return None if self._u_max is None else self._u_max.copy()
 
         def _sat(self, u_c):
-            return u_c if self._u_max is None else np.clip(u_c, -self._u_max, self._u_max)
+            # np.clip's result, without its Python wrapper (this runs at every stage)
+            return u_c if self._u_max is None else np.minimum(np.maximum(u_c, self._u_min), self._u_max)
 
         def _calc_u(self, context, out):
             out.SetFromVector(self._sat(self._u_c.Eval(context)))

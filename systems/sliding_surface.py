@@ -14,6 +14,9 @@ import numpy as np
 
 from ffsm.systems.params import SurfaceParams
 
+# the ufuncs' reductions, without ndarray.max/min's wrappers (7-vectors, called per law)
+_max, _min, _fmin = np.maximum.reduce, np.minimum.reduce, np.fmin.reduce
+
 
 def sig(x: np.ndarray, power: float) -> np.ndarray:
     """sig^γ(x) = |x|^γ sign(x), element-wise (0 at 0 for γ > 0)."""
@@ -22,8 +25,13 @@ def sig(x: np.ndarray, power: float) -> np.ndarray:
 
 def switch_power(norm: float, half_exponent: float) -> float:
     """σ = half_exponent (1 + sgn(norm − 1)): 0 inside the unit ball, 2·half outside,
-    half on the sphere (sgn(0) = 0), as eqs. (13) and (30) define σ1 and σ2."""
-    return half_exponent * (1.0 + float(np.sign(norm - 1.0)))
+    half on the sphere (sgn(0) = 0), as eqs. (13) and (30) define σ1 and σ2 (NaN for a
+    NaN norm). Comparisons instead of np.sign: this runs twice per law computation."""
+    if norm < 1.0:
+        return half_exponent * 0.0
+    if norm > 1.0:
+        return half_exponent * 2.0
+    return half_exponent if norm == 1.0 else math.nan
 
 
 def rho_switch_constants(a: float, eps0: float) -> tuple[float, float, float, float]:
@@ -73,12 +81,12 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
         Ndot = (2.0 * c.s_m / math.pi) * c.s_n * c.s_r * r ** (c.s_r - 2.0) * float(e1 @ e2) / (1.0 + u * u)
     else:
         Ndot = 0.0
-    abs_e = np.abs(e1)
-    sig_a = abs_e ** c.a * np.sign(e1)                    # sig^(p/q)(e1)
+    abs_e, sgn = np.abs(e1), np.sign(e1)
+    sig_a = abs_e ** c.a * sgn                            # sig^(p/q)(e1)
     if sigma1 == 0.0:                                     # ‖e1‖ < 1: sig^1(e1) = e1
         pow1, k1_rate = e1, c.K1 * e2
     else:
-        pow1 = abs_e ** (1.0 + sigma1) * np.sign(e1)      # sig^(1+σ1)(e1)
+        pow1 = abs_e ** (1.0 + sigma1) * sgn              # sig^(1+σ1)(e1)
         k1_rate = (1.0 + sigma1) * c.K1 * abs_e ** sigma1 * e2
     k1_term = c.K1 * pow1
     s_bar = e2 + N * (k1_term + c.K2 * sig_a)
@@ -91,10 +99,11 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
 def s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar):
     """s_ρ (eq. 14) and ṡ_ρ (eq. 25) given |e1|, sig^(p/q)(e1) and s̄ (eq. 14's switch);
     ``c`` holds ``a`` (p/q), ``eps0``, ``l1``, ``l2``."""
-    near = abs_e < c.eps0
-    if not near.any():                  # every joint on the sig branch (the common case)
+    if not _fmin(abs_e) < c.eps0:       # every joint on the sig branch (far from e1 = 0)
         return sig_a, c.a * (sig_a / e1) * e2
-    near &= (s_bar != 0.0) | (abs_e == 0.0)
+    if _max(abs_e) < c.eps0 and _min(np.abs(s_bar)) > 0.0:   # every joint on the linear one
+        return c.l1 * e1 + c.l2 * e1 * abs_e, (c.l1 + 2.0 * c.l2 * abs_e) * e2
+    near = (abs_e < c.eps0) & ((s_bar != 0.0) | (abs_e == 0.0))
     safe = np.where(near, 1.0, abs_e)   # keeps the unused branch finite at e1i = 0
     s_rho = np.where(near, c.l1 * e1 + c.l2 * e1 * abs_e, sig_a)
     s_rho_dot = np.where(near, (c.l1 + 2.0 * c.l2 * abs_e) * e2, c.a * safe ** (c.a - 1.0) * e2)

@@ -21,6 +21,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 import section4
 from ffsm.diagrams import build_diagram, load_scenario, simulate
+from ffsm.diagrams.build import collect_logs
 from ffsm.models import ReducedDynamics, initial_state, make_nominal_plant, make_plant
 from ffsm.systems.baselines import ANFTSMCController, FTSMCController
 from ffsm.systems.ppc_controller import FixedTimePPCController
@@ -54,10 +55,10 @@ def test_plant_actuation_is_saturated_command_plus_disturbance():
         d = section4.disturbance(tk)
         act = h.plant.get_actuation_input_port().Eval(plant_ctx)
         assert_allclose(act, u + d, rtol=0, atol=1e-12)
+        logs = collect_logs(h, root)   # u_c comes through the controller's stacked log port
         for name, value in (("u", u), ("d", d), ("u_c", u_c)):
-            log = h.loggers[name].FindLog(root)
-            assert log.sample_times()[-1] == pytest.approx(tk, abs=1e-15)
-            assert_allclose(log.data()[:, -1], value, rtol=0, atol=1e-12)
+            assert logs["t"][-1] == pytest.approx(tk, abs=1e-15)
+            assert_allclose(logs[name][-1], value, rtol=0, atol=1e-12)
         x = h.plant.GetPositionsAndVelocities(plant_ctx)
         H, c = true(x)
         qdd = h.plant.EvalTimeDerivatives(plant_ctx).CopyToVector()[20:27]

@@ -79,7 +79,7 @@ def test_ports_and_feedthrough():
     assert [c.get_input_port(i).size() for i in range(6)] == [27, 7, 7, 7, 7, 7]
     outs = {c.get_output_port(i).get_name(): c.get_output_port(i).size() for i in range(c.num_output_ports())}
     assert outs == {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u_eq": 7, "u_r": 7, "u_s": 7, "chat": 3,
-                    "Omega": 7, "bound_crossed": 1}
+                    "Omega": 7, "bound_crossed": 1, "log": 59}
     dc = c.GetInputPort("delta_c").get_index()
     for j in range(c.num_output_ports()):
         assert not c.HasDirectFeedthrough(dc, j)  # no algebraic loop through saturation

@@ -68,7 +68,7 @@ def test_no_algebraic_loop_and_delta_c_reaches_only_derivatives():
         for j in range(c.num_input_ports()):
             if c.get_input_port(j).get_name() == "delta_c":
                 assert not c.HasDirectFeedthrough(j, i)
-        if c.get_output_port(i).get_name() not in c.LIVE_OUTPUTS:
+        if c.get_output_port(i).get_name() not in (*c.LIVE_OUTPUTS, "log"):   # log stacks e1, z
             # held outputs do not feed through from x either: a hold breaks every loop
             assert not c.HasDirectFeedthrough(0, i), c.get_output_port(i).get_name()
     ctx = diagram.CreateDefaultContext()
