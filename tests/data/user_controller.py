@@ -51,3 +51,23 @@ class RequiredGain(IntegralComputedTorque):
 
     def __init__(self, params, **kwargs):
         super().__init__(IntegralParams(Kp=params.gain, Kd=params.Kd), **kwargs)
+
+
+class WrongCommand(IntegralComputedTorque):
+    """Returns a command of 6 numbers: the base must stop the run with a message."""
+
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        law = super().compute(x, q_d, qdot_d, qddot_d, rho, xc)
+        law["u_c"] = law["u_c"][:6]
+        return law
+
+
+class WrongExtra(IntegralComputedTorque):
+    """Declares an output of 3 numbers and returns 2: the stacked log must not shift columns."""
+
+    OUTPUTS = {"u_c": 7, "xi": 7, "extra": 3}
+
+    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        law = super().compute(x, q_d, qdot_d, qddot_d, rho, xc)
+        law["extra"] = np.zeros(2)
+        return law

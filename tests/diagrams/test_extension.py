@@ -184,3 +184,16 @@ def test_law_as_a_mapping_gets_e1_and_z():
     assert_allclose(law.e1, np.arange(7.0) - 1)
     assert_allclose(law.z, (np.arange(7.0) - 1) / 2)
     assert law.bound_crossed[0] == 1.0 and not law.guarded
+
+
+@pytest.mark.parametrize("kind, message", [
+    ("WrongCommand", "must return u_c of 7 numbers"),
+    ("WrongExtra", "must return extra of 3 numbers (OUTPUTS), got shape (2,)"),
+])
+def test_wrong_output_sizes_stop_the_run_with_a_message(user_path, kind, message):
+    """A compute() whose u_c or another declared output has the wrong size: the run stops at
+    t = 0 with a message naming the output (exit 3), instead of logging shifted columns."""
+    r = simulate(load_scenario("saturated-ftsmc", {"horizon": 0.01, "controller.kind": f"user_controller:{kind}"}),
+                 None, plots=False)
+    assert r.failure is not None and r.failure["t"] == 0.0
+    assert message in r.failure["cause"], r.failure["cause"]

@@ -279,3 +279,42 @@ def test_case_ids_ignore_unused_trajectory_fields_and_hash_file_contents(tmp_pat
     (tmp_path / "one.csv").write_text(rows.replace("2.0,", "2.5,", 1) + "\n")
     assert case_id(load_scenario("healthy-afsmtc", {"trajectory.kind": "file",
                                                     "trajectory.file": str(tmp_path / "one.csv")})) != ids[0]
+
+
+class _Recording:
+    """A client that records what the engine hands it: the order of the tasks and how many
+    of them were in flight (submitted, not yet reported done) at each submission."""
+
+    def __init__(self, client):
+        self.client, self.order, self.in_flight, self.done = client, [], [], 0
+
+    def nthreads(self):
+        return self.client.nthreads()
+
+    def submit(self, fn, task, **kwargs):
+        self.order.append(task.key)
+        self.in_flight.append(len(self.order) - self.done)
+        return self.client.submit(fn, task, **kwargs)
+
+    def cancel(self, futures):
+        return self.client.cancel(futures)
+
+
+def test_engine_keeps_one_task_per_worker_thread_in_the_given_order(client, tmp_path):
+    """Five runs on the 2-worker cluster: handed over in the given order (so reproduce's
+    longest-first list runs longest first), never more than two in flight. Dask, given all
+    five at once, assigns them to workers up front, and a worker whose share ran out sat idle
+    while the other still had several queued."""
+    from ffsm.diagrams.engine import Task, run_tasks
+    yaml = load_scenario("healthy-afsmtc", {"horizon": 0.03}).to_yaml()
+    tasks = [Task(f"t{i}", yaml, tmp_path / f"t{i}", log=False) for i in (4, 0, 3, 1, 2)]
+    rec = _Recording(client)
+
+    def on_done(outcome):
+        rec.done += 1
+
+    outcomes, interrupted = run_tasks(tasks, client=rec, resume=False, on_done=on_done)
+    assert not interrupted and [o.key for o in outcomes] == ["t4", "t0", "t3", "t1", "t2"]
+    assert all(o.exit_code == 0 for o in outcomes)
+    assert rec.order == ["t4", "t0", "t3", "t1", "t2"]
+    assert rec.in_flight[:2] == [1, 2] and max(rec.in_flight) == 2
