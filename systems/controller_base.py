@@ -6,7 +6,10 @@ and ``bound_crossed`` (1) for every kind, plus each kind's own (the shipped thre
 and their terms). The law is computed once per context in one cache
 entry that depends on every input but ``delta_c`` and on the continuous state; every
 output reads that entry, so no output feeds through from ``delta_c`` (the saturation
-feedback is no algebraic loop). Only the state derivatives read ``delta_c``.
+feedback is no algebraic loop). Only the state derivatives read ``delta_c``. One more
+output, ``log``, stacks every output but ``bound_crossed`` in ``OUTPUTS`` order
+(``log_layout``: name → slice), so that the diagram logs them with one logger and one Python
+call per sample (the sizes are checked against ``OUTPUTS`` at the first one).
 
 The controller holds its own *nominal* plant (masses scaled, by default to 90 %) and
 evaluates H0, c0 there at the measured full state; it never sees the true plant.
