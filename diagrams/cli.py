@@ -71,9 +71,10 @@ def cmd_run(args) -> int:
     finally:
         progress.done()
     m = result.metrics
+    verdict = (f"bound held: {m['bound_held']}, max |z| = {max(m['max_abs_z'] or [0]):.4g}" if m["samples"]
+               else "nothing logged (no bound verdict)")
     print(f"{scenario.name}: t_end = {m['t_end_s']:.4g} s, wall {m['wall_time_s']:.1f} s "
-          f"({m['realtime_factor'] or 0:.2f}x real time), bound held: {m['bound_held']}, "
-          f"max |z| = {max(m['max_abs_z'] or [0]):.4g}; wrote {result.out}")
+          f"({m['realtime_factor'] or 0:.2f}x real time), {verdict}; wrote {result.out}")
     if result.failure is not None:
         f = result.failure
         print(f"{scenario.name}: simulation failed at t = {f['t']:.6g} s: {f['cause']} "

@@ -197,3 +197,13 @@ def test_wrong_output_sizes_stop_the_run_with_a_message(user_path, kind, message
                  None, plots=False)
     assert r.failure is not None and r.failure["t"] == 0.0
     assert message in r.failure["cause"], r.failure["cause"]
+
+
+def test_run_failing_at_t0_gives_no_bound_verdict(user_path, tmp_path, capsys):
+    """`ffsm run` of a controller that fails at t = 0: exit 3, the failure on stderr, and no
+    "bound held" claimed over a log without samples."""
+    assert main(["run", "saturated-ftsmc", "--horizon", "0.01", "--no-plots", "--out", str(tmp_path / "r"),
+                 "--set", "controller.kind=user_controller:WrongCommand"]) == 3
+    out, err = capsys.readouterr()
+    assert "nothing logged (no bound verdict)" in out and "bound held" not in out
+    assert "simulation failed at t = 0 s" in err and "must return u_c of 7 numbers" in err
