@@ -7,8 +7,9 @@ mid-run leaves nothing that counts as complete; the scheduler then runs the task
 another worker. Tasks are handed to the scheduler one per worker thread, the next in the
 given order as one ends (so a list sorted longest first is scheduled longest first: Dask
 would otherwise assign every submitted task to a worker at once, and a worker whose share
-ran out sat idle while the other still had several queued — seen in ``ffsm reproduce``). By default a ``LocalCluster`` of one single-threaded worker process per
-core is started here; ``scheduler="tcp://host:port"`` uses an existing cluster instead
+ran out sat idle while the other still had several queued — seen in ``ffsm reproduce``).
+By default a ``LocalCluster`` of one single-threaded worker process per core is started
+here; ``scheduler="tcp://host:port"`` uses an existing cluster instead
 (every worker then needs ``ffsm`` installed and the output folder on a shared path);
 ``workers=0`` runs the tasks one after another in this process, without Dask (for a
 debugger, a profiler, or a platform that cannot start worker processes; no retries).
@@ -193,7 +194,7 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                     n_threads = feed()
                     tick(len(outcomes), min(len(pending), n_threads), failed)
                     continue
-                pending = set(pending)
+                n_threads = feed()   # the freed threads first, then the bookkeeping
                 for fut in finished:
                     t = futures[fut]
                     try:
@@ -205,7 +206,6 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                     failed += o.failed
                     if on_done is not None:
                         on_done(o)
-                n_threads = feed()
                 tick(len(outcomes), min(len(pending), n_threads), failed)
         except KeyboardInterrupt:
             interrupted = True
@@ -250,14 +250,21 @@ def _noop(i):
 
 
 def scheduler_overhead(n_tasks: int = 400, workers: int = 2) -> dict:
-    """Wall time per task of ``n_tasks`` empty tasks on a fresh LocalCluster (submission,
-    scheduling, transfer of the result: what the engine adds to each case)."""
+    """Wall time per task of ``n_tasks`` empty tasks on a fresh LocalCluster, handed over as
+    ``run_tasks`` does (one per worker thread in flight, the next as one ends): submission,
+    scheduling, transfer of the result, the round trip: what the engine adds to each case."""
+    from distributed import as_completed
     client, cluster = _cluster_client(workers, None)
     try:
         client.submit(_noop, -1).result()              # warm the workers
         t0 = time.perf_counter()
-        futures = [client.submit(_noop, i, pure=False) for i in range(n_tasks)]
-        client.gather(futures)
+        todo = iter(range(n_tasks))
+        running = as_completed([client.submit(_noop, i, pure=False) for _, i in zip(range(workers), todo)])
+        for fut in running:
+            fut.result()
+            nxt = next(todo, None)
+            if nxt is not None:
+                running.add(client.submit(_noop, nxt, pure=False))
         wall = time.perf_counter() - t0
     finally:
         client.close()

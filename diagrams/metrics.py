@@ -114,7 +114,8 @@ def compute(scenario, logs, plant, watch, sim_stats, wall) -> dict:
         "horizon_s": scenario.horizon,
         "t_end_s": float(t[-1]) if len(t) else 0.0,
         "samples": int(len(t)),
-        "bound_held": bool(not outside.any() and watch.max_abs_z < 1.0),
+        # no verdict over a log without samples (a run that failed at t = 0)
+        "bound_held": bool(not outside.any() and watch.max_abs_z < 1.0) if len(t) else None,
         "first_violation_t": min(firsts) if firsts else None,
         "time_outside_s": float(outside.sum() * dt),
         "time_outside_per_joint_s": (np.sum(abs_z >= 1.0, axis=0) * dt),

@@ -79,7 +79,9 @@ class Run:
         return self.metrics is not None and self.logs is not None and len(self.logs["t"]) > 1
 
     def crossed(self):
-        return None if self.metrics is None else not self.metrics["bound_held"]
+        if self.metrics is None or self.metrics["bound_held"] is None:
+            return None
+        return not self.metrics["bound_held"]
 
     def status(self):
         if self.metrics is None:
@@ -381,7 +383,8 @@ def beyond_the_paper(runs) -> list[str]:
             L += ["## Beyond the paper: another controller in the same loop", "",
                   "Not in the paper and in no claim: a controller named by `controller.kind` through the extension "
                   "point (README, *Your own controller*), under the same limits, disturbance and trajectory.", ""]
-        verdict = lambda m: ("held" if m["bound_held"] else f"crossed at t = {m['first_violation_t']:.4g} s")  # noqa: E731
+        verdict = lambda m: ("held" if m["bound_held"] else "not judged (nothing logged)" if m["bound_held"] is None  # noqa: E731
+                             else f"crossed at t = {m['first_violation_t']:.4g} s")
         L += [f"`{key}` ({r['controller']}, {runs[key].status()}): bound {verdict(r)}, max |z| "
               f"{max(r['max_abs_z']):.4g}, final |e1| max {max(r['final_abs_e1']):.3g} rad; saturated-proposed: bound "
               f"{verdict(p)}, max |z| {max(p['max_abs_z']):.4g}, final |e1| max {max(p['final_abs_e1']):.3g} rad. "

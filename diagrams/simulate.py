@@ -71,7 +71,8 @@ class _Watch:
         else:
             self.steps += 1
         t = root.get_time()
-        if self._contexts is None or self._contexts[0] is not root:  # the same root every step
+        # one Simulator per _Watch (simulate()): the same root context at every step
+        if self._contexts is None or self._contexts[0] is not root:
             self._contexts = (root, self.h.plant.GetMyContextFromRoot(root),
                               self.h.controller.GetMyContextFromRoot(root))
         x = self._x_port.Eval(self._contexts[1])

@@ -50,7 +50,9 @@ class ReducedDynamics:
         self.context = plant.CreateDefaultContext() if context is None else context
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if not math.isfinite(x @ x):  # NaN/inf (or |x| > 1e154): an integrator's wild trial stage; Drake would abort
+        x = np.asarray(x, float)
+        # NaN/inf: an integrator's wild trial stage, on which Drake would abort (x·x first: cheap)
+        if not math.isfinite(x @ x) and not np.isfinite(x).all():
             nan = np.full(7, np.nan)
             return np.full((7, 7), np.nan), nan
         self.plant.SetPositionsAndVelocities(self.context, x)

@@ -106,6 +106,8 @@ class JointSpaceController(LeafSystem):
     STATE_OUTPUTS: dict[str, slice] = {}
     #: outputs that stay continuous in sampled mode (errors; cheap, no law)
     LIVE_OUTPUTS = ("e1", "z", "bound_crossed")
+    #: names no kind's output may take: the stacked log port and the diagram's other logs
+    RESERVED_OUTPUTS = ("log", "t", "x", "qd", "dqd", "ddqd", "rho", "u", "delta_c", "d")
 
     def __init__(self, *, initial_state=(), nominal=None, mass_scale: float = 0.9,
                  model_url: str | None = None, sample_period: float | None = None,
@@ -141,6 +143,15 @@ class JointSpaceController(LeafSystem):
         self.samples = 0      # periodic samples taken (sampled mode)
         self._last = None     # (inputs and state, law) of the last computation
         self._sizes_checked = False
+        cls = type(self).__name__
+        reserved = [n for n in self.OUTPUTS if n in self.RESERVED_OUTPUTS]
+        if reserved:
+            raise ValueError(f"{cls}.OUTPUTS may not name an output {reserved[0]!r} (reserved for the "
+                             f"diagram's logs: {', '.join(self.RESERVED_OUTPUTS)})")
+        for name, sl in self.STATE_OUTPUTS.items():
+            if name not in self.OUTPUTS or len(range(*sl.indices(self._nx))) != self.OUTPUTS[name]:
+                raise ValueError(f"{cls}.STATE_OUTPUTS[{name!r}] must be a slice of the {self._nx} states "
+                                 f"as long as OUTPUTS[{name!r}] ({self.OUTPUTS.get(name)})")
         #: the ``log`` port: every output but bound_crossed, stacked in OUTPUTS order
         self.log_layout, start = {}, 0
         for name, size in self.OUTPUTS.items():
@@ -163,6 +174,9 @@ class JointSpaceController(LeafSystem):
         if self.compute_delay > 0:
             self.DeclarePeriodicUnrestrictedUpdateEvent(sample_period, self.compute_delay, self._on_apply)
         error_inputs = {p.ticket() for p in (self._x, self._q_d, self._qdot_d, self._rho)}
+        #: where each logged output comes from when sampled, in the ports' precedence
+        self._log_source = {name: "state" if name in self.STATE_OUTPUTS else "live" if name in self.LIVE_OUTPUTS
+                            else "held" for name in self.log_layout}
         for name, size in self.OUTPUTS.items():
             if name in self.STATE_OUTPUTS:
                 calc, prereq = self._state_output_calc(self.STATE_OUTPUTS[name]), {self.xc_ticket()}
@@ -248,10 +262,11 @@ class JointSpaceController(LeafSystem):
         return calc
 
     def _check_sizes(self, law):
-        """Once per controller: every output the stacked log reads from the law has its
-        OUTPUTS size (so that no output's values land in another's columns)."""
+        """Once per controller (at the first log sample): every output the stacked log reads
+        from the law has its OUTPUTS size (so that no output's values land in another's
+        columns); the state outputs' slices are checked in ``__init__``."""
         for name in self.log_layout:
-            if self.sample_period is not None and name in (*self.STATE_OUTPUTS, *self.LIVE_OUTPUTS):
+            if self.sample_period is not None and self._log_source[name] != "held":
                 continue   # read from the live state or errors when sampled
             got = np.shape(getattr(law, name, None))
             if got != (self.OUTPUTS[name],):
@@ -273,9 +288,11 @@ class JointSpaceController(LeafSystem):
                                      self._rho.Eval(context))
         live = {"e1": e1, "z": z}
         xc = context.get_continuous_state_vector().CopyToVector() if self.STATE_OUTPUTS else None
-        out.SetFromVector(np.concatenate([
-            live[name] if name in live else xc[self.STATE_OUTPUTS[name]] if name in self.STATE_OUTPUTS
-            else getattr(law, name) for name in self.log_layout]))
+        parts = []
+        for name, source in self._log_source.items():
+            parts.append(getattr(law, name) if source == "held" else live[name] if source == "live"
+                         else xc[self.STATE_OUTPUTS[name]])
+        out.SetFromVector(np.concatenate(parts))
 
     def monitor_values(self, context):
         """(u_c, z, guarded) at an accepted step, for the simulator's monitor: the cached law

@@ -26,7 +26,6 @@ def Disturbance_(T):
             scale = float(self._params.scale) if self._params.enabled else 0.0
             self._a = scale * np.asarray(self._params.amplitude, float)
             self._w = np.asarray(self._params.frequency, float)
-            self._ones = np.ones(self._a.shape[1])  # row sums as one matmul (this runs per stage)
             self._d = self.DeclareVectorOutputPort(
                 "d", N_JOINTS, self._calc, prerequisites_of_calc={self.time_ticket()})
 
@@ -34,7 +33,8 @@ def Disturbance_(T):
             Impl._construct(self, params=other._params, converter=converter)
 
         def _calc(self, context, out):
-            out.SetFromVector((self._a * np.sin(self._w * context.get_time())) @ self._ones)
+            # np.sum(·, axis=1) is this reduce, without its Python wrapper (runs per stage)
+            out.SetFromVector(np.add.reduce(self._a * np.sin(self._w * context.get_time()), 1))
 
     return Impl
 

@@ -71,3 +71,15 @@ class WrongExtra(IntegralComputedTorque):
         law = super().compute(x, q_d, qdot_d, qddot_d, rho, xc)
         law["extra"] = np.zeros(2)
         return law
+
+
+class ReservedName(IntegralComputedTorque):
+    """An output named like the diagram's applied-torque log."""
+
+    OUTPUTS = {"u_c": 7, "xi": 7, "u": 7}
+
+
+class BadStateSlice(IntegralComputedTorque):
+    """A state output whose slice is shorter than its declared size."""
+
+    STATE_OUTPUTS = {"xi": slice(0, 6)}

@@ -197,6 +197,7 @@ def test_wrong_output_sizes_stop_the_run_with_a_message(user_path, kind, message
                  None, plots=False)
     assert r.failure is not None and r.failure["t"] == 0.0
     assert message in r.failure["cause"], r.failure["cause"]
+    assert r.metrics["bound_held"] is None and r.metrics["samples"] == 0   # no verdict without a log
 
 
 def test_run_failing_at_t0_gives_no_bound_verdict(user_path, tmp_path, capsys):
@@ -207,3 +208,39 @@ def test_run_failing_at_t0_gives_no_bound_verdict(user_path, tmp_path, capsys):
     out, err = capsys.readouterr()
     assert "nothing logged (no bound verdict)" in out and "bound held" not in out
     assert "simulation failed at t = 0 s" in err and "must return u_c of 7 numbers" in err
+
+
+def test_reserved_output_names_and_state_slices_are_checked(user_path, capsys):
+    """An output named like one of the diagram's logs, or a state output whose slice does not
+    match its size: exit 2 naming controller.kind, before anything runs."""
+    for kind, message in (("ReservedName", "may not name an output 'u'"),
+                          ("BadStateSlice", "STATE_OUTPUTS['xi'] must be a slice of the 7 states")):
+        assert main(["run", "saturated-ftsmc", "--horizon", "0.01", "--no-plots",
+                     "--set", f"controller.kind=user_controller:{kind}"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "controller.kind" in err and message in err, err
+
+
+def test_sampled_log_port_equals_the_output_ports():
+    """Sampled at 4 ms with a 1 ms delay: the stacked log equals every output port, held,
+    live and state ones, at times inside and at the ends of holds."""
+    from pydrake.systems.analysis import Simulator
+    from ffsm.diagrams import build_diagram
+    from ffsm.models import initial_state
+    sc = load_scenario("saturated-proposed", {"controller.sample_period": 4e-3, "controller.compute_delay": 1e-3,
+                                              "controller.proposed.Omega_init": "[0.5, 0, 0, 0, 0, 0, 0]"})
+    diagram, h = build_diagram(sc)
+    sim = Simulator(diagram)
+    root = sim.get_mutable_context()
+    h.plant.SetPositionsAndVelocities(h.plant.GetMyMutableContextFromRoot(root), initial_state())
+    sim.Initialize()
+    c = h.controller
+    changed = 0
+    for t in (0.0025, 0.004, 0.005, 0.0113, 0.016):
+        sim.AdvanceTo(t)
+        ctx = c.GetMyContextFromRoot(root)
+        log = c.GetOutputPort("log").Eval(ctx)
+        for name, sl in c.log_layout.items():
+            assert np.array_equal(log[sl], c.GetOutputPort(name).Eval(ctx)), (t, name)
+        changed += not np.array_equal(log[c.log_layout["Omega"]], [0.5, 0, 0, 0, 0, 0, 0])
+    assert set(c.log_layout) == set(c.OUTPUTS) - {"bound_crossed"} and changed  # Ω moved: the state part is live

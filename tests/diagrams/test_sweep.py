@@ -283,18 +283,20 @@ def test_case_ids_ignore_unused_trajectory_fields_and_hash_file_contents(tmp_pat
 
 class _Recording:
     """A client that records what the engine hands it: the order of the tasks and how many
-    of them were in flight (submitted, not yet reported done) at each submission."""
+    of them were in flight (submitted and not finished) at each submission, this one included."""
 
     def __init__(self, client):
-        self.client, self.order, self.in_flight, self.done = client, [], [], 0
+        self.client, self.order, self.in_flight, self.futures = client, [], [], []
 
     def nthreads(self):
         return self.client.nthreads()
 
     def submit(self, fn, task, **kwargs):
         self.order.append(task.key)
-        self.in_flight.append(len(self.order) - self.done)
-        return self.client.submit(fn, task, **kwargs)
+        self.in_flight.append(1 + sum(not f.done() for f in self.futures))
+        fut = self.client.submit(fn, task, **kwargs)
+        self.futures.append(fut)
+        return fut
 
     def cancel(self, futures):
         return self.client.cancel(futures)
@@ -309,11 +311,7 @@ def test_engine_keeps_one_task_per_worker_thread_in_the_given_order(client, tmp_
     yaml = load_scenario("healthy-afsmtc", {"horizon": 0.03}).to_yaml()
     tasks = [Task(f"t{i}", yaml, tmp_path / f"t{i}", log=False) for i in (4, 0, 3, 1, 2)]
     rec = _Recording(client)
-
-    def on_done(outcome):
-        rec.done += 1
-
-    outcomes, interrupted = run_tasks(tasks, client=rec, resume=False, on_done=on_done)
+    outcomes, interrupted = run_tasks(tasks, client=rec, resume=False)
     assert not interrupted and [o.key for o in outcomes] == ["t4", "t0", "t3", "t1", "t2"]
     assert all(o.exit_code == 0 for o in outcomes)
     assert rec.order == ["t4", "t0", "t3", "t1", "t2"]
