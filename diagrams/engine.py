@@ -109,9 +109,12 @@ def _cluster_client(workers: Optional[int], scheduler: Optional[str], connect_ti
     n = workers or os.cpu_count() or 1
     # The workers' own processes must not inherit a numpy/BLAS thread pool per core.
     env = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    # no dashboard (nothing would show its address) and no statistical profiler sampling each
+    # worker's stack every 10 ms: a case is one long Python-heavy call that nobody profiles there
     with dask.config.set({"distributed.worker.daemon": False, "distributed.admin.tick.limit": "1h",
-                          "distributed.logging.distributed": "error"}):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                          "distributed.logging.distributed": "error",
+                          "distributed.worker.profile.enabled": False}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                env=env, silence_logs=50)
         client = Client(cluster)
     return client, cluster
