@@ -102,8 +102,8 @@ def collect_logs(handles: Handles, root) -> dict:
             logs["t"] = np.array(log.sample_times())
         data = np.array(log.data()).T
         if name == "controller":
-            for key, sl in handles.controller.log_layout.items():
-                logs.setdefault(key, data[:, sl])
+            for key, sl in handles.controller.log_layout.items():   # no name taken twice: RESERVED_OUTPUTS
+                logs[key] = data[:, sl]
         else:
             logs[name] = data
     n = min(len(v) for v in logs.values())

@@ -150,8 +150,6 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
     """Runs ``tasks``; returns (outcomes in task order, interrupted). Tasks whose folder is
     complete are not recomputed when ``resume``. A task whose worker died is run again by
     the scheduler (``retries`` times more); one that still fails is an Outcome with its error."""
-    from distributed import wait
-
     outcomes: dict[str, Outcome] = {}
     todo = []
     for parent in {Path(t.out).parent for t in tasks}:  # once per folder, not once per case
@@ -172,34 +170,16 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
         if client is None:
             client, own = _cluster_client(workers, scheduler, connect_timeout)
             own = (client, own)
-        futures: dict = {}
+        feeder = _Feeder(client, todo, lambda t: client.submit(
+            run_task, t, key=f"ffsm-{t.key}-{os.getpid()}-{time.time_ns()}", retries=retries, pure=False))
         try:
-            queue = list(reversed(todo))   # popped from the end: in the given order
-            pending: set = set()
-
-            def feed():
-                """Keeps one task per worker thread in flight, the next in order as one ends."""
-                n_threads = max(sum(client.nthreads().values()), 1)
-                while queue and len(pending) < n_threads:
-                    t = queue.pop()
-                    fut = client.submit(run_task, t, key=f"ffsm-{t.key}-{os.getpid()}-{time.time_ns()}",
-                                        retries=retries, pure=False)
-                    futures[fut] = t
-                    pending.add(fut)
-                return n_threads
-
-            n_threads = feed()
-            tick(len(outcomes), min(len(pending), n_threads), failed)
-            while pending:
-                try:
-                    finished, pending = wait(pending, timeout=1.0, return_when="FIRST_COMPLETED")
-                except TimeoutError:  # nothing finished within the second: refresh the progress
-                    n_threads = feed()
-                    tick(len(outcomes), min(len(pending), n_threads), failed)
-                    continue
-                n_threads = feed()   # the freed threads first, then the bookkeeping
+            n_threads = feeder.fill()
+            tick(len(outcomes), min(len(feeder.pending), n_threads), failed)
+            while feeder.pending:
+                finished = feeder.wait(timeout=1.0)
+                n_threads = feeder.fill()   # the freed threads first, then the bookkeeping
                 for fut in finished:
-                    t = futures[fut]
+                    t = feeder.items[fut]
                     try:
                         o = fut.result()
                     except Exception as err:  # e.g. KilledWorker after the retries, or a bug
@@ -209,11 +189,11 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                     failed += o.failed
                     if on_done is not None:
                         on_done(o)
-                tick(len(outcomes), min(len(pending), n_threads), failed)
+                tick(len(outcomes), min(len(feeder.pending), n_threads), failed)
         except KeyboardInterrupt:
             interrupted = True
             with contextlib.suppress(Exception):
-                client.cancel(list(futures))
+                client.cancel(list(feeder.items))
         finally:
             if own is not None:
                 with contextlib.suppress(Exception):
@@ -227,6 +207,36 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                 outcomes[t.key] = Outcome.from_folder(t.key, t.out)
     tick(len(outcomes), 0, failed, final=True)
     return [outcomes[t.key] for t in tasks if t.key in outcomes], interrupted
+
+
+class _Feeder:
+    """Hands ``items`` to a Dask client in order, one per worker thread in flight (the
+    thread count read again at each fill, so a cluster that grows or loses a worker is
+    followed); ``submit(item)`` returns its future. ``items`` maps future -> item."""
+
+    def __init__(self, client, items: list, submit: Callable):
+        self.client, self.submit = client, submit
+        self.queue = list(reversed(items))   # popped from the end: in the given order
+        self.pending: set = set()
+        self.items: dict = {}
+
+    def fill(self) -> int:
+        n_threads = max(sum(self.client.nthreads().values()), 1)
+        while self.queue and len(self.pending) < n_threads:
+            item = self.queue.pop()
+            fut = self.submit(item)
+            self.items[fut] = item
+            self.pending.add(fut)
+        return n_threads
+
+    def wait(self, timeout: float) -> set:
+        """The futures that finished (none after ``timeout`` s without one)."""
+        from distributed import wait
+        try:
+            finished, self.pending = wait(self.pending, timeout=timeout, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            return set()
+        return finished
 
 
 def _run_here(todo: list[Task], outcomes: dict, tick: Callable, on_done: Callable | None) -> bool:
@@ -256,18 +266,16 @@ def scheduler_overhead(n_tasks: int = 400, workers: int = 2) -> dict:
     """Wall time per task of ``n_tasks`` empty tasks on a fresh LocalCluster, handed over as
     ``run_tasks`` does (one per worker thread in flight, the next as one ends): submission,
     scheduling, transfer of the result, the round trip: what the engine adds to each case."""
-    from distributed import as_completed
     client, cluster = _cluster_client(workers, None)
     try:
         client.submit(_noop, -1).result()              # warm the workers
         t0 = time.perf_counter()
-        todo = iter(range(n_tasks))
-        running = as_completed([client.submit(_noop, i, pure=False) for _, i in zip(range(workers), todo)])
-        for fut in running:
-            fut.result()
-            nxt = next(todo, None)
-            if nxt is not None:
-                running.add(client.submit(_noop, nxt, pure=False))
+        feeder = _Feeder(client, list(range(n_tasks)), lambda i: client.submit(_noop, i, pure=False))
+        feeder.fill()
+        while feeder.pending:
+            for fut in feeder.wait(timeout=60.0):
+                fut.result()
+            feeder.fill()
         wall = time.perf_counter() - t0
     finally:
         client.close()

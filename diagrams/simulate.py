@@ -9,7 +9,6 @@ stop``, SIGINT) keeps its log up to that moment and ``metrics.json`` says ``part
 
 import dataclasses as dc
 import json
-import math
 import os
 import shutil
 import signal
@@ -26,6 +25,7 @@ from pydrake.systems.framework import EventStatus
 
 from ffsm.diagrams.build import build_diagram, collect_logs
 from ffsm.diagrams.scenario import Scenario
+from ffsm.models.dynamics import all_finite
 from ffsm.models.plant import initial_state
 from ffsm.systems.params import ParameterError
 
@@ -76,7 +76,7 @@ class _Watch:
             self._contexts = (root, self.h.plant.GetMyContextFromRoot(root),
                               self.h.controller.GetMyContextFromRoot(root))
         x = self._x_port.Eval(self._contexts[1])
-        if not math.isfinite(x @ x) and not np.isfinite(x).all():
+        if not all_finite(x):
             return self._fail(root, "non-finite plant state (NaN or inf)", t, x)
         u_c, z, guarded = self.h.controller.monitor_values(self._contexts[2])
         if guarded:

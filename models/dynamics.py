@@ -27,6 +27,11 @@ except Exception:  # another numpy layout: the public function
     _solve = np.linalg.solve
 
 
+def all_finite(x: np.ndarray) -> bool:
+    """No NaN or inf in the float vector ``x`` (x·x first: one cheap call when it is finite)."""
+    return math.isfinite(x @ x) or bool(np.isfinite(x).all())
+
+
 def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray]:
     """Returns ``(H*, c*)`` (7×7, 7) at the state stored in ``context``."""
     M = plant.CalcMassMatrix(context)
@@ -51,8 +56,7 @@ class ReducedDynamics:
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x = np.asarray(x, float)
-        # NaN/inf: an integrator's wild trial stage, on which Drake would abort (x·x first: cheap)
-        if not math.isfinite(x @ x) and not np.isfinite(x).all():
+        if not all_finite(x):  # an integrator's wild trial stage: Drake would abort
             nan = np.full(7, np.nan)
             return np.full((7, 7), np.nan), nan
         self.plant.SetPositionsAndVelocities(self.context, x)
