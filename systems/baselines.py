@@ -87,9 +87,7 @@ from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.registry import register
 from ffsm.systems.params import (N_JOINTS, ParameterError, nonnegative, odd_ratio, positive,
                                  vector)
-from ffsm.systems.sliding_surface import rho_switch_constants, s_rho_terms, sig, switch_power
-
-_min = np.minimum.reduce
+from ffsm.systems.sliding_surface import _min, rho_switch_constants, s_rho_terms, sig, switch_power
 
 
 U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see above

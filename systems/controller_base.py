@@ -250,8 +250,7 @@ class JointSpaceController(LeafSystem):
 
     def _live_output_calc(self, name):
         def calc(context, out):
-            z = self.errors(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                            self._rho.Eval(context))
+            z = self.live_errors(context)
             out.SetFromVector({"e1": z[2], "z": z[4],
                                "bound_crossed": np.array([float(np.abs(z[4]).max() >= 1.0)])}[name])
         return calc
@@ -284,8 +283,7 @@ class JointSpaceController(LeafSystem):
         law = self.held_law(context)
         if not self._sizes_checked:
             self._check_sizes(law)
-        _, _, e1, _, z = self.errors(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                                     self._rho.Eval(context))
+        _, _, e1, _, z = self.live_errors(context)
         live = {"e1": e1, "z": z}
         xc = context.get_continuous_state_vector().CopyToVector() if self.STATE_OUTPUTS else None
         parts = []
@@ -301,8 +299,7 @@ class JointSpaceController(LeafSystem):
             law = self._law.Eval(context)
             return law.u_c, law.z, law.guarded
         law = self.held_law(context)
-        z = self.errors(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                        self._rho.Eval(context))[4]
+        z = self.live_errors(context)[4]
         return law.u_c, z, law.guarded
 
     # ------------------------------------------------------------------ plumbing
@@ -343,6 +340,12 @@ class JointSpaceController(LeafSystem):
         law = self._law.Eval(context) if self.sample_period is None else self.held_law(context, 1)
         derivatives.get_mutable_vector().SetFromVector(
             self.state_derivative(law, xc, lambda: self._delta_c.Eval(context)))
+
+    def live_errors(self, context):
+        """``errors`` at the inputs of ``context`` (the sampled mode's live outputs, its log
+        and the monitor: no law)."""
+        return self.errors(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
+                           self._rho.Eval(context))
 
     @staticmethod
     def errors(x, q_d, qdot_d, rho):

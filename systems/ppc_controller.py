@@ -36,9 +36,7 @@ import numpy as np
 from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.params import N_JOINTS, PPCParams
 from ffsm.systems.registry import register
-from ffsm.systems.sliding_surface import SurfaceConstants, sig, surface, switch_power
-
-_max = np.maximum.reduce
+from ffsm.systems.sliding_surface import SurfaceConstants, _max, sig, surface, switch_power
 
 
 class FixedTimePPCController(JointSpaceController):
