@@ -87,7 +87,9 @@ from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.registry import register
 from ffsm.systems.params import (N_JOINTS, ParameterError, nonnegative, odd_ratio, positive,
                                  vector)
-from ffsm.systems.sliding_surface import _min, rho_switch_constants, s_rho_terms, sig, switch_power
+from ffsm.systems.sliding_surface import _fmin, _min, rho_switch_constants, s_rho_terms, switch_power
+
+_EPS = np.finfo(float).eps   # np.sinc's stand-in for 0
 
 
 U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see above
@@ -188,6 +190,7 @@ class FTSMCController(JointSpaceController):
         self._beta1 = np.array(p.beta1, float)
         self._gamma = p.m1 / p.n1 - p.p1 / p.q1
         self._a = p.q1 / p.p1
+        self._neg_alpha_gamma = -self._alpha1 * self._gamma   # Φ's leading factor (−α1i γ)
         super().__init__(**kwargs)
         self.set_name("ftsmc_controller")
 
@@ -202,11 +205,14 @@ class FTSMCController(JointSpaceController):
         else:
             with np.errstate(divide="ignore", invalid="ignore"):
                 grad = np.where(abs_e > 0, abs_e ** (self._gamma - 1.0), 0.0) * np.sign(e1)
-        Phi = -self._alpha1 * self._gamma * grad * sigma ** 2 * e2
+        sigma_sq = sigma ** 2
+        Phi = self._neg_alpha_gamma * grad * sigma_sq * e2
         se2 = sigma * e2
-        s = e1 + sig(se2, self._a)
-        u1 = c0 + H0 @ (qddot_d - Phi / sigma * e2 - (p.p1 / p.q1) * sig(se2, 2.0 - self._a) / sigma ** 2)
-        reach = p.alpha2 * sig(s, p.m2 / p.n2) + p.beta2 * sig(s, p.p2 / p.q2)
+        abs_y, sgn_y = np.abs(se2), np.sign(se2)   # sig^a(σe2) and sig^(2−a)(σe2) share them
+        s = e1 + abs_y ** self._a * sgn_y
+        u1 = c0 + H0 @ (qddot_d - Phi / sigma * e2 - (p.p1 / p.q1) * (abs_y ** (2.0 - self._a) * sgn_y) / sigma_sq)
+        abs_s, sgn_s = np.abs(s), np.sign(s)
+        reach = p.alpha2 * (abs_s ** (p.m2 / p.n2) * sgn_s) + p.beta2 * (abs_s ** (p.p2 / p.q2) * sgn_s)
         u2 = -(p.p1 / p.q1) * (H0 @ (self.u2_factor(sigma, e2) / sigma * reach))
         ns = math.sqrt(float(s @ s))
         width = max(ns, p.boundary_layer)
@@ -221,15 +227,16 @@ class FTSMCController(JointSpaceController):
         which is (π/(2τ)) σ^(1−a) at e2 = 0."""
         p, a = self.params, self._a
         g = np.abs(e2) ** (a - 1.0)
-        inside = g <= p.tau
         if p.u2_form == "abs_2ma":
-            mu = np.where(inside, np.sin(0.5 * math.pi * g / p.tau), 1.0)
+            mu = np.where(g <= p.tau, np.sin(0.5 * math.pi * g / p.tau), 1.0)
             return np.abs(sigma * e2) ** (2.0 - a) * mu
         s1a = sigma ** (1.0 - a)
         outside = s1a / np.maximum(g, p.tau)
-        if not inside.any():
+        if not _fmin(g) <= p.tau:   # no joint in the sine branch (NaN entries are in none)
             return outside
-        return np.where(inside, s1a * (0.5 * math.pi / p.tau) * np.sinc(0.5 * g / p.tau), outside)
+        y = math.pi * (0.5 * g / p.tau)   # np.sinc(0.5 g/τ) = sin(y)/y, written out (no wrapper)
+        y = np.where(y, y, _EPS)
+        return np.where(g <= p.tau, s1a * (0.5 * math.pi / p.tau) * (np.sin(y) / y), outside)
 
 
 class ANFTSMCController(JointSpaceController):
@@ -256,21 +263,23 @@ class ANFTSMCController(JointSpaceController):
         p = self.params
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
-        abs_e = np.abs(e1)
+        abs_e, sgn_e = np.abs(e1), np.sign(e1)
         k1 = 1.0 + switch_power(math.sqrt(float(e1 @ e1)), 0.5 * (p.m1 / p.n1 - 1.0))
-        sig_a = sig(e1, self._rho_sw.a)
+        sig_a = abs_e ** self._rho_sw.a * sgn_e
         if k1 == 1.0:  # ‖e1‖ < 1: sig^1(e1) = e1 and |e1|^0 = 1
             ka_term, ka_rate = self._Ka * e1, self._Ka * e2
         else:
-            ka_term, ka_rate = self._Ka * sig(e1, k1), k1 * self._Ka * abs_e ** (k1 - 1.0) * e2
-        s_bar = e2 + ka_term + self._Kb * sig_a
+            ka_term, ka_rate = self._Ka * (abs_e ** k1 * sgn_e), k1 * self._Ka * abs_e ** (k1 - 1.0) * e2
+        base = e2 + ka_term
+        s_bar = base + self._Kb * sig_a
         s_rho, s_rho_dot = s_rho_terms(self._rho_sw, e1, abs_e, sig_a, e2, s_bar)
-        s = e2 + ka_term + self._Kb * s_rho
+        s = s_bar if s_rho is sig_a else base + self._Kb * s_rho   # s = s̄ on the sig branch
         u1 = c0 + H0 @ (qddot_d - (ka_rate + self._Kb * s_rho_dot))
         ns = math.sqrt(float(s @ s))
         k2 = 1.0 + switch_power(ns, 0.5 * (p.m2 / p.n2 - 1.0))
-        high = s if k2 == 1.0 else sig(s, k2)
-        u2 = -(H0 @ (p.alpha2 * high + p.beta2 * sig(s, p.p2 / p.q2)))
+        abs_s, sgn_s = np.abs(s), np.sign(s)
+        high = s if k2 == 1.0 else abs_s ** k2 * sgn_s
+        u2 = -(H0 @ (p.alpha2 * high + p.beta2 * (abs_s ** (p.p2 / p.q2) * sgn_s)))
         nq, nv2 = math.sqrt(float(q @ q)), float(v @ v)
         gain = xc[0] + xc[1] * nq + xc[2] * nv2
         width = p.epsilon if p.switch_gain_cap is None else max(p.epsilon, gain / p.switch_gain_cap)

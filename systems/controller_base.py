@@ -43,6 +43,9 @@ from ffsm.systems.params import N_JOINTS, check_sampling, positive
 
 X_JOINT_V = slice(NQ + JOINT_V.start, NQ + JOINT_V.stop)  # joint rates inside x
 _EMPTY = np.zeros(0)
+# a law's bound_crossed (read-only: every law shares one of the two)
+_CROSSED, _INSIDE = np.ones(1), np.zeros(1)
+_CROSSED.flags.writeable = _INSIDE.flags.writeable = False
 _max = np.maximum.reduce   # the ufunc's reduce: NaN-propagating max, without ndarray.max's wrappers
 
 
@@ -142,6 +145,7 @@ class JointSpaceController(LeafSystem):
         self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
         self.samples = 0      # periodic samples taken (sampled mode)
         self._last = None     # (inputs and state, law) of the last computation
+        self._anchor = None   # the same of the last reused one: the step's initial state
         self._sizes_checked = False
         cls = type(self).__name__
         reserved = [n for n in self.OUTPUTS if n in self.RESERVED_OUTPUTS]
@@ -212,7 +216,7 @@ class JointSpaceController(LeafSystem):
         if not (hasattr(law, "e1") and hasattr(law, "z")):
             _, _, e1, _, z = self.errors(inputs[0], inputs[1], inputs[2], inputs[4])
             law.e1, law.z = getattr(law, "e1", e1), getattr(law, "z", z)
-        law.bound_crossed = np.array([float(_max(np.abs(law.z)) >= 1.0)])
+        law.bound_crossed = _CROSSED if _max(np.abs(law.z)) >= 1.0 else _INSIDE
         law.guarded = not _max(np.abs(law.u_c)) < self.U_C_GUARD   # NaN anywhere: guarded
         if law.guarded:
             self.guarded += 1
@@ -310,19 +314,23 @@ class JointSpaceController(LeafSystem):
 
     def _calc_law(self, context, value):
         """Fills the law cache entry. The law is a pure function of the five inputs and the
-        state, so when they equal those of the last computation bit for bit, that law is
-        reused: an error-controlled integrator rewrites the step's initial state before
-        each attempt, which invalidates Drake's cache although nothing changed, and the law
-        there was already computed for the log and the monitor at the end of the last step."""
+        state, so when they equal those of an earlier computation bit for bit, that law is
+        reused. Two are kept: the last one, and the last one reused (the ``anchor``). An
+        error-controlled integrator rewrites the step's initial state before each attempt,
+        which invalidates Drake's cache although nothing changed: the law there was already
+        computed for the log and the monitor at the end of the last step (a hit on the last
+        one, which becomes the anchor), and after a rejected attempt the retry starts from
+        the same state again (a hit on the anchor; the attempt's stages came in between)."""
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else _EMPTY
         inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                   self._qddot_d.Eval(context), self._rho.Eval(context), xc)
         key = np.concatenate(inputs).tobytes()   # bit for bit (NaN equals its own bits)
-        last = self._last
-        if last is not None and key == last[0]:
-            self.reused += 1
-            value.set_value(last[1])
-            return
+        for kept in (self._last, self._anchor):
+            if kept is not None and key == kept[0]:
+                self.reused += 1
+                self._anchor = kept
+                value.set_value(kept[1])
+                return
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)
         self._last = (key, law)

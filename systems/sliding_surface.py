@@ -89,11 +89,16 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
         pow1 = abs_e ** (1.0 + sigma1) * sgn              # sig^(1+σ1)(e1)
         k1_rate = (1.0 + sigma1) * c.K1 * abs_e ** sigma1 * e2
     k1_term = c.K1 * pow1
-    s_bar = e2 + N * (k1_term + c.K2 * sig_a)
+    inner = k1_term + c.K2 * sig_a
+    s_bar = e2 + N * inner
     s_rho, s_rho_dot = s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar)
-    W = k1_term + c.K2 * s_rho
+    if s_rho is sig_a:   # every joint on the sig branch: W and s are s̄'s terms
+        W, s = inner, s_bar
+    else:
+        W = k1_term + c.K2 * s_rho
+        s = e2 + N * W
     A = k1_rate + c.K2 * s_rho_dot
-    return Surface(e2 + N * W, N, Ndot, sigma1, W, A, s_rho, s_rho_dot)
+    return Surface(s, N, Ndot, sigma1, W, A, s_rho, s_rho_dot)
 
 
 def s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar):

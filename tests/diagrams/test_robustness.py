@@ -23,6 +23,9 @@ def inject(monkeypatch, after, kind):
             if kind == "raise":
                 raise RuntimeError("injected integrator fault")
             law.u_c = law.u_c * np.nan
+            # a fault that ignores the inputs is not the pure function the law cache assumes:
+            # forget the kept laws, so that no stage is served one computed before the fault
+            self._last = self._anchor = None
         return law
 
     monkeypatch.setattr(FixedTimePPCController, "compute", faulty)

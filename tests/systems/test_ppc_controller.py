@@ -147,6 +147,55 @@ def test_law_reused_for_identical_inputs_and_state_only(rng):
     assert (c.evaluations - n0, c.reused - r0) == (2, 2)
 
 
+def test_step_start_law_kept_across_a_rejected_attempt(rng):
+    """The law at a step's initial state (reused once: the anchor) stays kept while the
+    attempt's stages are computed, so that the retry after a rejection starts from it."""
+    c = FixedTimePPCController(nominal=NOMINAL)
+    x, qd, dqd, ddqd = a_point(rng)
+    ctx = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1))
+    x0 = ctx.get_continuous_state_vector().CopyToVector()
+    u0 = c.GetOutputPort("u_c").Eval(ctx).copy()            # the monitor at the step's start
+    ctx.SetContinuousState(x0)
+    c.GetOutputPort("u_c").Eval(ctx)                         # stage 1: reused, the anchor
+    n0, r0 = c.evaluations, c.reused
+    for k in (1, 2):                                         # stages 2 and 3: other states
+        ctx.SetContinuousState(x0 + 1e-3 * k)
+        c.GetOutputPort("u_c").Eval(ctx)
+    assert (c.evaluations - n0, c.reused - r0) == (2, 0)
+    ctx.SetContinuousState(x0)                               # rejected: the retry's stage 1
+    assert_allclose(c.GetOutputPort("u_c").Eval(ctx), u0, rtol=0, atol=0)
+    assert (c.evaluations - n0, c.reused - r0) == (2, 1)
+
+
+def test_law_reuse_changes_no_result(monkeypatch):
+    """A short closed loop with rejected steps: one law per stage but the first of each
+    attempt (3 per step + 2 per rejection + 1 at initialization), and a log identical bit
+    for bit to the same run with the reuse turned off."""
+    from ffsm.diagrams import load_scenario, simulate
+    from ffsm.systems.controller_base import JointSpaceController
+
+    scenario = lambda: load_scenario("halfpeak-proposed", {"horizon": "0.3"})
+    r = simulate(scenario(), None, plots=False)
+    sim = r.metrics["simulator"]
+    assert sim["step_shrinkages"] > 50
+    assert sim["law_evaluations"] == 3 * sim["steps"] + 2 * sim["step_shrinkages"] + 1
+    assert sim["law_reused"] == sim["steps"] + sim["step_shrinkages"]
+
+    def always(self, context, value):   # the law recomputed at every fill
+        xc = context.get_continuous_state_vector().CopyToVector()
+        inputs = tuple(p.Eval(context) for p in (self._x, self._q_d, self._qdot_d, self._qddot_d,
+                                                 self._rho)) + (xc,)
+        self.evaluations += 1
+        value.set_value(self._finish(self.compute(*inputs), inputs))
+
+    monkeypatch.setattr(JointSpaceController, "_calc_law", always)
+    plain = simulate(scenario(), None, plots=False)
+    assert plain.metrics["simulator"]["law_reused"] == 0
+    assert plain.metrics["simulator"]["law_evaluations"] == sim["derivative_evaluations"] + sim["steps"] + 1
+    for key, val in r.logs.items():
+        assert np.array_equal(val, plain.logs[key]), key
+
+
 def test_adaptive_law_eq31_and_nonnegativity(rng):
     c = FixedTimePPCController(nominal=NOMINAL)
     x, qd, dqd, ddqd = a_point(rng)
