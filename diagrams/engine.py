@@ -35,6 +35,7 @@ class Task:
     out: Path                # the folder the run writes
     log: bool = True         # keep log.npz
     plots: bool = False      # PNG plots of the run
+    cost: float = 1.0        # expected run time, relative to the other tasks (progress ETA only)
 
 
 @dc.dataclass
@@ -120,28 +121,43 @@ def _cluster_client(workers: Optional[int], scheduler: Optional[str], connect_ti
     return client, cluster
 
 
-def _ticker(total: int, label: str, stream=sys.stderr) -> Callable:
-    """Progress: a bar on a terminal; a line per 10 % of the cases otherwise."""
-    tty = stream.isatty()
-    t0 = time.perf_counter()
-    state = {"next": 0.0}
+class _Progress:
+    """Progress: a bar on a terminal; a line per 10 % of the cases otherwise. The time left
+    is the elapsed time per unit of ``Task.cost`` finished here (cases reused from disk
+    took none) times the cost still to run, so that a queue ordered longest first does not
+    read as slower than it is."""
 
-    def tick(done, running, failed, final=False):
-        el = time.perf_counter() - t0
-        frac = done / total if total else 1.0
-        eta = (el / done * (total - done)) if done else float("nan")
-        text = (f"{label}: {done}/{total} done, {running} running, {failed} failed, "
-                f"elapsed {el:.0f} s" + (f", ~{eta:.0f} s left" if done and done < total else ""))
-        if tty:
+    def __init__(self, total: int, label: str, cost_to_run: float, stream=sys.stderr):
+        self.total, self.label, self.stream = total, label, stream
+        self.tty = stream.isatty()
+        self.t0 = time.perf_counter()
+        self.next = 0.0
+        self.cost_left, self.cost_done = float(cost_to_run), 0.0
+
+    def finished(self, cost: float) -> None:
+        self.cost_left -= cost
+        self.cost_done += cost
+
+    def eta(self, elapsed: float) -> float | None:
+        if self.cost_done <= 0.0:
+            return None
+        return elapsed / self.cost_done * max(self.cost_left, 0.0)
+
+    def __call__(self, done, running, failed, final=False):
+        el = time.perf_counter() - self.t0
+        frac = done / self.total if self.total else 1.0
+        eta = self.eta(el)
+        text = (f"{self.label}: {done}/{self.total} done, {running} running, {failed} failed, "
+                f"elapsed {el:.0f} s" + (f", ~{eta:.0f} s left" if eta is not None and done < self.total else ""))
+        if self.tty:
             bar = "#" * int(24 * frac) + "." * (24 - int(24 * frac))
-            stream.write(f"\r[{bar}] {text}   ")
+            self.stream.write(f"\r[{bar}] {text}   ")
             if final:
-                stream.write("\n")
-            stream.flush()
-        elif running and frac >= state["next"] or final and done == total and state["next"] <= 1.0:
-            state["next"] = (int(frac * 10) + 1) / 10
-            print(text, file=stream, flush=True)
-    return tick
+                self.stream.write("\n")
+            self.stream.flush()
+        elif running and frac >= self.next or final and done == self.total and self.next <= 1.0:
+            self.next = (int(frac * 10) + 1) / 10
+            print(text, file=self.stream, flush=True)
 
 
 def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, scheduler: Optional[str] = None,
@@ -159,7 +175,7 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
             outcomes[t.key] = Outcome.from_folder(t.key, t.out, reused=True)
         else:
             todo.append(t)
-    tick = _ticker(len(tasks), label)
+    tick = _Progress(len(tasks), label, sum(t.cost for t in todo))
     failed = sum(o.failed for o in outcomes.values())
     own = None
     interrupted = False
@@ -187,6 +203,7 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
                                     error=f"{type(err).__name__}: {' '.join(str(err).split())[:300]}")
                     outcomes[t.key] = o
                     failed += o.failed
+                    tick.finished(t.cost)
                     if on_done is not None:
                         on_done(o)
                 tick(len(outcomes), min(len(feeder.pending), n_threads), failed)
@@ -239,7 +256,7 @@ class _Feeder:
         return finished
 
 
-def _run_here(todo: list[Task], outcomes: dict, tick: Callable, on_done: Callable | None) -> bool:
+def _run_here(todo: list[Task], outcomes: dict, tick: "_Progress", on_done: Callable | None) -> bool:
     """``workers=0``: the tasks in this process, in order; returns True when interrupted
     (Ctrl-C: the running case writes nothing, the finished ones stay complete on disk)."""
     failed = sum(o.failed for o in outcomes.values())
@@ -253,6 +270,7 @@ def _run_here(todo: list[Task], outcomes: dict, tick: Callable, on_done: Callabl
             o = Outcome(t.key, Path(t.out), 3, None, error=f"{type(err).__name__}: {' '.join(str(err).split())[:300]}")
         outcomes[t.key] = o
         failed += o.failed
+        tick.finished(t.cost)
         if on_done is not None:
             on_done(o)
     return False

@@ -40,10 +40,14 @@ ALTERNATIVES = {
 BEYOND = ["saturated-computed-torque"]
 #: Runs the report links a 3-D replay of (``ffsm replay``, written into the run's folder).
 REPLAYED = ["healthy-proposed", "saturated-proposed"]
-#: Slowest runs first (measured wall times), so that few workers do not end on a long run.
-LONGEST_FIRST = ["saturated-ftsmc-unit-vector", "halfpeak-anftsmc", "halfpeak-proposed", "halfpeak-no-compensator",
-                 "healthy-proposed", "saturated-proposed", "saturated-no-compensator", "halfpeak-ftsmc",
-                 "saturated-ftsmc"]
+#: Measured wall time (s) of each run of the reproduction, two at a time on this 2-core machine
+#: (at the default accuracy): the queue runs slowest first, so that few workers do not end on a
+#: long run, and the progress line's time left weighs the runs by it. A tight twin
+#: (--check-accuracy) is counted twice its run.
+EXPECTED_S = {"saturated-ftsmc-unit-vector": 74, "halfpeak-anftsmc": 68, "halfpeak-no-compensator": 38,
+              "halfpeak-proposed": 37, "saturated-proposed": 31, "healthy-proposed": 29,
+              "saturated-no-compensator": 29, "halfpeak-ftsmc": 9, "healthy-afsmtc": 6, "saturated-ftsmc": 5,
+              "saturated-anftsmc": 5, "saturated-ftsmc-u2-abs": 5, "saturated-computed-torque": 3}
 #: The proposed-controller runs that read the barrier treatment (``barrier_margin``).
 TREATED = ["healthy-proposed", "saturated-proposed", "saturated-no-compensator", "halfpeak-proposed",
            "halfpeak-no-compensator"]
@@ -131,11 +135,11 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     for key, scen, over in plan:
         scenario = load_scenario(scen, over)
         scenario.name = key.replace(TIGHT, "-tight")
+        base_s = EXPECTED_S.get(key.replace(TIGHT, ""), 10)
         tasks.append(Task(key, scenario.to_yaml(), runs_dir / key.replace(TIGHT, "-tight"), log=True,
-                          plots=run_plots and TIGHT not in key))
-    # longest first, so that on few workers the slow proposed runs do not end the queue
-    order = {k: i for i, k in enumerate(LONGEST_FIRST)}
-    tasks.sort(key=lambda t: order.get(t.key.replace(TIGHT, ""), len(order)))
+                          plots=run_plots and TIGHT not in key, cost=base_s * (2 if TIGHT in key else 1)))
+    # longest first (a run and its tight twin together), so that few workers do not end on a long run
+    tasks.sort(key=lambda t: -EXPECTED_S.get(t.key.replace(TIGHT, ""), 10))
     accuracies = "2 accuracies" if check_accuracy else "their own accuracy (--check-accuracy adds 10x tighter)"
     print(f"ffsm reproduce: {len(plan)} runs at {accuracies} -> {out}", flush=True)
     outcomes, interrupted = run_tasks(tasks, client=client, workers=jobs, scheduler=scheduler, resume=False,

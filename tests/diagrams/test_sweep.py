@@ -316,3 +316,32 @@ def test_engine_keeps_one_task_per_worker_thread_in_the_given_order(client, tmp_
     assert all(o.exit_code == 0 for o in outcomes)
     assert rec.order == ["t4", "t0", "t3", "t1", "t2"]
     assert rec.in_flight[:2] == [1, 2] and max(rec.in_flight) == 2
+
+
+def test_progress_time_left_weighs_tasks_by_their_cost(monkeypatch):
+    """The time left is elapsed / cost finished here × cost still to run: after the 60-unit
+    task of a 60 + 3 × 10 queue finished in 120 s, 60 s are left (the per-task mean would
+    say 3 × 120 = 360 s); cases reused from disk (not in the cost to run) change nothing."""
+    import io
+    from ffsm.diagrams import engine
+    now = [1000.0]
+    monkeypatch.setattr(engine.time, "perf_counter", lambda: now[0])
+    out = io.StringIO()
+    p = engine._Progress(5, "x", cost_to_run=90.0, stream=out)   # 5 cases, one reused
+    assert p.eta(0.0) is None
+    now[0] += 120.0
+    p.finished(60.0)
+    p(2, 2, 0)
+    assert p.eta(120.0) == 60.0 and "~60 s left" in out.getvalue()
+    p.finished(10.0)
+    assert p.eta(150.0) == 150.0 / 70.0 * 20.0
+    p.finished(10.0), p.finished(10.0)
+    assert p.eta(200.0) == 0.0
+
+
+def test_reproduction_runs_have_measured_costs_longest_first():
+    """Every run of the reproduction has a measured wall time (the queue order and the ETA)."""
+    from ffsm.diagrams.report import EXPECTED_S, reproduction_runs
+    keys = [k for k, _, _ in reproduction_runs({}, False)]
+    assert sorted(keys) == sorted(EXPECTED_S)
+    assert max(EXPECTED_S, key=EXPECTED_S.get) == "saturated-ftsmc-unit-vector"
