@@ -326,13 +326,17 @@ def _get(raw: dict, key: str):
 
 def case_id(scenario: Scenario) -> str:
     """Hash of the resolved scenario without its name and description and without the gain
-    blocks of the controller kinds it does not run (they cannot change the case)."""
+    blocks of the controller kinds it does not run (they cannot change the case); for a kind
+    that is not one of the shipped three, with the bytes of the file that defines it, so that
+    an edited controller makes new cases instead of reusing the old one's."""
     s = copy.deepcopy(scenario)
     s.name, s.description = "case", ""
     raw = yaml_load(data=s.to_yaml())
     for kind in CONTROLLER_KINDS:
         if kind != raw["controller"]["kind"]:
             raw["controller"].pop(kind, None)
+    if raw["controller"]["kind"] not in CONTROLLER_KINDS:
+        raw["controller"]["kind_source"] = kind_source_hash(raw["controller"]["kind"])
     traj = raw.get("trajectory", {})
     kind = traj.get("kind", "exponential")
     for key in UNUSED_TRAJECTORY_FIELDS[kind]:
@@ -340,6 +344,21 @@ def case_id(scenario: Scenario) -> str:
     if kind == "file":  # the samples, not where they are kept
         traj["file"] = hashlib.sha256(Path(scenario.trajectory.file).read_bytes()).hexdigest()
     return hashlib.sha256(yaml_dump(raw).encode()).hexdigest()[:12]
+
+
+def kind_source_hash(name: str) -> str:
+    """SHA-256 (16 hex digits) of the source file defining controller kind ``name`` as it is
+    on disk now (its own file only, not the modules it imports); of the class's qualified
+    name when it has no file (e.g. defined in an interactive session)."""
+    import inspect
+
+    from ffsm.systems.registry import resolve_kind
+    cls = resolve_kind(name).cls
+    try:
+        data = Path(inspect.getsourcefile(cls)).read_bytes()
+    except (TypeError, OSError):
+        data = f"{cls.__module__}:{cls.__qualname__}".encode()
+    return hashlib.sha256(data).hexdigest()[:16]
 
 
 #: per trajectory kind, the fields it does not read (left out of a case id; the exponential

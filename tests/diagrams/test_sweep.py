@@ -345,3 +345,30 @@ def test_reproduction_runs_have_measured_costs_longest_first():
     keys = [k for k, _, _ in reproduction_runs({}, False)]
     assert sorted(keys) == sorted(EXPECTED_S)
     assert max(EXPECTED_S, key=EXPECTED_S.get) == "saturated-ftsmc-unit-vector"
+
+
+def test_case_id_of_a_user_kind_follows_its_source_file(tmp_path, monkeypatch):
+    """A user's kind (import path) is in its case id by the bytes of the file that defines
+    it: editing the controller makes new cases (a resumed sweep recomputes them), undoing
+    the edit gives the old id back; the shipped kinds' ids do not read any source."""
+    from ffsm.diagrams import sweep_spec
+    from ffsm.diagrams.sweep_spec import case_id
+    src = ("from ffsm.systems.controller_base import JointSpaceController\n"
+           "import dataclasses as dc\n"
+           "@dc.dataclass\nclass P:\n    k: float = 1.0\n"
+           "class Mine(JointSpaceController):\n    Params = P\n"
+           "    def __init__(self, params, **kw):\n        self.p = params\n        super().__init__(**kw)\n"
+           "    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):\n"
+           "        H0, c0 = self.nominal_dynamics(x)\n        return {'u_c': c0}\n")
+    (tmp_path / "kind_src_probe.py").write_text(src)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    scen = lambda: load_scenario("saturated-ftsmc", {"controller.kind": "kind_src_probe:Mine"})
+    first = case_id(scen())
+    assert case_id(scen()) == first
+    (tmp_path / "kind_src_probe.py").write_text(src.replace("return {'u_c': c0}", "return {'u_c': 0.5 * c0}"))
+    assert case_id(scen()) != first
+    (tmp_path / "kind_src_probe.py").write_text(src)
+    assert case_id(scen()) == first
+    # the shipped kinds: no source read
+    monkeypatch.setattr(sweep_spec, "kind_source_hash", lambda name: pytest.fail(f"read the source of {name}"))
+    case_id(load_scenario("saturated-ftsmc"))
