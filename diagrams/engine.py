@@ -81,11 +81,14 @@ def run_task(task: Task) -> Outcome:
 
     from pydrake.common.yaml import yaml_load
 
-    from ffsm.diagrams.scenario import scenario_from_dict
+    from ffsm.diagrams.scenario import CONTROLLER_KINDS, scenario_from_dict
     from ffsm.diagrams.simulate import simulate, write_run
+    from ffsm.systems.registry import kind_source_hash
 
     try:
         scenario = scenario_from_dict(yaml_load(data=task.scenario_yaml))
+        if scenario.controller.kind not in CONTROLLER_KINDS:
+            kind_source_hash(scenario.controller.kind)   # a long-lived worker with an edited user kind: refused
         result = simulate(scenario, None, plots=False, handle_sigint=False)
     except ParameterError as err:
         return Outcome(task.key, task.out, 2, None, error=str(err))

@@ -40,14 +40,24 @@ ALTERNATIVES = {
 BEYOND = ["saturated-computed-torque"]
 #: Runs the report links a 3-D replay of (``ffsm replay``, written into the run's folder).
 REPLAYED = ["healthy-proposed", "saturated-proposed"]
-#: Measured wall time (s) of each run of the reproduction, two at a time on this 2-core machine
-#: (at the default accuracy): the queue runs slowest first, so that few workers do not end on a
-#: long run, and the progress line's time left weighs the runs by it. A tight twin
-#: (--check-accuracy) is counted twice its run.
-EXPECTED_S = {"saturated-ftsmc-unit-vector": 74, "halfpeak-anftsmc": 68, "halfpeak-no-compensator": 38,
-              "halfpeak-proposed": 37, "saturated-proposed": 31, "healthy-proposed": 29,
-              "saturated-no-compensator": 29, "halfpeak-ftsmc": 9, "healthy-afsmtc": 6, "saturated-ftsmc": 5,
-              "saturated-anftsmc": 5, "saturated-ftsmc-u2-abs": 5, "saturated-computed-torque": 3}
+#: Measured wall time (s) of each run of the reproduction and of its tight twin
+#: (--check-accuracy), two at a time on this 2-core machine (the check run of the committed
+#: diagrams/studies/results/reproduce-check-report.md): the queue runs the slowest first, so
+#: that few workers do not end on a long run, and the progress line's time left weighs the
+#: runs by it. (The printed-s/‖s‖ FTSMC reading's tight twin stalls at 0.87 s.)
+EXPECTED_S = {
+    "saturated-ftsmc-unit-vector": 63, "halfpeak-anftsmc": 60, "halfpeak-no-compensator": 37,
+    "halfpeak-proposed": 36, "healthy-proposed": 29, "saturated-proposed": 28, "saturated-no-compensator": 27,
+    "halfpeak-ftsmc": 8, "healthy-afsmtc": 5, "saturated-anftsmc": 5, "saturated-ftsmc-u2-abs": 5,
+    "saturated-ftsmc": 4, "saturated-computed-torque": 3,
+    "halfpeak-anftsmc@tight": 68, "halfpeak-no-compensator@tight": 43, "halfpeak-proposed@tight": 43,
+    "healthy-proposed@tight": 37, "saturated-no-compensator@tight": 37, "saturated-proposed@tight": 36,
+    "saturated-ftsmc-unit-vector@tight": 15, "halfpeak-ftsmc@tight": 14, "saturated-ftsmc@tight": 9,
+    "saturated-anftsmc@tight": 8, "healthy-afsmtc@tight": 6, "saturated-ftsmc-u2-abs@tight": 6,
+    "saturated-computed-torque@tight": 5}
+UNMEASURED_S = 10   # a run without a measurement (none of the shipped ones)
+
+
 #: The proposed-controller runs that read the barrier treatment (``barrier_margin``).
 TREATED = ["healthy-proposed", "saturated-proposed", "saturated-no-compensator", "halfpeak-proposed",
            "halfpeak-no-compensator"]
@@ -135,11 +145,9 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     for key, scen, over in plan:
         scenario = load_scenario(scen, over)
         scenario.name = key.replace(TIGHT, "-tight")
-        base_s = EXPECTED_S.get(key.replace(TIGHT, ""), 10)
         tasks.append(Task(key, scenario.to_yaml(), runs_dir / key.replace(TIGHT, "-tight"), log=True,
-                          plots=run_plots and TIGHT not in key, cost=base_s * (2 if TIGHT in key else 1)))
-    # longest first (a run and its tight twin together), so that few workers do not end on a long run
-    tasks.sort(key=lambda t: -EXPECTED_S.get(t.key.replace(TIGHT, ""), 10))
+                          plots=run_plots and TIGHT not in key, cost=EXPECTED_S.get(key, UNMEASURED_S)))
+    tasks.sort(key=lambda t: -t.cost)   # longest first (stable: equal costs in plan order)
     accuracies = "2 accuracies" if check_accuracy else "their own accuracy (--check-accuracy adds 10x tighter)"
     print(f"ffsm reproduce: {len(plan)} runs at {accuracies} -> {out}", flush=True)
     outcomes, interrupted = run_tasks(tasks, client=client, workers=jobs, scheduler=scheduler, resume=False,

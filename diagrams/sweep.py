@@ -212,7 +212,10 @@ def _report_only(spec, cases, out, logs, plots, label):
                 continue
     by_id = {}
     for c in cases:
-        folder = folders.get(c.id)
+        # the folder of that name first: an edited user controller's older cases resolve to the
+        # same id today (their scenario.yaml is the same) and must not stand in for it
+        exact = out / "cases" / c.id
+        folder = exact if is_complete(exact, log=False) else folders.get(c.id)
         if c.invalid is None and folder is not None:
             by_id[c.id] = Outcome.from_folder(c.id, folder, reused=True)
     df = pd.DataFrame([summary_row(c, by_id.get(c.id)) for c in cases])

@@ -47,6 +47,7 @@ from pydrake.common.yaml import yaml_dump, yaml_load
 from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _parse_override, _plain, apply_overrides,
                                     key_path, load_raw, resolve, scenario_from_dict)
 from ffsm.systems.params import ParameterError
+from ffsm.systems.registry import kind_source_hash
 
 STUDY_DIR = Path(__file__).resolve().parent / "studies"
 SPEC_KEYS = ("scenario", "description", "overrides", "variants", "grid", "random", "metrics", "analysis")
@@ -344,21 +345,6 @@ def case_id(scenario: Scenario) -> str:
     if kind == "file":  # the samples, not where they are kept
         traj["file"] = hashlib.sha256(Path(scenario.trajectory.file).read_bytes()).hexdigest()
     return hashlib.sha256(yaml_dump(raw).encode()).hexdigest()[:12]
-
-
-def kind_source_hash(name: str) -> str:
-    """SHA-256 (16 hex digits) of the source file defining controller kind ``name`` as it is
-    on disk now (its own file only, not the modules it imports); of the class's qualified
-    name when it has no file (e.g. defined in an interactive session)."""
-    import inspect
-
-    from ffsm.systems.registry import resolve_kind
-    cls = resolve_kind(name).cls
-    try:
-        data = Path(inspect.getsourcefile(cls)).read_bytes()
-    except (TypeError, OSError):
-        data = f"{cls.__module__}:{cls.__qualname__}".encode()
-    return hashlib.sha256(data).hexdigest()[:16]
 
 
 #: per trajectory kind, the fields it does not read (left out of a case id; the exponential

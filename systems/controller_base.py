@@ -141,7 +141,7 @@ class JointSpaceController(LeafSystem):
                                          calc=self._calc_law),
             prerequisites_of_calc={p.ticket() for p in law_inputs} | {self.xc_ticket()})
         self.evaluations = 0  # number of law computations (for `ffsm bench`)
-        self.reused = 0       # cache fills served by the last computation (see _calc_law)
+        self.reused = 0       # cache fills served by a kept computation (see _calc_law)
         self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
         self.samples = 0      # periodic samples taken (sampled mode)
         self._last = None     # (inputs and state, law) of the last computation
@@ -333,6 +333,9 @@ class JointSpaceController(LeafSystem):
                 return
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)
+        anchor = self._anchor
+        if anchor is not None and (law is anchor[1] or law.u_c is anchor[1].u_c):
+            self._anchor = None   # a kind that refills one object: the kept law was overwritten
         self._last = (key, law)
         value.set_value(law)
 

@@ -18,8 +18,11 @@ from __future__ import annotations
 
 import dataclasses as dc
 import functools
+import hashlib
 import importlib
 import importlib.metadata
+import inspect
+from pathlib import Path
 
 from ffsm.systems.params import ParameterError, check_raw
 
@@ -80,7 +83,55 @@ def register(name: str, cls: type, source: str = "registered") -> ControllerKind
         raise ParameterError("controller.kind", "a registered name has no ':' or '.'", name)
     check_kind_class(cls, name)
     kind = _REGISTRY[name] = ControllerKind(name, cls, source)
+    _snapshot(cls)
     return kind
+
+
+#: (module, qualified name) of a kind's class -> (the class object, its file, SHA-256 of the
+#: file's bytes when this process first saw that class: right after ffsm imported it, at
+#: ``register``, or at first use; a reloaded module's class is a new object, seen anew)
+_SOURCES: dict = {}
+
+
+def _source_file(cls) -> Path | None:
+    try:
+        return Path(inspect.getsourcefile(cls))
+    except (TypeError, OSError):   # no file (a class typed into an interactive session)
+        return None
+
+
+def _snapshot(cls) -> tuple:
+    key = (cls.__module__, cls.__qualname__)
+    known = _SOURCES.get(key)
+    if known is not None and known[0] is cls:
+        return known
+    path = _source_file(cls)
+    try:
+        digest = hashlib.sha256(path.read_bytes()).hexdigest() if path is not None else None
+    except OSError:
+        digest = None
+    _SOURCES[key] = known = (cls, path, digest)
+    return known
+
+
+def kind_source_hash(name: str) -> str:
+    """SHA-256 (16 hex digits) of the file that defines controller kind ``name``'s class, as
+    the code this process runs was read (its own file, not the modules it imports); of the
+    class's qualified name when it has no file. Raises ParameterError when the file changed
+    since this process imported it: its results would be those of the old code."""
+    cls = resolve_kind(name).cls
+    _, path, digest = _snapshot(cls)
+    if digest is None:
+        return hashlib.sha256(f"{cls.__module__}:{cls.__qualname__}".encode()).hexdigest()[:16]
+    try:
+        now = hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        now = digest
+    if now != digest:
+        raise ParameterError("controller.kind", f"{path} changed since this process imported it, so the code "
+                             "that would run is not the file's (restart the process or its workers, or "
+                             "importlib.reload the module)", name)
+    return digest[:16]
 
 
 def _load_shipped() -> None:
@@ -113,6 +164,8 @@ def _from_import_path(path: str) -> type:
         if not hasattr(obj, part):
             raise ParameterError("controller.kind", f"module {module!r} has no {attr!r}", path)
         obj = getattr(obj, part)
+    if isinstance(obj, type):
+        _snapshot(obj)   # its file as imported (kind_source_hash)
     return obj
 
 
@@ -136,6 +189,7 @@ def resolve_kind(name: str) -> ControllerKind:
             raise ParameterError("controller.kind", f"entry point {name!r} of {dist} ({ep.value}) cannot be "
                                  f"loaded ({type(err).__name__}: {' '.join(str(err).split())[:160]})", name) from None
         check_kind_class(cls, name)
+        _snapshot(cls)
         kind = _FROM_ENTRY_POINTS[name] = ControllerKind(name, cls, f"entry point of {dist}")
         return kind
     if ":" in name:

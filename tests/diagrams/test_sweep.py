@@ -339,36 +339,116 @@ def test_progress_time_left_weighs_tasks_by_their_cost(monkeypatch):
     assert p.eta(200.0) == 0.0
 
 
-def test_reproduction_runs_have_measured_costs_longest_first():
-    """Every run of the reproduction has a measured wall time (the queue order and the ETA)."""
-    from ffsm.diagrams.report import EXPECTED_S, reproduction_runs
-    keys = [k for k, _, _ in reproduction_runs({}, False)]
-    assert sorted(keys) == sorted(EXPECTED_S)
-    assert max(EXPECTED_S, key=EXPECTED_S.get) == "saturated-ftsmc-unit-vector"
+def test_reproduce_queues_its_runs_longest_first_with_their_measured_costs(tmp_path, monkeypatch):
+    """Every run of the reproduction (and with --check-accuracy its tight twin) has a measured
+    wall time; reproduce hands the engine its tasks slowest first, each costed by it."""
+    from ffsm.diagrams import engine, report
+    for check in (False, True):
+        keys = [k for k, _, _ in report.reproduction_runs({}, check)]
+        assert set(keys) <= set(report.EXPECTED_S)
+        seen = {}
+
+        def fake(tasks, **kw):
+            seen["tasks"] = list(tasks)
+            return [], True   # "interrupted": no report
+        monkeypatch.setattr(engine, "run_tasks", fake)
+        assert report.reproduce(tmp_path / f"r{check}", check_accuracy=check) == 130
+        costs = [t.cost for t in seen["tasks"]]
+        assert sorted(t.key for t in seen["tasks"]) == sorted(keys)
+        assert costs == sorted(costs, reverse=True) and costs == [report.EXPECTED_S[t.key] for t in seen["tasks"]]
+        assert seen["tasks"][0].key == ("halfpeak-anftsmc@tight" if check else "saturated-ftsmc-unit-vector")
+
+
+def test_time_left_counts_only_the_cases_run_here(tmp_path, monkeypatch):
+    """run_tasks (in this process) gives the progress the cost of the cases it will run, not
+    of those complete on disk, and marks each as finished with its own cost."""
+    from ffsm.diagrams import engine
+    calls = {"to_run": None, "finished": []}
+
+    class Recording(engine._Progress):
+        def __init__(self, total, label, cost_to_run, stream=sys.stderr):
+            calls["to_run"] = cost_to_run
+            super().__init__(total, label, cost_to_run, stream)
+
+        def finished(self, cost):
+            calls["finished"].append(cost)
+            super().finished(cost)
+    monkeypatch.setattr(engine, "_Progress", Recording)
+    yaml = load_scenario("healthy-afsmtc", {"horizon": 0.01}).to_yaml()
+    first = engine.Task("a", yaml, tmp_path / "a", log=False, cost=7.0)
+    engine.run_tasks([first], workers=0, resume=False)
+    tasks = [first, engine.Task("b", yaml, tmp_path / "b", log=False, cost=2.5)]
+    outcomes, _ = engine.run_tasks(tasks, workers=0, resume=True)
+    assert [o.reused for o in outcomes] == [True, False]
+    assert calls["to_run"] == 2.5 and calls["finished"] == [7.0, 2.5]
+
+
+PROBE_KIND = ("from ffsm.systems.controller_base import JointSpaceController\n"
+              "import dataclasses as dc\n"
+              "GAIN = 1.0\n"
+              "@dc.dataclass\nclass P:\n    k: float = 1.0\n"
+              "class Mine(JointSpaceController):\n    Params = P\n"
+              "    def __init__(self, params, **kw):\n        self.p = params\n        super().__init__(**kw)\n"
+              "    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):\n"
+              "        H0, c0 = self.nominal_dynamics(x)\n        return {'u_c': GAIN * c0}\n")
+
+
+def _probe_module(tmp_path, monkeypatch, name):
+    (tmp_path / f"{name}.py").write_text(PROBE_KIND)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return tmp_path / f"{name}.py", lambda over=None: load_scenario(
+        "saturated-ftsmc", {"controller.kind": f"{name}:Mine", **(over or {})})
 
 
 def test_case_id_of_a_user_kind_follows_its_source_file(tmp_path, monkeypatch):
     """A user's kind (import path) is in its case id by the bytes of the file that defines
-    it: editing the controller makes new cases (a resumed sweep recomputes them), undoing
-    the edit gives the old id back; the shipped kinds' ids do not read any source."""
+    it, as this process imported it: an edit without a reload is refused (the old code
+    would run under the new code's id), a reload makes new cases, undoing the edit gives
+    the old id back; a worker that runs a changed file refuses the case (exit 2). The
+    shipped kinds' ids read no source."""
+    import importlib
     from ffsm.diagrams import sweep_spec
+    from ffsm.diagrams.engine import Task, run_task
     from ffsm.diagrams.sweep_spec import case_id
-    src = ("from ffsm.systems.controller_base import JointSpaceController\n"
-           "import dataclasses as dc\n"
-           "@dc.dataclass\nclass P:\n    k: float = 1.0\n"
-           "class Mine(JointSpaceController):\n    Params = P\n"
-           "    def __init__(self, params, **kw):\n        self.p = params\n        super().__init__(**kw)\n"
-           "    def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):\n"
-           "        H0, c0 = self.nominal_dynamics(x)\n        return {'u_c': c0}\n")
-    (tmp_path / "kind_src_probe.py").write_text(src)
-    monkeypatch.syspath_prepend(str(tmp_path))
-    scen = lambda: load_scenario("saturated-ftsmc", {"controller.kind": "kind_src_probe:Mine"})
+    path, scen = _probe_module(tmp_path, monkeypatch, "kind_src_probe")
     first = case_id(scen())
     assert case_id(scen()) == first
-    (tmp_path / "kind_src_probe.py").write_text(src.replace("return {'u_c': c0}", "return {'u_c': 0.5 * c0}"))
-    assert case_id(scen()) != first
-    (tmp_path / "kind_src_probe.py").write_text(src)
+    path.write_text(PROBE_KIND.replace("GAIN = 1.0", "GAIN = 3.0"))
+    with pytest.raises(ParameterError, match=r"controller\.kind.*changed since this process imported it"):
+        case_id(scen())
+    task = Task("t", scen({"horizon": "0.01"}).to_yaml(), tmp_path / "t", log=False)
+    o = run_task(task)
+    assert o.exit_code == 2 and "changed since this process imported it" in o.error and not (tmp_path / "t").exists()
+    module = importlib.reload(sys.modules["kind_src_probe"])
+    assert module.GAIN == 3.0
+    edited = case_id(scen())
+    assert edited != first
+    path.write_text(PROBE_KIND)
+    importlib.reload(module)
     assert case_id(scen()) == first
-    # the shipped kinds: no source read
     monkeypatch.setattr(sweep_spec, "kind_source_hash", lambda name: pytest.fail(f"read the source of {name}"))
     case_id(load_scenario("saturated-ftsmc"))
+
+
+def test_report_only_takes_the_folder_of_the_current_code(tmp_path, monkeypatch):
+    """An edited (and reloaded) user kind resumed into the same folder runs anew beside its old
+    cases; --report-only then reports the new code's folder, although the old one's
+    scenario.yaml is the same text. Both ways (gain 1 -> 3 and 3 -> 1), so that neither
+    order of the two folders' names can pass by chance."""
+    import importlib
+    path, _ = _probe_module(tmp_path, monkeypatch, "kind_src_probe_ro")
+    spec = {"scenario": "saturated-ftsmc", "overrides": {"controller.kind": "kind_src_probe_ro:Mine",
+                                                         "horizon": 0.02}, "grid": {"controller.params.k": [1.0]}}
+    col = "peak_abs_u_c_j1"
+    for before, after in (("1.0", "3.0"), ("3.0", "1.0")):
+        path.write_text(PROBE_KIND.replace("GAIN = 1.0", f"GAIN = {before}"))
+        importlib.reload(sys.modules["kind_src_probe_ro"]) if "kind_src_probe_ro" in sys.modules else None
+        out = tmp_path / f"sw{before}"
+        old = sweep(spec, out, workers=0, plots=False)
+        path.write_text(PROBE_KIND.replace("GAIN = 1.0", f"GAIN = {after}"))
+        importlib.reload(sys.modules["kind_src_probe_ro"])
+        new = sweep(spec, out, workers=0, plots=False)
+        assert new.attrs["recomputed"] == 1 and len(list((out / "cases").iterdir())) == 2
+        assert new[col].iloc[0] == pytest.approx(float(after) / float(before) * old[col].iloc[0], rel=1e-9)
+        again = sweep(spec, out, workers=0, plots=False, report_only=True)
+        assert again[col].iloc[0] == new[col].iloc[0]

@@ -167,6 +167,42 @@ def test_step_start_law_kept_across_a_rejected_attempt(rng):
     assert (c.evaluations - n0, c.reused - r0) == (2, 1)
 
 
+def test_a_kind_that_refills_one_law_object_keeps_no_stale_law():
+    """A kind that returns the same object (or arrays) at every call overwrites what was kept:
+    the step's initial law is then dropped, and the retry recomputes it instead of reading
+    the later stage's values."""
+    from types import SimpleNamespace
+
+    from ffsm.systems.controller_base import JointSpaceController
+
+    class Refill(JointSpaceController):
+        Params = PPCParams   # unused
+        OUTPUTS = {"u_c": 7}
+
+        def __init__(self, params=None, **kw):
+            self.law = SimpleNamespace(u_c=np.zeros(7))
+            super().__init__(**kw)
+
+        def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+            self.law.u_c[:] = x[7]   # refilled in place
+            return self.law
+
+    c = Refill(nominal=NOMINAL)
+    rng = np.random.default_rng(3)
+    x, qd, dqd, ddqd = a_point(rng)
+    ctx = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1))
+    u = c.GetInputPort("x")
+    assert c.GetOutputPort("u_c").Eval(ctx)[0] == x[7]
+    u.FixValue(ctx, x)                                 # same inputs again: reused, the anchor
+    c.GetOutputPort("u_c").Eval(ctx)
+    x2 = x.copy(); x2[7] += 1.0
+    u.FixValue(ctx, x2)
+    assert c.GetOutputPort("u_c").Eval(ctx)[0] == x2[7]
+    n0 = c.evaluations
+    u.FixValue(ctx, x)                                 # back to the first state
+    assert c.GetOutputPort("u_c").Eval(ctx)[0] == x[7] and c.evaluations == n0 + 1
+
+
 def test_law_reuse_changes_no_result(monkeypatch):
     """A short closed loop with rejected steps: one law per stage but the first of each
     attempt (3 per step + 2 per rejection + 1 at initialization), and a log identical bit
