@@ -83,7 +83,8 @@ def register(name: str, cls: type, source: str = "registered") -> ControllerKind
         raise ParameterError("controller.kind", "a registered name has no ':' or '.'", name)
     check_kind_class(cls, name)
     kind = _REGISTRY[name] = ControllerKind(name, cls, source)
-    _snapshot(cls)
+    if name not in SHIPPED:   # the shipped kinds' ids read no source (kind_source_hash)
+        _snapshot(cls)
     return kind
 
 
