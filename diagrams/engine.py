@@ -225,6 +225,9 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
         for t in todo:
             if t.key not in outcomes and is_complete(t.out, t.log):
                 outcomes[t.key] = Outcome.from_folder(t.key, t.out)
+    elif todo:   # every case ended: what a worker killed while writing left (its case ran again)
+        for parent in {Path(t.out).parent for t in todo}:
+            clean_partial(parent)
     tick(len(outcomes), 0, failed, final=True)
     return [outcomes[t.key] for t in tasks if t.key in outcomes], interrupted
 

@@ -66,7 +66,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     axes[-1].set_xlabel("t (s)")
     files.append(_save(fig, out / "torques.png"))
 
-    states = [k for k in ("chat", "Omega", "c_hat") if k in logs]
+    states = [k for k in _state_outputs(scenario) if k in logs]
     if states:
         fig, axes = plt.subplots(len(states), 1, figsize=(9, 3 * len(states)), sharex=True, squeeze=False)
         for ax, k in zip(axes[:, 0], states):
@@ -90,6 +90,16 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     axes[0].set_title("base drift (free-floating)")
     files.append(_save(fig, out / "base_drift.png"))
     return files
+
+
+def _state_outputs(scenario) -> list[str]:
+    """The logged continuous states of the scenario's controller kind (its STATE_OUTPUTS:
+    ĉm and Ω, ANFTSMC's ĉ, a user kind's own); none when the kind cannot be resolved."""
+    from ffsm.systems.registry import resolve_kind
+    try:
+        return list(resolve_kind(scenario.controller.kind).cls.STATE_OUTPUTS)
+    except Exception:   # e.g. a user kind no longer importable: the other plots still come
+        return []
 
 
 def fixed_margins(fig, left=1.05, right=0.2, bottom=0.55, top=0.75, hspace=0.3, wspace=0.38) -> None:

@@ -26,12 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ffsm.diagrams.simulate import UMASK
 from ffsm.models.plant import END_EFFECTOR_IN_B7
 from ffsm.systems.params import ParameterError
 
 DEFAULT_FPS = 30.0
-_UMASK = os.umask(0o022)   # read once (setting it is the only way to read it), then restored
-os.umask(_UMASK)
 MAX_PATH_POINTS = 4000   # the end-effector line: at most this many log samples (evenly strided)
 
 
@@ -232,7 +231,7 @@ def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base
     try:
         with os.fdopen(fd, "w") as f:
             f.write(html)
-        os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp's 0600 otherwise
+        os.chmod(tmp, 0o666 & ~UMASK)   # mkstemp's 0600 otherwise
         os.replace(tmp, out)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -237,8 +237,10 @@ def key_path(key: str) -> list[str]:
     for i, part in enumerate(parts):
         if parts[:i] == ["controller", "params"]:  # the kind's own fields: checked when it loads them
             return parts
-        if not is_dataclass_type(t) or part not in dataclass_fields(t):
-            raise ParameterError(".".join(parts[:i + 1]), "unknown key")
+        if not is_dataclass_type(t):
+            raise ParameterError(".".join(parts[:i + 1]), f"unknown key ({'.'.join(parts[:i])} has no fields)")
+        if part not in dataclass_fields(t):
+            raise ParameterError(".".join(parts[:i + 1]), "unknown key; allowed: " + ", ".join(dataclass_fields(t)))
         t = dataclass_fields(t)[part]
         if typing.get_origin(t) is typing.Union:
             t = [a for a in typing.get_args(t) if a is not type(None)][0]

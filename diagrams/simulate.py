@@ -16,6 +16,7 @@ import sys
 import tempfile
 import threading
 import time
+import traceback
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -28,6 +29,11 @@ from ffsm.diagrams.scenario import Scenario
 from ffsm.models.dynamics import all_finite
 from ffsm.models.plant import initial_state
 from ffsm.systems.params import ParameterError
+
+#: the process's umask, read once at import (setting it is the only way to read it) and
+#: restored: the run folders are made by mkdtemp (mode 0700) and opened up to what it allows
+UMASK = os.umask(0o022)
+os.umask(UMASK)
 
 
 @dc.dataclass
@@ -162,6 +168,13 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
             if isinstance(err, RuntimeError) else type(err).__name__
         watch.failure = {"cause": f"{kind}: " + " ".join(text.split())[:300],
                          "t": float(root.get_time()), "last_state": [float(v) for v in x]}
+        inner = traceback.extract_tb(err.__traceback__)[-1:]
+        if inner and Path(inner[0].filename).resolve() != Path(__file__).resolve():
+            # raised in a system's Python (a controller's compute, ...): where, and the traceback
+            f = inner[0]
+            watch.failure["cause"] += f" (at {Path(f.filename).name}:{f.lineno} in {f.name})"
+            watch.failure["where"] = f"{f.filename}:{f.lineno} in {f.name}"
+            watch.failure["traceback"] = "".join(traceback.format_exception(err))[-4000:]
     finally:
         np.seterr(**old_err)
         if old_handler is not None:
@@ -208,6 +221,7 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    os.chmod(tmp, 0o777 & ~UMASK)   # as a folder made by mkdir (mkdtemp's 0700 hid it from others)
     aside = None  # holder folder of the previous run while the new one is renamed in
     try:
         if log:  # a sweep with --no-logs keeps scenario and metrics only

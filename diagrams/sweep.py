@@ -167,7 +167,9 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
     for c in cases:
         if c.invalid is None and c.id not in runnable:
             runnable[c.id] = Task(c.id, c.resolved.to_yaml(), out / "cases" / c.id, log=logs)
-    print(f"{label}: {describe(spec)} ({len(runnable)} to run, "
+    from ffsm.diagrams.engine import is_complete
+    on_disk = sum(resume and is_complete(t.out, t.log) for t in runnable.values())
+    print(f"{label}: {describe(spec)} ({len(runnable) - on_disk} to run, {on_disk} complete on disk, "
           f"{sum(c.invalid is not None for c in cases)} invalid) -> {out}", flush=True)
     try:
         outcomes, interrupted = run_tasks(list(runnable.values()), client=client, workers=workers,

@@ -244,3 +244,17 @@ def test_sampled_log_port_equals_the_output_ports():
             assert np.array_equal(log[sl], c.GetOutputPort(name).Eval(ctx)), (t, name)
         changed += not np.array_equal(log[c.log_layout["Omega"]], [0.5, 0, 0, 0, 0, 0, 0])
     assert set(c.log_layout) == set(c.OUTPUTS) - {"bound_crossed"} and changed  # Ω moved: the state part is live
+
+
+def test_state_plot_shows_every_kinds_logged_states(user_path, tmp_path):
+    """controller_states.png draws a kind's STATE_OUTPUTS: ĉm and Ω, ANFTSMC's ĉ, a user
+    kind's own ξ; FTSMC (no states) has no such plot."""
+    from ffsm.diagrams.plots import _state_outputs, plot_run
+    assert _state_outputs(load_scenario("saturated-proposed")) == ["chat", "Omega"]
+    assert _state_outputs(load_scenario("saturated-anftsmc")) == ["c_hat"]
+    assert _state_outputs(load_scenario("saturated-ftsmc")) == []
+    scen = load_scenario("saturated-ftsmc", {"controller.kind": "user_controller:IntegralComputedTorque",
+                                             "horizon": "0.02"})
+    assert _state_outputs(scen) == ["xi"]
+    r = simulate(scen, tmp_path / "u", plots=True, handle_sigint=False)
+    assert "xi" in r.logs and (tmp_path / "u" / "controller_states.png").is_file()

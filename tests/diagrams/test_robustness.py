@@ -41,6 +41,14 @@ def test_fault_keeps_partial_log(tmp_path, monkeypatch, capsys, kind, cause):
     assert "simulation failed at t =" in err and cause in err
     m = json.loads((out / "metrics.json").read_text())
     assert m["partial"] is True and cause in m["failure"]["cause"]
+    if kind == "raise":   # raised in a system's Python: the line, and the traceback kept
+        line = next(i for i, text in enumerate(open(__file__).read().splitlines(), 1)
+                    if 'raise RuntimeError("injected integrator fault")' in text)
+        assert m["failure"]["where"] == f"{__file__}:{line} in faulty"
+        assert f"(at test_robustness.py:{line} in faulty)" in err
+        assert m["failure"]["traceback"].rstrip().endswith("RuntimeError: injected integrator fault")
+    else:                 # caught by the monitor at an accepted step: no Python frame to show
+        assert "where" not in m["failure"]
     log = np.load(out / "log.npz")
     assert 0.02 < log["t"][-1] < 1.0
     assert m["failure"]["t"] >= log["t"][-1] - 1e-3
@@ -109,6 +117,12 @@ def test_rerun_replaces_folder_atomically(tmp_path):
     simulate(s, out, plots=False, handle_sigint=False)
     assert not (out / "stale.txt").exists()  # the folder holds one run only
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r"]  # no temporary left behind
+    # the folder has the mode mkdir gives under this umask (not mkdtemp's 0700: others on a
+    # shared disk read the runs of a sweep), as its files have
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert (out.stat().st_mode & 0o777) == 0o777 & ~umask
+    assert ((out / "metrics.json").stat().st_mode & 0o777) == 0o666 & ~umask
 
 
 def _snapshot(folder):

@@ -7,6 +7,7 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -35,7 +36,7 @@ GRID = {"overrides": {"horizon": 0.06}, "scenario": "healthy-afsmtc",
         "grid": {"disturbance.scale": [0.0, 2.0], "controller.proposed.gamma1": [0.8, 1.6]}}
 
 
-def test_grid_sweep_rows_equal_single_runs_and_resume(client, tmp_path):
+def test_grid_sweep_rows_equal_single_runs_and_resume(client, tmp_path, capsys):
     out = tmp_path / "sw"
     df = sweep(GRID, out, client=client, plots=False)
     assert len(df) == 4 and set(df["status"]) == {"ok"}
@@ -69,8 +70,10 @@ def test_grid_sweep_rows_equal_single_runs_and_resume(client, tmp_path):
     # delete one case: only it is recomputed
     import shutil
     shutil.rmtree(out / "cases" / df["id"][1])
+    capsys.readouterr()
     third = sweep(GRID, out, client=client, plots=False)
     assert third.attrs["recomputed"] == 1 and (out / "cases" / df["id"][1] / "metrics.json").is_file()
+    assert "(1 to run, 3 complete on disk, 0 invalid)" in capsys.readouterr().out
     # a manifest of other versions is refused (nothing recomputed), unless --no-resume
     man["drake"] = "0.0.1"
     (out / "manifest.json").write_text(json.dumps(man))
@@ -452,3 +455,20 @@ def test_report_only_takes_the_folder_of_the_current_code(tmp_path, monkeypatch)
         assert new[col].iloc[0] == pytest.approx(float(after) / float(before) * old[col].iloc[0], rel=1e-9)
         again = sweep(spec, out, workers=0, plots=False, report_only=True)
         assert again[col].iloc[0] == new[col].iloc[0]
+
+
+def test_temporaries_left_by_a_killed_writer_are_removed_when_the_cases_end(tmp_path, monkeypatch):
+    """A worker killed inside write_run leaves its hidden temporary folder; the scheduler runs the
+    case again elsewhere. When every case has ended, run_tasks removes such leftovers (the next
+    sweep into the folder would too), so the folder holds the cases only."""
+    from ffsm.diagrams import engine
+    real = engine.run_task
+
+    def killed_once(task):
+        (Path(task.out).parent / f".{Path(task.out).name}.tmp-killed").mkdir(parents=True)
+        return real(task)
+    monkeypatch.setattr(engine, "run_task", killed_once)
+    yaml = load_scenario("healthy-afsmtc", {"horizon": 0.01}).to_yaml()
+    outcomes, _ = engine.run_tasks([engine.Task("a", yaml, tmp_path / "c" / "a", log=False)], workers=0)
+    assert outcomes[0].exit_code == 0
+    assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["a"]
