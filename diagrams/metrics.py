@@ -22,6 +22,38 @@ import numpy as np
 SAMPLE_1MS = 1e-3
 
 
+#: The metrics of metrics.json (schema 2) a sweep's ``metrics:`` may name: scalars, per-joint
+#: lists (7 values: ``name``, ``name_j1`` … ``name_j7`` or ``name_max``), and the keys of the
+#: ``simulator`` and ``invariants`` blocks (``simulator.steps``). The other keys (scenario,
+#: controller, versions, failure, schema_version) describe the run. Tested against a run's file.
+SCALAR_METRICS = ("horizon_s", "t_end_s", "samples", "bound_held", "first_violation_t", "time_outside_s",
+                  "max_abs_z_any_step", "partial", "wall_time_s", "realtime_factor")
+PER_JOINT_METRICS = ("time_outside_per_joint_s", "max_abs_z", "max_abs_z_after_1s", "max_excess_rad",
+                     "peak_abs_u_c", "peak_abs_u_c_any_step", "peak_abs_u", "u_max", "saturated_fraction",
+                     "settling_time_s", "final_abs_e1", "IAE", "ITAE", "EC", "IAE_paper", "ITAE_paper", "EC_paper",
+                     "IAE_sum1ms", "ITAE_sum1ms", "EC_sum1ms")
+NESTED_METRICS = {
+    "simulator": ("integrator", "accuracy", "max_step_size", "steps", "step_shrinkages", "derivative_evaluations",
+                  "law_evaluations", "law_reused", "guarded_law_evaluations", "sample_period_s", "samples",
+                  "law_evaluations_per_sample", "smallest_step_s", "largest_step_s"),
+    "invariants": ("angular_momentum_drift", "linear_momentum_drift", "momentum_scale",
+                   "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
+                   "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
+                   "base_position_drift_m")}
+RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure")
+
+
+def is_metric_name(name: str) -> bool:
+    """Whether ``name`` is a metric of metrics.json or a summary column made from one."""
+    if name in SCALAR_METRICS or name in PER_JOINT_METRICS:
+        return True
+    block, _, key = name.partition(".")
+    if key:
+        return key in NESTED_METRICS.get(block, ())
+    base, _, suffix = name.rpartition("_")
+    return base in PER_JOINT_METRICS and suffix in ("max", "j1", "j2", "j3", "j4", "j5", "j6", "j7")
+
+
 def _trapz(y, t):
     if len(t) < 2:
         return np.zeros(y.shape[1:])

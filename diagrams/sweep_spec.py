@@ -144,6 +144,13 @@ def spec_from_dict(raw) -> SweepSpec:
         m = raw["metrics"]
         if not isinstance(m, list) or not m or not all(isinstance(v, str) for v in m):
             raise ParameterError("metrics", "must be a non-empty list of metric names (metrics.json keys)", m)
+        from ffsm.diagrams.metrics import PER_JOINT_METRICS, SCALAR_METRICS, is_metric_name
+        for name in m:
+            if not is_metric_name(name):
+                raise ParameterError("metrics", f"unknown metric {name!r}; allowed: "
+                                     + ", ".join(SCALAR_METRICS + PER_JOINT_METRICS)
+                                     + " (a per-joint one also as name_j1..name_j7 or name_max), "
+                                     "simulator.<key>, invariants.<key>", m)
         spec.metrics = m
     if raw.get("analysis") is not None:
         from ffsm.diagrams.analysis import ANALYSES

@@ -181,6 +181,9 @@ def test_draws_follow_their_distributions():
     ("random: {n: 2, fields: {horizon: {gamma: [1, 2]}}}", "unknown distribution 'gamma'"),
     ("wat: 1", "wat: unknown key"),
     ("variants: {a: {scenario: no-such-scenario}}", "variants.a.scenario: unknown scenario"),
+    ("metrics: [IAE, nosuch]", "metrics: unknown metric 'nosuch'; allowed: horizon_s"),
+    ("metrics: [IAE_j8]", "metrics: unknown metric 'IAE_j8'"),
+    ("metrics: [simulator.nosuch]", "metrics: unknown metric 'simulator.nosuch'"),
 ])
 def test_bad_specs_exit_2_with_one_line_and_write_nothing(tmp_path, capsys, body, message):
     """In process (the CLI's main), so that eight cases cost no interpreter start-ups; the
@@ -472,3 +475,22 @@ def test_temporaries_left_by_a_killed_writer_are_removed_when_the_cases_end(tmp_
     outcomes, _ = engine.run_tasks([engine.Task("a", yaml, tmp_path / "c" / "a", log=False)], workers=0)
     assert outcomes[0].exit_code == 0
     assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["a"]
+
+
+def test_metric_names_are_those_of_a_runs_metrics_file(tmp_path):
+    """The names a spec's metrics: may use are exactly the keys of a run's metrics.json (and
+    the summary columns made of them): a metric added to the file must be added to the list."""
+    from ffsm.diagrams.metrics import NESTED_METRICS, PER_JOINT_METRICS, RUN_KEYS, SCALAR_METRICS, is_metric_name
+    from ffsm.diagrams.sweep_spec import spec_from_dict
+    m = simulate(load_scenario("saturated-anftsmc", {"horizon": 1.05}), handle_sigint=False).metrics   # > 1 s: max_abs_z_after_1s
+    assert set(m) == set(SCALAR_METRICS) | set(PER_JOINT_METRICS) | set(NESTED_METRICS) | set(RUN_KEYS)
+    assert {k for k, v in m.items() if isinstance(v, list) and len(v) == 7} == set(PER_JOINT_METRICS)
+    assert all(list(m[b]) == list(keys) for b, keys in NESTED_METRICS.items())
+    for name in ("IAE", "IAE_j7", "IAE_max", "EC_sum1ms_j1", "t_end_s", "simulator.steps", "invariants.com_drift_m"):
+        assert is_metric_name(name), name
+    for name in ("IAE_j0", "t_end_s_max", "simulator", "scenario", "invariants.steps", "iae"):
+        assert not is_metric_name(name), name
+    # the shipped studies' metrics all pass the check
+    from ffsm.diagrams.sweep_spec import STUDY_DIR, load_spec
+    for study in STUDY_DIR.glob("*.yaml"):
+        load_spec(study)
