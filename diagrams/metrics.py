@@ -24,12 +24,13 @@ SAMPLE_1MS = 1e-3
 
 #: The metrics of metrics.json (schema 2) a sweep's ``metrics:`` may name: scalars, per-joint
 #: lists (7 values: ``name``, ``name_j1`` … ``name_j7`` or ``name_max``), and the keys of the
-#: ``simulator`` and ``invariants`` blocks (``simulator.steps``). The other keys (scenario,
-#: controller, versions, failure, schema_version) describe the run. Tested against a run's file.
+#: ``simulator`` and ``invariants`` blocks (``simulator.steps``). The other keys (RUN_KEYS:
+#: scenario, controller, versions, failure, schema_version, and u_max, the scenario's limits)
+#: describe the run and are no summary column. Tested against a run's file.
 SCALAR_METRICS = ("horizon_s", "t_end_s", "samples", "bound_held", "first_violation_t", "time_outside_s",
                   "max_abs_z_any_step", "partial", "wall_time_s", "realtime_factor")
 PER_JOINT_METRICS = ("time_outside_per_joint_s", "max_abs_z", "max_abs_z_after_1s", "max_excess_rad",
-                     "peak_abs_u_c", "peak_abs_u_c_any_step", "peak_abs_u", "u_max", "saturated_fraction",
+                     "peak_abs_u_c", "peak_abs_u_c_any_step", "peak_abs_u", "saturated_fraction",
                      "settling_time_s", "final_abs_e1", "IAE", "ITAE", "EC", "IAE_paper", "ITAE_paper", "EC_paper",
                      "IAE_sum1ms", "ITAE_sum1ms", "EC_sum1ms")
 NESTED_METRICS = {
@@ -40,7 +41,7 @@ NESTED_METRICS = {
                    "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
                    "base_position_drift_m")}
-RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure")
+RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max")
 
 
 def is_metric_name(name: str) -> bool:

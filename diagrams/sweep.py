@@ -20,12 +20,13 @@ from typing import Optional
 import numpy as np
 
 from ffsm.diagrams.engine import Task, run_tasks
+from ffsm.diagrams.metrics import RUN_KEYS
 from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, versions
 from ffsm.diagrams.sweep_spec import SweepSpec, describe, expand, load_spec, spec_from_dict, varied_keys
 from ffsm.systems.params import ParameterError
 
 MANIFEST_KEYS = ("ffsm", "git_commit", "drake", "python")
-SKIP_METRICS = {"scenario", "controller", "versions", "failure", "u_max", "schema_version"}
+SKIP_METRICS = set(RUN_KEYS)   # metrics.json's keys that describe the run, not its result
 JOINTS = 7
 
 

@@ -484,11 +484,11 @@ def test_metric_names_are_those_of_a_runs_metrics_file(tmp_path):
     from ffsm.diagrams.sweep_spec import spec_from_dict
     m = simulate(load_scenario("saturated-anftsmc", {"horizon": 1.05}), handle_sigint=False).metrics   # > 1 s: max_abs_z_after_1s
     assert set(m) == set(SCALAR_METRICS) | set(PER_JOINT_METRICS) | set(NESTED_METRICS) | set(RUN_KEYS)
-    assert {k for k, v in m.items() if isinstance(v, list) and len(v) == 7} == set(PER_JOINT_METRICS)
+    assert {k for k, v in m.items() if isinstance(v, list) and len(v) == 7} == set(PER_JOINT_METRICS) | {"u_max"}
     assert all(list(m[b]) == list(keys) for b, keys in NESTED_METRICS.items())
     for name in ("IAE", "IAE_j7", "IAE_max", "EC_sum1ms_j1", "t_end_s", "simulator.steps", "invariants.com_drift_m"):
         assert is_metric_name(name), name
-    for name in ("IAE_j0", "t_end_s_max", "simulator", "scenario", "invariants.steps", "iae"):
+    for name in ("IAE_j0", "t_end_s_max", "simulator", "scenario", "u_max", "invariants.steps", "iae"):
         assert not is_metric_name(name), name
     # the shipped studies' metrics all pass the check
     from ffsm.diagrams.sweep_spec import STUDY_DIR, load_spec
