@@ -301,6 +301,8 @@ def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
             ax.set_xlabel(col)
             ax.set_ylabel("cases")
             written.append(_save(fig, ax, folder / f"hist_{col}.png"))
+    for stale in set(folder.glob("*.png")) - set(written):   # of metrics or fields no longer in the spec
+        stale.unlink()
     return written
 
 

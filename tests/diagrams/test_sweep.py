@@ -494,3 +494,15 @@ def test_metric_names_are_those_of_a_runs_metrics_file(tmp_path):
     from ffsm.diagrams.sweep_spec import STUDY_DIR, load_spec
     for study in STUDY_DIR.glob("*.yaml"):
         load_spec(study)
+
+
+def test_report_only_with_other_metrics_replaces_the_plots(tmp_path):
+    """--report-only after the spec's metrics changed: the plots are the new metrics', the old
+    metric's are gone (no stale figure beside them)."""
+    spec = {"scenario": "healthy-afsmtc", "overrides": {"horizon": 0.02}, "grid": {"bound.l0": [2.0, 3.0]},
+            "metrics": ["IAE"]}
+    out = tmp_path / "sw"
+    sweep(spec, out, workers=0)
+    assert sorted(p.name for p in (out / "plots").iterdir()) == ["IAE_max_vs_bound.l0.png"]
+    sweep({**spec, "metrics": ["EC"]}, out, workers=0, report_only=True)
+    assert sorted(p.name for p in (out / "plots").iterdir()) == ["EC_max_vs_bound.l0.png"]
