@@ -19,7 +19,7 @@ from typing import Optional
 
 import numpy as np
 
-from ffsm.diagrams.engine import Task, run_tasks
+from ffsm.diagrams.engine import Task, is_complete, run_tasks
 from ffsm.diagrams.metrics import RUN_KEYS
 from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, versions
 from ffsm.diagrams.sweep_spec import SweepSpec, describe, expand, load_spec, spec_from_dict, varied_keys
@@ -168,7 +168,6 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
     for c in cases:
         if c.invalid is None and c.id not in runnable:
             runnable[c.id] = Task(c.id, c.resolved.to_yaml(), out / "cases" / c.id, log=logs)
-    from ffsm.diagrams.engine import is_complete
     on_disk = sum(resume and is_complete(t.out, t.log) for t in runnable.values())
     print(f"{label}: {describe(spec)} ({len(runnable) - on_disk} to run, {on_disk} complete on disk, "
           f"{sum(c.invalid is not None for c in cases)} invalid) -> {out}", flush=True)
@@ -199,7 +198,7 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
 def _report_only(spec, cases, out, logs, plots, label):
     import pandas as pd
 
-    from ffsm.diagrams.engine import Outcome, is_complete
+    from ffsm.diagrams.engine import Outcome
     if not (out / "cases").is_dir():
         raise ParameterError("--out", "holds no sweep cases to report on", str(out))
     from ffsm.diagrams.scenario import load_scenario

@@ -107,12 +107,16 @@ def _snapshot(cls) -> tuple:
     if known is not None and known[0] is cls:
         return known
     path = _source_file(cls)
-    try:
-        digest = hashlib.sha256(path.read_bytes()).hexdigest() if path is not None else None
-    except OSError:
-        digest = None
-    _SOURCES[key] = known = (cls, path, digest)
+    _SOURCES[key] = known = (cls, path, _file_digest(path))
     return known
+
+
+def _file_digest(path: Path | None) -> str | None:
+    """SHA-256 of the file's bytes; None without a readable file."""
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest() if path is not None else None
+    except OSError:
+        return None
 
 
 def kind_source_hash(name: str) -> str:
@@ -124,11 +128,8 @@ def kind_source_hash(name: str) -> str:
     _, path, digest = _snapshot(cls)
     if digest is None:
         return hashlib.sha256(f"{cls.__module__}:{cls.__qualname__}".encode()).hexdigest()[:16]
-    try:
-        now = hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError:
-        now = digest
-    if now != digest:
+    now = _file_digest(path)
+    if now is not None and now != digest:   # unreadable now: the digest read at import stands
         raise ParameterError("controller.kind", f"{path} changed since this process imported it, so the code "
                              "that would run is not the file's (restart the process or its workers, or "
                              "importlib.reload the module)", name)
