@@ -150,6 +150,7 @@ def _rows(names, keys, done, work, check_accuracy) -> list[dict]:
                "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
                "us_per_law_evaluation": round(1e6 * m["wall_time_s"] / max(sim["law_evaluations"], 1), 1),
                "integrator": sim["integrator"], "accuracy": sim["accuracy"],
+               "law": m["versions"].get("law", "numpy"),
                "complete": m["failure"] is None, "failure": m["failure"] and m["failure"]["cause"],
                "exit_code": d.returncode}
         if check_accuracy and done.get(key + "@ref") and done[key + "@ref"].metrics:
@@ -164,6 +165,9 @@ def _g(value) -> str:
 
 
 def _print(rows) -> None:
+    modes = sorted({r["law"] for r in rows if "law" in r})
+    if modes:
+        print(f"law: {', '.join(modes)} (numba: compiled, pip install 'ffsm[fast]'; numpy: not compiled)")
     print(f"{'scenario':26s} {'t_end':>6s} {'wall s':>8s} {'x real':>7s} {'steps':>7s} {'law/step':>8s} "
           f"{'us/law':>7s}  status")
     for r in rows:

@@ -9,7 +9,7 @@ Error indices (Section 4.2.2, Tables 4-6), per joint i, on the log grid t_j (per
 * ``IAE``, ``ITAE``, ``EC``: integrals ∫|e1i| dt (rad·s), ∫ t|e1i| dt (rad·s²), ∫|u_i| dt (N·m·s)
   by the trapezoidal rule;
 * ``IAE_sum1ms`` etc.: the integrals divided by 1 ms, i.e. sums over 1 ms samples — the
-  scale the paper's tables appear to use (see the README: it fits IAE and ITAE, it cannot
+  scale the paper's tables appear to use (docs/paper/reading.md, 8: it fits IAE and ITAE, it cannot
   fit EC, which exceeds what the torque limits allow).
 
 Settling time (``settling_time_s``): the last log time at which |e1i| exceeds its final
@@ -149,10 +149,10 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
     n = e1.shape[1]
     sat_frac = np.mean(np.abs(logs["delta_c"]) > 0.0, axis=0) if len(t) else np.zeros(n)
     u_max = scenario.actuators.u_max
-    from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, versions
+    from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
     m = {
         "schema_version": METRICS_SCHEMA_VERSION,
-        "versions": versions(),
+        "versions": run_versions(),
         "scenario": scenario.name,
         "controller": scenario.controller.kind,
         "model": scenario.model.url,

@@ -35,3 +35,10 @@ def versions() -> dict:
     """ffsm, git commit (when run from a checkout), drake and Python versions."""
     return {"ffsm": _version("ffsm"), "git_commit": git_commit(), "drake": _version("drake"),
             "python": platform.python_version()}
+
+
+def run_versions() -> dict:
+    """``versions()`` and how the law ran (``law``: ``"numba <version>"`` compiled, ``"numpy"``
+    not; ``ffsm.models.jit.MODE``): what a run's ``metrics.json`` records."""
+    from ffsm.models.jit import MODE
+    return {**versions(), "law": MODE}

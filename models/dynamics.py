@@ -16,16 +16,7 @@ import math
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 
-
-try:  # numpy's gufunc behind np.linalg.solve, without its ~8 µs of Python checks
-    from numpy.linalg import _umath_linalg
-
-    def _solve(a, b):
-        return _umath_linalg.solve(a, b, signature="dd->d")
-
-    _solve(np.eye(2), np.ones((2, 1)))
-except Exception:  # another numpy layout: the public function
-    _solve = np.linalg.solve
+from ffsm.models.jit import kernel, matvec, mtm, solve_spd
 
 
 def all_finite(x: np.ndarray) -> bool:
@@ -33,19 +24,40 @@ def all_finite(x: np.ndarray) -> bool:
     return math.isfinite(x @ x) or bool(np.isfinite(x).all())
 
 
-def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray]:
-    """Returns ``(H*, c*)`` (n×n, n) at the state stored in ``context``."""
-    M = plant.CalcMassMatrix(context)
-    bias = plant.CalcBiasTerm(context)
+@kernel
+def schur_complement(M, bias):
+    """(H*, c*) from the full mass matrix M (6 + n) and bias C v: the base's accelerations
+    eliminated, H* = Mm − Mbmᵀ Mb⁻¹ Mbm and c* = cm − Mbmᵀ Mb⁻¹ cb (a kernel:
+    ``ffsm.models.jit``)."""
     n = M.shape[0] - 6
     Mbm = M[:6, 6:]
     rhs = np.empty((6, n + 1))
     rhs[:, :n] = Mbm
     rhs[:, n] = bias[:6]
-    X = _solve(M[:6, :6], rhs)
-    H = M[6:, 6:] - Mbm.T @ X[:, :n]
-    c = bias[6:] - Mbm.T @ X[:, n]
+    X = solve_spd(M[:6, :6], rhs)
+    H = M[6:, 6:] - mtm(Mbm, X[:, :n])
+    c = bias[6:] - matvec(Mbm.T, X[:, n])
     return H, c
+
+
+def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray]:
+    """H* and c* of eq. (3) at the state stored in ``context``.
+
+    Parameters
+    ----------
+    plant : MultibodyPlant
+        A free-floating plant (its first 6 velocities the base's).
+    context : Context
+        The plant's context holding the state.
+
+    Returns
+    -------
+    H : ndarray (n, n)
+        H* = Mm − Mbmᵀ Mb⁻¹ Mbm.
+    c : ndarray (n,)
+        c* = cm − Mbmᵀ Mb⁻¹ cb.
+    """
+    return schur_complement(plant.CalcMassMatrix(context), plant.CalcBiasTerm(context))
 
 
 class ReducedDynamics:

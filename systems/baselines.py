@@ -87,9 +87,9 @@ from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.registry import register
 from ffsm.systems.params import (PER_JOINT, ParameterError, n_joints, joint_vector, nonnegative, odd_ratio,
                                  positive, vector)
-from ffsm.systems.sliding_surface import _fmin, _min, rho_switch_constants, s_rho_terms, switch_power
+from ffsm.systems.kernels import anftsmc_law, ftsmc_law, ftsmc_u2_factor
+from ffsm.systems.sliding_surface import rho_switch_constants
 
-_EPS = np.finfo(float).eps   # np.sinc's stand-in for 0
 
 
 U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see above
@@ -98,21 +98,21 @@ U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see
 @dc.dataclass
 class FTSMCParams:
     """FTSMC gains (Table 3) and reading choices."""
-    alpha1: list[float] = dc.field(default_factory=lambda: [0.5, 0.6, 0.5, 0.6, 1.2, 0.8, 0.8], metadata=PER_JOINT)
-    beta1: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT)
-    m1: int = 9
-    n1: int = 5
-    p1: int = 7
-    q1: int = 9
-    m2: int = 5
-    n2: int = 3
-    p2: int = 5
-    q2: int = 9
-    alpha2: float = 2.0
-    beta2: float = 2.0
-    c1: float = 0.2
-    c2: float = 0.1
-    c3: float = 0.1
+    alpha1: list[float] = dc.field(default_factory=lambda: [0.5, 0.6, 0.5, 0.6, 1.2, 0.8, 0.8], metadata=PER_JOINT)  # σ_i = 1/(α1i |e1i|^γ + β1i)
+    beta1: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT)  # see alpha1
+    m1: int = 9          # γ = m1/n1 − p1/q1 of σ_i
+    n1: int = 5          # see m1
+    p1: int = 7          # a = q1/p1: s = e1 + sig^a(σ e2)
+    q1: int = 9          # see p1
+    m2: int = 5          # R(s) = α2 sig^(m2/n2)(s) + β2 sig^(p2/q2)(s) of u2
+    n2: int = 3          # see m2
+    p2: int = 5          # see m2
+    q2: int = 9          # see m2
+    alpha2: float = 2.0  # α2 of R(s)
+    beta2: float = 2.0   # β2 of R(s)
+    c1: float = 0.2      # u3's gain c1 + c2 ‖q‖ + c3 ‖q̇‖²
+    c2: float = 0.1      # see c1
+    c3: float = 0.1      # see c1
     tau: float = 0.3             # μ_τ threshold of eq. (57), not in Table 3 (see the ftsmc-tau study)
     boundary_layer: float = 1e-3  # u3 uses s/max(‖s‖, width); 0 = s/‖s‖ as printed
     u2_form: str = "fixed_time"  # factor of u2: |σe2|^(1−a) (fixed_time) or |σe2|^(2−a) (abs_2ma)
@@ -140,23 +140,23 @@ class FTSMCParams:
 @dc.dataclass
 class ANFTSMCParams:
     """ANFTSMC gains (Table 3) and reading choices."""
-    Ka: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 1.0, 0.8, 1.6, 0.8, 1.2], metadata=PER_JOINT)
-    Kb: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 0.8, 0.6, 1.0, 0.8, 1.2], metadata=PER_JOINT)
-    m1: int = 9
-    n1: int = 7
-    p1: int = 11
-    q1: int = 13
-    m2: int = 9
-    n2: int = 7
-    p2: int = 9
-    q2: int = 13
-    alpha2: float = 0.8
-    beta2: float = 0.5
+    Ka: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 1.0, 0.8, 1.6, 0.8, 1.2], metadata=PER_JOINT)  # s = e2 + Ka sig^k1(e1) + Kb s_ρ(e1)
+    Kb: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 0.8, 0.6, 1.0, 0.8, 1.2], metadata=PER_JOINT)  # see Ka
+    m1: int = 9          # k1 = m1/n1 where ‖e1‖ > 1 (1 inside)
+    n1: int = 7          # see m1
+    p1: int = 11         # the exponent p1/q1 of s_ρ (eq. 14)
+    q1: int = 13         # see p1
+    m2: int = 9          # k2 = m2/n2 where ‖s‖ > 1 (1 inside), in u2
+    n2: int = 7          # see m2
+    p2: int = 9          # u2 = −H0 (α2 sig^k2(s) + β2 sig^(p2/q2)(s))
+    q2: int = 13         # see p2
+    alpha2: float = 0.8  # α2 of u2
+    beta2: float = 0.5   # β2 of u2
     eta1: list[float] = dc.field(default_factory=lambda: [1.8, 1.5, 5.0])     # η11, η12, η13
     eta2: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])  # η21, η22, η23
-    epsilon: float = 0.01
+    epsilon: float = 0.01        # ε of u3's tanh(s/ε)
     eps0: float = 0.001          # s_ρ switch width (not stated for ANFTSMC; Table 2's ε0)
-    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # ĉ1-ĉ3 at the start
     # 1/s, cap on u3's slope (ĉ·Φ)/ε at s = 0 (null = eq. 58 as printed). 1e5: the tightest value
     # of the treatment study at which every ANFTSMC run completes (1e6 and null stall at 6.02 s).
     switch_gain_cap: Optional[float] = 1e5
@@ -194,51 +194,26 @@ class FTSMCController(JointSpaceController):
         self._gamma = p.m1 / p.n1 - p.p1 / p.q1
         self._a = p.q1 / p.p1
         self._neg_alpha_gamma = -self._alpha1 * self._gamma   # Φ's leading factor (−α1i γ)
+        # the kernel's constants (ffsm.systems.kernels.ftsmc_law)
+        self._k = tuple(float(c) for c in (self._gamma, self._a, p.p1 / p.q1, p.m2 / p.n2, p.p2 / p.q2, p.alpha2,
+                                           p.beta2, p.c1, p.c2, p.c3, p.tau, p.boundary_layer))
+        self._abs_2ma = p.u2_form == "abs_2ma"
         self.set_name("ftsmc_controller")
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
-        p = self.params
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
-        abs_e = np.abs(e1)
-        sigma = 1.0 / (self._alpha1 * abs_e ** self._gamma + self._beta1)
-        if _min(abs_e) > 0.0:   # the usual case (no joint exactly on its target): no np.where
-            grad = abs_e ** (self._gamma - 1.0) * np.sign(e1)
-        else:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                grad = np.where(abs_e > 0, abs_e ** (self._gamma - 1.0), 0.0) * np.sign(e1)
-        sigma_sq = sigma ** 2
-        Phi = self._neg_alpha_gamma * grad * sigma_sq * e2
-        se2 = sigma * e2
-        abs_y, sgn_y = np.abs(se2), np.sign(se2)   # sig^a(σe2) and sig^(2−a)(σe2) share them
-        s = e1 + abs_y ** self._a * sgn_y
-        u1 = c0 + H0 @ (qddot_d - Phi / sigma * e2 - (p.p1 / p.q1) * (abs_y ** (2.0 - self._a) * sgn_y) / sigma_sq)
-        abs_s, sgn_s = np.abs(s), np.sign(s)
-        reach = p.alpha2 * (abs_s ** (p.m2 / p.n2) * sgn_s) + p.beta2 * (abs_s ** (p.p2 / p.q2) * sgn_s)
-        u2 = -(p.p1 / p.q1) * (H0 @ (self.u2_factor(sigma, e2) / sigma * reach))
-        ns = math.sqrt(float(s @ s))
-        width = max(ns, p.boundary_layer)
-        gain = p.c1 + p.c2 * math.sqrt(float(q @ q)) + p.c3 * float(v @ v)
-        u3 = -(H0 @ (gain * s / width)) if width > 0 else np.zeros(self.n)
-        return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3)
+        u_c, s, u1, u2, u3 = ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, self._alpha1, self._beta1,
+                                       self._neg_alpha_gamma, self._k, self._abs_2ma)
+        return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3)
 
     def u2_factor(self, sigma, e2):
         """diag(w) μ_τ of u2 (see the module docstring), per joint, finite for every e2.
         fixed_time: |σe2|^(1−a) μ_τ with g = |e2|^(a−1): σ^(1−a)/g outside the sine branch
         (g > τ > 0) and σ^(1−a) sin(πg/(2τ))/g = σ^(1−a) (π/(2τ)) sinc(g/(2τ)) inside it,
-        which is (π/(2τ)) σ^(1−a) at e2 = 0."""
-        p, a = self.params, self._a
-        g = np.abs(e2) ** (a - 1.0)
-        if p.u2_form == "abs_2ma":
-            mu = np.where(g <= p.tau, np.sin(0.5 * math.pi * g / p.tau), 1.0)
-            return np.abs(sigma * e2) ** (2.0 - a) * mu
-        s1a = sigma ** (1.0 - a)
-        outside = s1a / np.maximum(g, p.tau)
-        if not _fmin(g) <= p.tau:   # no joint in the sine branch (NaN entries are in none)
-            return outside
-        y = math.pi * (0.5 * g / p.tau)   # np.sinc(0.5 g/τ) = sin(y)/y, written out (no wrapper)
-        y = np.where(y, y, _EPS)
-        return np.where(g <= p.tau, s1a * (0.5 * math.pi / p.tau) * (np.sin(y) / y), outside)
+        which is (π/(2τ)) σ^(1−a) at e2 = 0 (the kernel ``ftsmc_u2_factor``)."""
+        return ftsmc_u2_factor(np.asarray(sigma, float), np.asarray(e2, float), self._a, float(self.params.tau),
+                               self._abs_2ma)
 
 
 class ANFTSMCController(JointSpaceController):
@@ -256,40 +231,21 @@ class ANFTSMCController(JointSpaceController):
         self.params = p = p.validate(n=self.n)
         self._Ka = joint_vector("controller.anftsmc.Ka", p.Ka, self.n)
         self._Kb = joint_vector("controller.anftsmc.Kb", p.Kb, self.n)
-        self._rho_sw = SimpleNamespace(**dict(zip(("a", "eps0", "l1", "l2"),
-                                                  rho_switch_constants(p.p1 / p.q1, p.eps0))))
+        self._rho_sw = tuple(float(c) for c in rho_switch_constants(p.p1 / p.q1, p.eps0))   # s_ρ's (a, ε0, l1, l2)
+        cap = math.inf if p.switch_gain_cap is None else float(p.switch_gain_cap)
+        # the kernel's constants (ffsm.systems.kernels.anftsmc_law)
+        self._k = (0.5 * (p.m1 / p.n1 - 1.0), 0.5 * (p.m2 / p.n2 - 1.0), p.p2 / p.q2, float(p.alpha2), float(p.beta2),
+                   float(p.epsilon), cap)
         self._eta1 = np.array(p.eta1, float)
         self._eta2 = np.array(p.eta2, float)
         self.set_name("anftsmc_controller")
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
-        p = self.params
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
-        abs_e, sgn_e = np.abs(e1), np.sign(e1)
-        k1 = 1.0 + switch_power(math.sqrt(float(e1 @ e1)), 0.5 * (p.m1 / p.n1 - 1.0))
-        sig_a = abs_e ** self._rho_sw.a * sgn_e
-        if k1 == 1.0:  # ‖e1‖ < 1: sig^1(e1) = e1 and |e1|^0 = 1
-            ka_term, ka_rate = self._Ka * e1, self._Ka * e2
-        else:
-            ka_term, ka_rate = self._Ka * (abs_e ** k1 * sgn_e), k1 * self._Ka * abs_e ** (k1 - 1.0) * e2
-        base = e2 + ka_term
-        s_bar = base + self._Kb * sig_a
-        s_rho, s_rho_dot = s_rho_terms(self._rho_sw, e1, abs_e, sig_a, e2, s_bar)
-        s = s_bar if s_rho is sig_a else base + self._Kb * s_rho   # s = s̄ on the sig branch
-        u1 = c0 + H0 @ (qddot_d - (ka_rate + self._Kb * s_rho_dot))
-        ns = math.sqrt(float(s @ s))
-        k2 = 1.0 + switch_power(ns, 0.5 * (p.m2 / p.n2 - 1.0))
-        abs_s, sgn_s = np.abs(s), np.sign(s)
-        high = s if k2 == 1.0 else abs_s ** k2 * sgn_s
-        u2 = -(H0 @ (p.alpha2 * high + p.beta2 * (abs_s ** (p.p2 / p.q2) * sgn_s)))
-        nq, nv2 = math.sqrt(float(q @ q)), float(v @ v)
-        gain = xc[0] + xc[1] * nq + xc[2] * nv2
-        width = p.epsilon if p.switch_gain_cap is None else max(p.epsilon, gain / p.switch_gain_cap)
-        th = np.tanh(s / width)
-        u3 = -(H0 @ (gain * th))
-        return SimpleNamespace(u_c=u1 + u2 + u3, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3, c_hat=xc.copy(),
-                               regressor=np.array([1.0, nq, nv2]) * float(s @ th))
+        u_c, s, u1, u2, u3, regressor = anftsmc_law(q, v, e1, e2, qddot_d, xc, H0, c0, self._Ka, self._Kb,
+                                                    self._rho_sw, self._k)
+        return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3, c_hat=xc.copy(), regressor=regressor)
 
     def state_derivative(self, law, xc, delta_c):
         return self._eta1 * (law.regressor - self._eta2 * xc)

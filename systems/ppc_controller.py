@@ -36,7 +36,8 @@ import numpy as np
 from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.params import PPCParams, joint_vector
 from ffsm.systems.registry import register
-from ffsm.systems.sliding_surface import SurfaceConstants, _max, sig, surface, switch_power
+from ffsm.systems.kernels import omega_rate, ppc_law, ppc_state_rate, switch_power
+from ffsm.systems.sliding_surface import SurfaceConstants
 
 
 class FixedTimePPCController(JointSpaceController):
@@ -61,47 +62,29 @@ class FixedTimePPCController(JointSpaceController):
         self._zeta = np.array(params.zeta, float)
         self._zmax = 1.0 - params.barrier_margin
         self._inv2eps2 = 1.0 / (2.0 * params.eps_N ** 2)
+        p = params   # the kernel's constants (ffsm.systems.kernels.ppc_law)
+        self._k = tuple(float(c) for c in (p.alpha1, p.beta1, p.gamma1, p.gamma2, p.gamma3, p.gamma5, p.chi, p.v1,
+                                           p.k, self._inv2eps2, self._zmax))
+        self._options = (bool(p.ppc_term), bool(p.compensator), bool(p.ueq_with_N))
+        self._b = (float(p.b1), float(p.b2), float(p.b3), float(p.b4))
+        self._Omega0 = float(p.Omega0)
         self.set_name("ppc_controller")
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
-        p = self.params
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
-        srf = surface(self._sc, e1, e2)
-        s = srf.s
-        ns = np.sqrt(s @ s)  # numpy scalar: overflow in a trial stage gives inf, not an exception
-        sigma2 = switch_power(ns, 0.5 * p.alpha1)
-        G = 1.0 + p.chi - p.chi * math.exp(-p.v1 * ns ** p.k)
-        chat, Omega = xc[:3], xc[3:]
-        vv = v @ v  # numpy scalars: overflow gives inf (caught by the monitor), not an exception
-        Theta = np.array([1.0, q @ q, vv * vv])
-
-        k_terms = (srf.N * srf.A if p.ueq_with_N else srf.A) + srf.Ndot * srf.W
-        u_eq = c0 + H0 @ (qddot_d - k_terms)
-        abs_s, sgn_s = np.abs(s), np.sign(s)
-        high = abs_s ** (1.0 + sigma2) * sgn_s if sigma2 else s   # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
-        acc_r = G * (p.gamma1 * high + p.gamma2 * (abs_s ** p.beta1 * sgn_s) + p.gamma3 * s) \
-            + (float(chat @ Theta) * self._inv2eps2) * s
-        if p.ppc_term:
-            zc = z if _max(np.abs(z)) <= self._zmax else np.minimum(np.maximum(z, -self._zmax), self._zmax)
-            acc_r = acc_r + self._Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
-        u_r = -(H0 @ acc_r)
-        u_s = -(H0 @ (p.gamma5 * Omega + 0.5 * s)) if p.compensator else np.zeros(self.n)
-        return SimpleNamespace(
-            u_c=u_eq + u_r + u_s, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s,
-            chat=chat, Omega=Omega,
-            H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2,
-            chat_drive=Theta * (ns ** 2 * self._inv2eps2))   # Θ‖s‖²/(2ε_N²) of eq. (31)
+        u_c, s, u_eq, u_r, u_s, Theta, ns, sigma2, drive = ppc_law(
+            q, v, e1, e2, z, qddot_d, xc, H0, c0, self._sc.K1, self._sc.K2, self._Gamma4, self._sc.packed,
+            self._k, self._options)
+        return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s, chat=xc[:3], Omega=xc[3:],
+                               H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2,
+                               chat_drive=drive)   # Θ‖s‖²/(2ε_N²) of eq. (31)
 
     def state_derivative(self, law, xc, delta_c):
-        """[ĉ̇m (eq. 31), Ω̇ (eq. 32)]."""
-        out = np.empty(3 + self.n)
-        out[:3] = self._eta * (law.chat_drive - self._zeta * xc[:3])
-        Omega = xc[3:]
-        if not self.params.compensator or math.sqrt(float(Omega @ Omega)) <= self.params.Omega0:
-            out[3:] = 0.0   # inside the dead zone (the usual case: Ω(0) = 0): Ω̇ = 0
-        else:
-            out[3:] = self.omega_derivative(law, Omega, delta_c)
+        """[ĉ̇m (eq. 31), Ω̇ (eq. 32)]; Ω̇ = 0 inside the dead zone (the usual case: Ω(0) = 0)."""
+        out, inside = ppc_state_rate(law.chat_drive, xc, self._eta, self._zeta, self._Omega0, self._options[1])
+        if not inside:
+            out[3:] = self.omega_derivative(law, xc[3:], delta_c)
         return out
 
     def omega_derivative(self, law, Omega, delta_c):
@@ -111,12 +94,8 @@ class FixedTimePPCController(JointSpaceController):
         nO = math.sqrt(float(Omega @ Omega))
         if not p.compensator or nO <= p.Omega0:
             return np.zeros(self.n)
-        delta_c = delta_c()
         sigma2 = law.sigma2 if p.omega_sigma2_from == "s" else switch_power(nO, 0.5 * p.alpha1)
-        B_delta = np.linalg.solve(law.H0, delta_c)
-        gain = (abs(float(law.s @ B_delta)) + 0.5 * p.b4 * float(delta_c @ delta_c)) / nO ** 2
-        return (-p.b1 * sig(Omega, 1.0 + sigma2) - p.b2 * sig(Omega, p.beta1) - p.b3 * Omega
-                - gain * Omega + p.b4 * delta_c)
+        return omega_rate(Omega, law.s, sigma2, law.H0, np.asarray(delta_c(), float), self._b, p.beta1)
 
 
 register("proposed", FixedTimePPCController)

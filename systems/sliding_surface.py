@@ -1,8 +1,9 @@
 """The non-singular fast fixed-time terminal sliding surface (NFTSS), eqs. (13)-(15), (25),
 and the settling-time results of Lemma 4 (eqs. 16-19) and Remark 2.
 
-Shared by the PPC controller and the comparison controllers that use s_ρ. Plain numpy on
-n-vectors (one entry per joint); ``surface`` returns every intermediate the control law needs.
+Shared by the PPC controller and the comparison controllers that use s_ρ; the arithmetic is
+in ``ffsm.systems.kernels`` (n-vectors, one entry per joint); ``surface`` returns every
+intermediate the control law needs.
 """
 
 from __future__ import annotations
@@ -12,26 +13,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ffsm.systems.kernels import nftss, s_rho_terms, sig, switch_power  # noqa: F401 (re-exported)
 from ffsm.systems.params import SurfaceParams, joint_vector
-
-# the ufuncs' reductions, without ndarray.max/min's wrappers (small vectors, called per law)
-_max, _min, _fmin = np.maximum.reduce, np.minimum.reduce, np.fmin.reduce
-
-
-def sig(x: np.ndarray, power: float) -> np.ndarray:
-    """sig^γ(x) = |x|^γ sign(x), element-wise (0 at 0 for γ > 0)."""
-    return np.abs(x) ** power * np.sign(x)
-
-
-def switch_power(norm: float, half_exponent: float) -> float:
-    """σ = half_exponent (1 + sgn(norm − 1)): 0 inside the unit ball, 2·half outside,
-    half on the sphere (sgn(0) = 0), as eqs. (13) and (30) define σ1 and σ2 (NaN for a
-    NaN norm). Comparisons instead of np.sign: this runs twice per law computation."""
-    if norm < 1.0:
-        return half_exponent * 0.0
-    if norm > 1.0:
-        return half_exponent * 2.0
-    return half_exponent if norm == 1.0 else math.nan
 
 
 def rho_switch_constants(a: float, eps0: float) -> tuple[float, float, float, float]:
@@ -41,7 +24,8 @@ def rho_switch_constants(a: float, eps0: float) -> tuple[float, float, float, fl
 
 
 class SurfaceConstants:
-    """Validated constants of eqs. (13)-(15), with l1, l2 precomputed."""
+    """Validated constants of eqs. (13)-(15), with l1, l2 precomputed; ``packed`` is the
+    tuple the kernel ``nftss`` takes."""
 
     def __init__(self, params: SurfaceParams, prefix: str = "controller.", n: int | None = None):
         params.validate(prefix, n)
@@ -52,6 +36,8 @@ class SurfaceConstants:
         self.K1 = joint_vector(prefix + "K1", params.K1, n)
         self.K2 = joint_vector(prefix + "K2", params.K2, n)
         self.s_m, self.s_n, self.s_r = float(params.s_m), float(params.s_n), float(params.s_r)
+        self.packed = (float(self.half_m), float(self.a), self.eps0, float(self.l1), float(self.l2),
+                       self.s_m, self.s_n, self.s_r)
 
 
 class Surface(NamedTuple):
@@ -66,7 +52,7 @@ class Surface(NamedTuple):
 
 
 def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
-    """s, N, Ṅ, s_ρ, ṡ_ρ and the two K-terms at (e1, e2).
+    """s, N, Ṅ, s_ρ, ṡ_ρ and the two K-terms at (e1, e2) (the kernel ``nftss``).
 
     Ṅ = (2 s_m/π) s_n s_r r^(s_r−2) (e1·e2) / (1 + (s_n r^s_r)²) with r = ‖e1‖; it is set
     to 0 at r = 0 (its limit for s_r > 1), avoiding 0·∞.
@@ -74,46 +60,7 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
     s_ρ switches to l1 e + l2 e² sgn(e) where s̄_i ≠ 0 and |e1i| < ε0 (eq. 14). At
     e1i = 0 the linear branch is always used: the sig branch's derivative is singular there.
     """
-    r = np.sqrt(e1 @ e1)  # numpy scalar: an overflow gives inf, not an exception
-    sigma1 = switch_power(r, c.half_m)
-    u = c.s_n * r ** c.s_r
-    N = 1.0 + (2.0 * c.s_m / math.pi) * math.atan(u)
-    if r > 0.0:
-        Ndot = (2.0 * c.s_m / math.pi) * c.s_n * c.s_r * r ** (c.s_r - 2.0) * float(e1 @ e2) / (1.0 + u * u)
-    else:
-        Ndot = 0.0
-    abs_e, sgn = np.abs(e1), np.sign(e1)
-    sig_a = abs_e ** c.a * sgn                            # sig^(p/q)(e1)
-    if sigma1 == 0.0:                                     # ‖e1‖ < 1: sig^1(e1) = e1
-        pow1, k1_rate = e1, c.K1 * e2
-    else:
-        pow1 = abs_e ** (1.0 + sigma1) * sgn              # sig^(1+σ1)(e1)
-        k1_rate = (1.0 + sigma1) * c.K1 * abs_e ** sigma1 * e2
-    k1_term = c.K1 * pow1
-    inner = k1_term + c.K2 * sig_a
-    s_bar = e2 + N * inner
-    s_rho, s_rho_dot = s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar)
-    if s_rho is sig_a:   # every joint on the sig branch: W and s are s̄'s terms
-        W, s = inner, s_bar
-    else:
-        W = k1_term + c.K2 * s_rho
-        s = e2 + N * W
-    A = k1_rate + c.K2 * s_rho_dot
-    return Surface(s, N, Ndot, sigma1, W, A, s_rho, s_rho_dot)
-
-
-def s_rho_terms(c, e1, abs_e, sig_a, e2, s_bar):
-    """s_ρ (eq. 14) and ṡ_ρ (eq. 25) given |e1|, sig^(p/q)(e1) and s̄ (eq. 14's switch);
-    ``c`` holds ``a`` (p/q), ``eps0``, ``l1``, ``l2``."""
-    if not _fmin(abs_e) < c.eps0:       # every joint on the sig branch (far from e1 = 0)
-        return sig_a, c.a * (sig_a / e1) * e2
-    if _max(abs_e) < c.eps0 and _min(np.abs(s_bar)) > 0.0:   # every joint on the linear one
-        return c.l1 * e1 + c.l2 * e1 * abs_e, (c.l1 + 2.0 * c.l2 * abs_e) * e2
-    near = (abs_e < c.eps0) & ((s_bar != 0.0) | (abs_e == 0.0))
-    safe = np.where(near, 1.0, abs_e)   # keeps the unused branch finite at e1i = 0
-    s_rho = np.where(near, c.l1 * e1 + c.l2 * e1 * abs_e, sig_a)
-    s_rho_dot = np.where(near, (c.l1 + 2.0 * c.l2 * abs_e) * e2, c.a * safe ** (c.a - 1.0) * e2)
-    return s_rho, s_rho_dot
+    return Surface(*nftss(e1, e2, c.K1, c.K2, c.packed))
 
 
 # ---------------------------------------------------------------- settling times

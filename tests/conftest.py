@@ -1,3 +1,9 @@
+import os
+
+# The suite runs the laws uncompiled (the reference: the bytes of tests/data/law-oracle.npz)
+# unless FFSM_JIT=1 is set; test_compiled_law.py runs the compiled law in subprocesses.
+os.environ.setdefault("FFSM_JIT", "0")
+
 import numpy as np
 import pytest
 
@@ -18,3 +24,4 @@ def dask_client():
     yield c
     c.close()
     cluster.close()
+

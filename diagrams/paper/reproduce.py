@@ -24,7 +24,7 @@ from ffsm.diagrams.paper.treatment import load_treatment_study
 from ffsm.diagrams.paper.writer import markdown_to_html, write_markdown
 from ffsm.diagrams.replay import replay
 from ffsm.diagrams.scenario import load_scenario, tighter
-from ffsm.diagrams.provenance import versions
+from ffsm.diagrams.provenance import run_versions
 from ffsm.diagrams.sweeps.engine import Task, is_complete, run_tasks
 from ffsm.systems.params import ParameterError, positive
 
@@ -49,7 +49,33 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     """Runs the whole reproduction on the sweep engine (a Dask LocalCluster of ``jobs``
     workers, or ``scheduler``) and writes report.md/.html. Returns 0 when every run reached
     its horizon, 3 when one failed, 130 when interrupted. With ``resume`` a run whose folder
-    is complete, with the same scenario and the same code version (``reusable``), is kept."""
+    is complete, with the same scenario and the same code version (``reusable``), is kept.
+
+    Parameters
+    ----------
+    out : Path
+        The report's folder (``report.md``, ``report.html``, ``figures/``, ``runs/``).
+    jobs : int, optional
+        Workers of the local Dask cluster (default: one per core; 0: in this process).
+    horizon : float, optional
+        One horizon for every run (default: each scenario's, 10 s).
+    check_accuracy : bool
+        Repeat every run at 10× tighter accuracy; a bound verdict needs both to agree.
+    overrides : dict, optional
+        Dotted overrides applied to every run.
+    study : Path, optional
+        A finished ``ffsm sweep barrier-margin`` (or ``docs/studies/barrier-margin``): the
+        claims decided in the limit of the treatment.
+    only : list of str, optional
+        Run only these runs of the reproduction.
+    figures, run_plots : bool
+        Draw the report's figures; each run's PNGs.
+
+    Returns
+    -------
+    int
+        The exit code: 0, 3 (a run failed) or 130 (interrupted).
+    """
     out = Path(out)
     check_writable(out)
     base = dict(overrides or {})
@@ -109,7 +135,7 @@ def reusable(task: Task) -> bool:
         written = json.loads((out / "metrics.json").read_text()).get("versions")
     except Exception:
         return False
-    return on_disk == yaml_load(data=task.scenario_yaml) and written == versions()
+    return on_disk == yaml_load(data=task.scenario_yaml) and written == run_versions()
 
 
 def write_replays(runs) -> dict:

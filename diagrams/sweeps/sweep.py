@@ -3,7 +3,7 @@
 Output folder::
 
     sweep.yaml            the spec as resolved
-    manifest.json         ffsm version, git commit, drake and Python versions (resume refuses to mix)
+    manifest.json         ffsm version, git commit, drake and Python versions, the law's mode (resume refuses to mix)
     cases/<id>/           scenario.yaml, metrics.json and (unless --no-logs) log.npz of each case
     summary.csv           one row per case: id, variant, status, cause, t, varied fields, scalar metrics
     summary.parquet       the same table
@@ -20,14 +20,14 @@ import numpy as np
 
 from ffsm.diagrams.files import atomic_write, check_writable
 from ffsm.diagrams.metrics import PER_JOINT_METRICS, RUN_KEYS
-from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, versions
+from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
 from ffsm.diagrams.scenario import load_scenario
 from ffsm.diagrams.sweeps.analysis import write_analysis
 from ffsm.diagrams.sweeps.engine import Outcome, Task, _cluster_client, is_complete, run_tasks
 from ffsm.diagrams.sweeps.spec import SweepSpec, case_id, describe, expand, load_spec, spec_from_dict, varied_keys
 from ffsm.systems.params import ParameterError
 
-MANIFEST_KEYS = ("ffsm", "git_commit", "drake", "python")
+MANIFEST_KEYS = ("ffsm", "git_commit", "drake", "python", "law")
 SKIP_METRICS = set(RUN_KEYS)   # metrics.json's keys that describe the run, not its result
 
 
@@ -40,7 +40,9 @@ class Interrupted(Exception):
 
 
 def manifest() -> dict:
-    return {**versions(), "metrics_schema_version": METRICS_SCHEMA_VERSION}
+    """What made a sweep's cases (``run_versions()``: the law's mode included, so that a resumed
+    sweep never mixes compiled and uncompiled cases) and the metrics' schema."""
+    return {**run_versions(), "metrics_schema_version": METRICS_SCHEMA_VERSION}
 
 
 def check_manifest(out: Path, resume: bool) -> None:
@@ -52,6 +54,7 @@ def check_manifest(out: Path, resume: bool) -> None:
     except ValueError:
         raise ParameterError("--out", f"{path} is not a sweep manifest; use another folder or --no-resume") from None
     new = manifest()
+    old.setdefault("law", "numpy")   # a manifest older than the compiled law: its cases ran uncompiled
     diff = [k for k in (*MANIFEST_KEYS, "metrics_schema_version") if old.get(k) != new.get(k)]
     if diff:
         what = ", ".join(f"{k} {old.get(k)} -> {new.get(k)}" for k in diff)
@@ -134,7 +137,34 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
     of the sweep. Raises ParameterError for a bad spec (nothing written) and
     :class:`Interrupted` (with the summary of the finished cases) on Ctrl-C. With
     ``report_only`` nothing runs: the summary, plots and analysis are rebuilt from the cases
-    already complete in ``out`` (whatever versions made them; the others are 'not run')."""
+    already complete in ``out`` (whatever versions made them; the others are 'not run').
+
+    Parameters
+    ----------
+    spec : dict, str, Path or SweepSpec
+        The study: ``scenario``, ``overrides``, ``variants``, ``grid``, ``random``, ``metrics``,
+        ``analysis`` (docs/guides/studies.md), or a shipped study's name, or a YAML file.
+    out : str or Path
+        The sweep's folder (cases, summary, plots, analysis, manifest).
+    client : distributed.Client, optional
+        Run on this Dask client.
+    workers : int, optional
+        Workers of the LocalCluster started here (default: one per core); 0 runs the cases
+        one after another in this process, without Dask.
+    scheduler : str, optional
+        Run on an existing Dask scheduler (``tcp://host:port``).
+    logs, plots : bool
+        Keep each case's ``log.npz``; draw the plots.
+    resume : bool
+        Keep the cases already complete in ``out`` (same versions; see the manifest).
+    report_only : bool
+        Run nothing; rebuild the summary, plots and analysis from the cases on disk.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The summary, one row per case (also ``summary.csv`` and ``summary.parquet``).
+    """
     import pandas as pd
 
     if isinstance(spec, dict):

@@ -51,6 +51,7 @@ def test_bench_with_set_check_accuracy_and_json(tmp_path, capsys):
     [row] = json.loads(out.read_text())
     assert row["t_end_s"] == 0.05 and row["complete"] and row["exit_code"] == 0
     assert row["accuracy"] == 1e-4 and row["integrator"] == "runge_kutta3"   # --set reached the run
+    assert row["law"] == "numpy"                  # the suite runs the laws uncompiled (tests/conftest.py)
     assert row["law_evaluations_per_step"] == round(row["law_evaluations"] / row["steps"], 3)
     assert abs(row["realtime_factor"] * row["wall_s"] - 0.05) <= 5e-4 * row["realtime_factor"] + 1e-6  # wall_s rounded
     c = row["accuracy_check"]
@@ -58,7 +59,7 @@ def test_bench_with_set_check_accuracy_and_json(tmp_path, capsys):
     assert c["verdict_agrees"] and c["t_common_s"] == 0.05 and c["max_z_after_1s"] is None
     assert 0.0 <= c["max_rel_e1_diff"] < 1e-2    # steps bounded by the 1 ms log at both accuracies
     text = capsys.readouterr().out
-    assert "healthy-afsmtc" in text and "vs 10x tighter (1e-05)" in text
+    assert "healthy-afsmtc" in text and "vs 10x tighter (1e-05)" in text and text.startswith("law: numpy (")
 
 
 def test_bench_reports_a_failed_run_and_exits_3(tmp_path, capsys):

@@ -74,11 +74,18 @@ def test_grid_sweep_rows_equal_single_runs_and_resume(client, tmp_path, capsys):
     third = sweep(GRID, out, client=client, plots=False)
     assert third.attrs["recomputed"] == 1 and (out / "cases" / df["id"][1] / "metrics.json").is_file()
     assert "(1 to run, 3 complete on disk, 0 invalid)" in capsys.readouterr().out
-    # a manifest of other versions is refused (nothing recomputed), unless --no-resume
-    man["drake"] = "0.0.1"
-    (out / "manifest.json").write_text(json.dumps(man))
-    with pytest.raises(ParameterError, match="refusing to mix"):
-        sweep(GRID, out, client=client, plots=False)
+    # a manifest of other versions is refused (nothing recomputed), unless --no-resume: another
+    # drake, or cases of the compiled law in a folder resumed uncompiled (the suite runs numpy)
+    assert man["law"] == "numpy"
+    for key, value, said in (("law", "numba 0.68.1", "law numba 0.68.1 -> numpy"), ("drake", "0.0.1", "drake 0.0.1 ->")):
+        (out / "manifest.json").write_text(json.dumps({**man, key: value}))
+        with pytest.raises(ParameterError, match="refusing to mix") as err:
+            sweep(GRID, out, client=client, plots=False)
+        assert said in str(err.value)
+    older = {k: v for k, v in man.items() if k != "law"}   # a manifest from before the compiled law: numpy
+    (out / "manifest.json").write_text(json.dumps(older))
+    assert sweep(GRID, out, client=client, plots=False).attrs["recomputed"] == 0
+    (out / "manifest.json").write_text(json.dumps({**man, "drake": "0.0.1"}))
     fresh = sweep(GRID, out, client=client, plots=False, resume=False)
     assert fresh.attrs["recomputed"] == 4
 
