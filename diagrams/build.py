@@ -50,7 +50,21 @@ def _load_model(url: str, mass_scale: float, packages=()):
 
 
 def build_diagram(scenario) -> tuple[Diagram, Handles]:
-    """Builds the closed loop; returns the diagram and its named handles."""
+    """Builds the closed loop of the paper's Fig. 3 for ``scenario``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A validated scenario (``load_scenario``).
+
+    Returns
+    -------
+    diagram : pydrake.systems.framework.Diagram
+        The plant, trajectory, bound, disturbance, saturation and controller, with loggers.
+    handles : Handles
+        The named systems (``plant``, ``controller``, ``loggers``, ``robot``, …), to read
+        ports and contexts; ``collect_logs(handles, root_context)`` gives the logs after a run.
+    """
     builder = DiagramBuilder()
     plant, robot, nominal = _load_model(scenario.model.url, scenario.model.nominal_mass_scale, scenario.model.packages)
     n = robot.n

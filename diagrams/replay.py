@@ -234,8 +234,26 @@ def title(info: dict) -> str:
 
 
 def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0) -> Path:
-    """Writes the replay of ``run`` (a run folder or a ``RunResult``) as one self-contained
-    HTML file (default ``RUN_DIR/replay.html``), atomically; returns its path."""
+    """Writes the replay of ``run`` as one self-contained HTML file, atomically.
+
+    Parameters
+    ----------
+    run : str, Path or RunResult
+        A run folder with its ``log.npz`` (``ffsm run``, a reproduction's run, a sweep case
+        that kept its log), or what ``simulate`` returned.
+    out : str or Path, optional
+        The ``.html`` file (default ``RUN_DIR/replay.html``; needed for a result not written
+        to a folder).
+    fps : float
+        Frames per simulated second (positions interpolated between log samples).
+    base_scale : float
+        Magnifies the base's displacement and rotation about its start (the joints stay true).
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
     fps, base_scale = check_fps(fps), check_base_scale(base_scale)
     loaded = _load(run)   # bad input before anything is written
     folder = loaded[3]

@@ -39,7 +39,7 @@ ON_BOUND_VIOLATION = ("record", "stop")
 @dc.dataclass
 class EndEffector:
     """A point of a body, drawn with its path in the replay."""
-    body: str = ""
+    body: str = ""     # the body's name in the model
     point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the body's frame
 
 
@@ -77,9 +77,9 @@ class ControllerConfig:
 
 @dc.dataclass
 class InitialConfig:
-    q: list[float] = dc.field(default_factory=lambda: list(PAPER_Q0), metadata=PER_JOINT)   # joint positions (rad, m)
+    q: list[float] = dc.field(default_factory=lambda: PAPER_Q0.tolist(), metadata=PER_JOINT)   # joint positions (rad, m)
     v: list[float] = dc.field(default_factory=lambda: [0.0] * 7, metadata=PER_JOINT)     # joint rates (rad/s, m/s)
-    base_pose: list[float] = dc.field(default_factory=lambda: list(BASE_POSE0))  # [qw qx qy qz x y z]
+    base_pose: list[float] = dc.field(default_factory=lambda: BASE_POSE0.tolist())  # [qw qx qy qz x y z]
     base_velocity: list[float] = dc.field(default_factory=lambda: [0.0] * 6)     # [w (rad/s), v (m/s)] in World
 
 
@@ -89,8 +89,8 @@ class StallGuard:
     advance simulated time by less than ``min_advance_s`` (an error-controlled step that
     has collapsed: on average below 5 µs per step with the defaults). Deterministic: counts
     steps, not wall time. ``steps: 0`` disables it."""
-    steps: int = 5000
-    min_advance_s: float = 0.025
+    steps: int = 5000              # consecutive steps (0: no guard)
+    min_advance_s: float = 0.025   # s, the least advance over those steps
 
 
 def _default_simulator_config() -> SimulatorConfig:
@@ -105,8 +105,8 @@ def _default_simulator_config() -> SimulatorConfig:
 
 @dc.dataclass
 class Scenario:
-    name: str = "custom"
-    description: str = ""
+    name: str = "custom"     # the default output folder (default: the file's stem)
+    description: str = ""    # free text, shown by `ffsm list`
     model: ModelConfig = dc.field(default_factory=ModelConfig)
     controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
     trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
@@ -340,7 +340,27 @@ def load_raw(name_or_path: str | Path, _seen=()) -> dict:
 
 
 def load_scenario(name_or_path: str | Path = "healthy-proposed", overrides: dict[str, Any] | None = None) -> Scenario:
-    """Loads and validates a scenario (a shipped name or a YAML path) with dotted overrides."""
+    """Loads and validates a scenario.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A shipped scenario's name (``ffsm list``) or a YAML file; a file may start from another
+        with ``base:``.
+    overrides : dict, optional
+        Dotted keys to values, applied before validation as ``ffsm run --set`` applies them
+        (``{"horizon": 2.0, "controller.proposed.gamma1": 1.2}``); a string value is read as YAML.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario (dataclasses; every field the docs list in *Scenario fields*).
+
+    Raises
+    ------
+    ParameterError
+        For an unknown key, a wrong type or a value a rule refuses: one line naming the field.
+    """
     raw = load_raw(name_or_path)
     apply_overrides(raw, overrides or {})
     return scenario_from_dict(raw)

@@ -36,6 +36,8 @@ from ffsm.models.plant import initial_state
 
 @dc.dataclass
 class RunResult:
+    """What ``simulate`` returns: the scenario, the logs, the metrics and the failure (None
+    when the run reached its horizon), and the folder it was written to."""
     scenario: Scenario
     logs: dict            # name -> time-major array; "t" is (N,)
     metrics: dict
@@ -147,9 +149,31 @@ class _Watch:
 
 def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
              plots: bool = True, handle_sigint: bool = True, replay: bool = False) -> RunResult:
-    """Runs ``scenario`` to its horizon (or to its failure). With ``out``, writes
-    ``log.npz``, ``scenario.yaml``, ``metrics.json``, plots and (``replay``) ``replay.html``
-    there. Returns a RunResult."""
+    """Runs ``scenario`` to its horizon, or to its failure (integrator failure, a non-finite
+    value, the stall guard, ``on_bound_violation: stop``, Ctrl-C), keeping what it computed.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario to run (``load_scenario``).
+    out : str or Path, optional
+        A folder to write ``log.npz``, ``scenario.yaml``, ``metrics.json`` and the plots to
+        (atomically: a killed run leaves no half-written folder); None writes nothing.
+    progress : callable, optional
+        Called with (t, wall time) as the run advances; default: a bar on a terminal.
+    plots : bool
+        Write the PNG plots (with ``out``).
+    handle_sigint : bool
+        Ctrl-C ends the run as interrupted, its log kept.
+    replay : bool
+        Also write ``replay.html`` (with ``out``).
+
+    Returns
+    -------
+    RunResult
+        ``logs`` (name → time-major array), ``metrics`` (as ``metrics.json``), ``failure``
+        (None, or when and why), ``ok``.
+    """
     scenario.validate()
     if out is not None:
         check_writable(Path(out))
@@ -273,7 +297,20 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
 def restart_overrides(run_dir, t: float) -> dict:
     """Dotted overrides that restart a run from its logged state at the log sample nearest
     ``t``: start time, plant state and (proposed controller) ĉm and Ω. The integrator's own
-    history is not restored, so the continuation is not bit-identical to the original run."""
+    history is not restored, so the continuation is not bit-identical to the original run.
+
+    Parameters
+    ----------
+    run_dir : str or Path
+        A run folder with its ``log.npz``.
+    t : float
+        The time (s) to restart from.
+
+    Returns
+    -------
+    dict
+        Overrides for ``load_scenario`` (or a sweep's ``overrides``).
+    """
     logs = np.load(Path(run_dir) / "log.npz")
     i = int(np.argmin(np.abs(logs["t"] - t)))
     x = np.array(logs["x"][i], float)

@@ -205,8 +205,30 @@ def check_momentum(plant, robot, rng) -> dict:
 
 
 def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> dict:
-    """The report of the module docstring; ParameterError (``model.url``) for a model that
-    breaks the rules of ``ffsm.models.robot``."""
+    """The report of the module docstring (what ``ffsm check-model`` prints).
+
+    Parameters
+    ----------
+    url : str
+        The model file.
+    packages : mapping, optional
+        Package name → folder.
+    samples : int
+        Random configurations and states per check.
+    seed : int
+        The random generator's seed.
+
+    Returns
+    -------
+    dict
+        ``model`` (the base, joints, bodies, rules), ``checks`` (each with its ``status``:
+        pass, fail or skipped, and its numbers) and ``status`` (pass or fail).
+
+    Raises
+    ------
+    ParameterError
+        ``model.url``: a model that breaks the rules of ``ffsm.models.robot``.
+    """
     plant, robot = build_plant(url, packages)
     rng = np.random.default_rng(seed)
     checks = {}

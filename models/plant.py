@@ -47,7 +47,23 @@ def make_plant(url: str = MODEL_URL, *, gravity=(0.0, 0.0, 0.0), packages=()) ->
     """A finalised continuous plant (time_step 0): the base floating, every joint actuated,
     no gravity. The ``effort`` limits are removed: Drake's continuous plant would otherwise
     clamp the actuation input, and the disturbance is added after the saturation block, so
-    only :class:`ffsm.systems.ActuatorSaturation` may saturate."""
+    only :class:`ffsm.systems.ActuatorSaturation` may saturate.
+
+    Parameters
+    ----------
+    url : str
+        The model file: a path or a ``package://`` / ``file://`` URI (URDF, SDFormat, MJCF),
+        checked by the rules of ``ffsm.models.robot``.
+    gravity : sequence of 3 floats
+        World gravity (m/s²); none in orbit.
+    packages : mapping, optional
+        Package name → folder, for the model's ``package://`` URIs.
+
+    Returns
+    -------
+    MultibodyPlant
+        The finalized plant.
+    """
     return build_plant(url, packages, gravity=gravity)[0]
 
 

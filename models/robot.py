@@ -338,7 +338,25 @@ def _cached(url: str, packages: tuple, stamp) -> RobotModel:
 
 
 def load_robot(url: str, packages=()) -> RobotModel:
-    """The checked description of a model (cached per file and its modification time)."""
+    """The checked description of a model (cached per file and its modification time).
+
+    Parameters
+    ----------
+    url : str
+        The model file (a path or a ``package://`` / ``file://`` URI).
+    packages : mapping, optional
+        Package name → folder.
+
+    Returns
+    -------
+    RobotModel
+        n, the joints (names, types, axes, units), the bodies, the state layout, the actuators.
+
+    Raises
+    ------
+    ParameterError
+        ``model.url``: a model that does not parse or breaks a rule, in one line.
+    """
     packages = tuple((str(k), str(v)) for k, v in (dict(packages) if packages else {}).items())
     path = model_file(url, packages)
     stamp = path.stat().st_mtime_ns if path is not None and path.is_file() else None

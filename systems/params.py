@@ -236,16 +236,16 @@ def n_joints(n, *values) -> int:
 @dc.dataclass
 class SurfaceParams:
     """The NFTSS of eqs. (13)-(15), Table 2."""
-    m1: int = 9
-    n1: int = 7
-    p: int = 11
-    q: int = 13
-    eps0: float = 0.001
-    K1: list[float] = dc.field(default_factory=lambda: [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2], metadata=PER_JOINT)
-    K2: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT)
-    s_m: float = 5.0
-    s_n: float = 2.0
-    s_r: float = 3.0
+    m1: int = 9          # σ1 = (m1/n1)/2 · (1 + sgn(‖e1‖ − 1)) of eq. (13); odd, m1 > n1
+    n1: int = 7          # see m1; odd
+    p: int = 11          # the exponent p/q of sig^(p/q)(e1) in eqs. (13)-(14); odd, p < q
+    q: int = 13          # see p; odd
+    eps0: float = 0.001  # ε0 of eq. (14): s_ρ's linear branch for |e1i| < ε0 (rad, m)
+    K1: list[float] = dc.field(default_factory=lambda: [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2], metadata=PER_JOINT)  # K1 of eq. (13)
+    K2: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT)  # K2 of eq. (13)
+    s_m: float = 5.0     # N(e1) = 1 + (2 s_m/π) atan(s_n ‖e1‖^s_r) of eq. (13)
+    s_n: float = 2.0     # see s_m
+    s_r: float = 3.0     # see s_m; >= 1
 
     def validate(self, prefix: str = "controller.", n: int | None = None) -> "SurfaceParams":
         odd_ratio(prefix, "m1", self.m1, "n1", self.n1, relation=">")
@@ -266,23 +266,23 @@ class SurfaceParams:
 class PPCParams(SurfaceParams):
     """Every gain of the adaptive fixed-time PPC controller (eqs. 26-32, Table 2) and its
     options. Defaults are Table 2 and the paper's full controller."""
-    eps_N: float = 0.4
-    alpha1: float = 9 / 7
-    beta1: float = 9 / 13
-    gamma1: float = 0.8
-    gamma2: float = 0.5
-    gamma3: float = 0.5
-    gamma5: float = 0.1
-    chi: float = 0.3
-    v1: float = 5.0
-    k: int = 3
-    Gamma4: list[float] = dc.field(default_factory=lambda: [1.2, 2.5, 3.0, 2.2, 2.0, 1.8, 2.2], metadata=PER_JOINT)
-    eta: list[float] = dc.field(default_factory=lambda: [0.8, 0.8, 2.0])
-    zeta: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])
-    b1: float = 1.0
-    b2: float = 0.5
-    b3: float = 2.2
-    b4: float = 0.15
+    eps_N: float = 0.4        # ε_N of the adaptive term ĉmᵀΘ s/(2ε_N²), eqs. (28), (31)
+    alpha1: float = 9 / 7     # σ2 = (α1/2)(1 + sgn(‖s‖ − 1)) of eq. (28)
+    beta1: float = 9 / 13     # the exponent of sig^β1(s), eq. (28)
+    gamma1: float = 0.8       # γ1 of eq. (28)
+    gamma2: float = 0.5       # γ2 of eq. (28)
+    gamma3: float = 0.5       # γ3 of eq. (28)
+    gamma5: float = 0.1       # γ5 of u_s, eq. (29)
+    chi: float = 0.3          # G(s) = 1 + χ − χ exp(−v1 ‖s‖^k) of eq. (30)
+    v1: float = 5.0           # see chi
+    k: int = 3                # see chi
+    Gamma4: list[float] = dc.field(default_factory=lambda: [1.2, 2.5, 3.0, 2.2, 2.0, 1.8, 2.2], metadata=PER_JOINT)  # Γ4, the barrier's gain, eq. (28)
+    eta: list[float] = dc.field(default_factory=lambda: [0.8, 0.8, 2.0])     # η of ĉm's law, eq. (31)
+    zeta: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])  # ζ (leakage) of eq. (31)
+    b1: float = 1.0           # b1 of Ω's law, eq. (32)
+    b2: float = 0.5           # b2 of eq. (32)
+    b3: float = 2.2           # b3 of eq. (32)
+    b4: float = 0.15          # b4 of eq. (32) (b4 < 2 b3: ‖Ω‖ only shrinks, docs/paper/reading.md, 3)
     Omega0: float = 1e-4          # dead-zone radius of eq. (32)
     # ---- options ------------------------------------------------------------------
     ppc_term: bool = True         # tan-type PPC term of eq. (28); False is the paper's AFSMTC
@@ -291,7 +291,7 @@ class PPCParams(SurfaceParams):
     Omega_init: list[float] = dc.field(default_factory=lambda: [0.0] * 7, metadata=PER_JOINT)   # Ω(0)
     ueq_with_N: bool = True       # keep N(e1) on the K-terms of u_eq (eq. 24); False = eq. (27) as printed
     omega_sigma2_from: str = "s"  # σ2 of eq. (32) from ‖s‖ ("s") or from ‖Ω‖ ("Omega")
-    # Numerical treatment of the barrier (README, Reading 4): |z| is clamped to 1 − margin inside
+    # Numerical treatment of the barrier (docs/paper/reading.md, 4): |z| is clamped to 1 − margin inside
     # tan(πz/2), capping the barrier gain at ~0.64 Γ4/margin. 1e-4: the tightest value of the
     # barrier-margin study at which every run of the reproduction gives the same max |z| at its
     # accuracy and 10x tighter (<= 3.5e-4 relative); claims are decided in the margin's limit.
@@ -326,11 +326,13 @@ class PPCParams(SurfaceParams):
 class DisturbanceParams:
     """d(t)_i = scale · Σ_k amplitude[i][k] sin(frequency[i][k] t)  (N·m, or N on a prismatic
     joint; rad/s), Section 4: n rows of K terms, or one row for every joint."""
-    enabled: bool = True
+    enabled: bool = True    # false: no disturbance
     scale: float = 1.0      # multiplies every amplitude (>= 0; robustness studies)
+    # N·m (N), n rows of K terms (Section 4)
     amplitude: list[list[float]] = dc.field(default_factory=lambda: [
         [0.03, 0.005], [0.03, 0.005], [0.01, 0.002], [0.01, 0.001],
         [0.02, 0.002], [0.01, 0.001], [0.02, 0.003]], metadata=PER_JOINT_ROWS)
+    # rad/s, the amplitudes' shape
     frequency: list[list[float]] = dc.field(default_factory=lambda: [
         [1.0, 200 * math.pi], [2.0, 200 * math.pi], [1.0, 200 * math.pi], [2.0, 200 * math.pi],
         [1.0, 200 * math.pi], [3.0, 200 * math.pi], [3.0, 200 * math.pi]], metadata=PER_JOINT_ROWS)
@@ -367,7 +369,7 @@ class ActuatorParams:
     """Actuator limits u_max of eq. (8) (N·m, or N on a prismatic joint), one per joint or one
     number for every joint; ``None`` (YAML ``null``) = healthy, no saturation. Section 4.2:
     [60, 50, 35, 25, 25, 20, 30]."""
-    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)
+    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)   # N·m (N); null: healthy
 
     def validate(self, prefix: str = "actuators.", n: int | None = None) -> "ActuatorParams":
         if self.u_max is not None:

@@ -79,7 +79,22 @@ def check_kind_class(cls, name: str) -> None:
 
 
 def register(name: str, cls: type, source: str = "registered") -> ControllerKind:
-    """Registers ``cls`` as controller kind ``name`` in this process (replacing one of that name)."""
+    """Registers ``cls`` as controller kind ``name`` in this process (replacing one of that name).
+
+    Parameters
+    ----------
+    name : str
+        The kind's name for ``controller.kind`` (no ``:`` or ``.``).
+    cls : type
+        A ``JointSpaceController`` subclass with a ``Params`` dataclass.
+    source : str
+        What ``ffsm list`` shows as its origin.
+
+    Returns
+    -------
+    ControllerKind
+        The registered kind (name, class, source).
+    """
     if not isinstance(name, str) or not name or ":" in name or "." in name:
         raise ParameterError("controller.kind", "a registered name has no ':' or '.'", name)
     check_kind_class(cls, name)

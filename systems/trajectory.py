@@ -27,9 +27,11 @@ from ffsm.systems.params import PER_JOINT, PER_JOINT_ROWS, ParameterError, joint
 class ExponentialTrajectory:
     """q_d,i(t) = offset[i] + Σ_k amplitude[i][k] exp(−rate[k] t) (rad, or m on a prismatic
     joint; 1/s): one offset and one row of amplitudes per joint (one number / one row for all)."""
+    # exponential: q_d's limit per joint (rad, m)
     offset: list[float] = dc.field(default_factory=lambda: [0.15, 1.05, 0.17, 0.48, 0.8, -0.2, 0.7],
                                    metadata=PER_JOINT)
-    rate: list[float] = dc.field(default_factory=lambda: [1.0, 2.0, 3.0])
+    rate: list[float] = dc.field(default_factory=lambda: [1.0, 2.0, 3.0])   # exponential: the K rates (1/s)
+    # exponential: per joint the K amplitudes of exp(−rate_k t) (rad, m)
     amplitude: list[list[float]] = dc.field(default_factory=lambda: [
         [-0.14, 0.07, 0.0], [0.1, -0.05, 0.0], [-0.2, 0.1, 0.0], [0.3, 0.0, -0.1],
         [0.1, -0.05, 0.0], [0.2, -0.1, 0.0], [-0.5, 0.25, 0.0]], metadata=PER_JOINT_ROWS)
@@ -73,11 +75,12 @@ class TrajectoryConfig(ExponentialTrajectory):
     ``t`` (N) and ``q`` (N×n), or a .csv of n + 1 columns t, q_1…q_n, an optional header line;
     a relative path is relative to the scenario file). Splined as the module says; outside the times the last value is held
     with zero derivatives."""
-    kind: str = "exponential"
-    times: list[float] = dc.field(default_factory=list)
+    kind: str = "exponential"    # exponential (the paper's) | waypoints | file
+    times: list[float] = dc.field(default_factory=list)   # waypoints: s, strictly increasing
+    # waypoints: per time one list of n joint positions (rad, m)
     positions: list[list[float]] = dc.field(default_factory=list, metadata={"per_joint": "columns"})
-    file: str = ""
-    end_velocity: str = "zero"
+    file: str = ""               # file: .npz (t, q) or .csv (t, q_1 … q_n), relative to the scenario file
+    end_velocity: str = "zero"   # waypoints, file: zero (at rest at both ends) | not_a_knot
 
     def joints(self) -> int:
         """n of the samples (waypoints: the first position's length; a file: its columns)."""

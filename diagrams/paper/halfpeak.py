@@ -75,7 +75,7 @@ def write_half_peak_scenarios(healthy_run: Path, folder: Path = SCENARIO_DIR) ->
                 f"actuators:\n  u_max: {json.dumps(limits)}\n"
                 + ("" if source.endswith(("proposed", "compensator")) else
                    "# Accuracy 1e-6, the proposed controller's: the baselines' 1e-5 is justified on their smooth\n"
-                   "# Section-4 runs only; under these limits they chatter (README, Findings).\n"
+                   "# Section-4 runs only; under these limits they chatter (docs/paper/findings.md).\n"
                    "simulator_config:\n  accuracy: 1.0e-6\n"))
         (folder / f"{name}.yaml").write_text(text)
     return limits

@@ -1,5 +1,5 @@
-"""Claims about a treated law, decided in the limit of the treatment (README, *Reading of the
-paper*: the decision rule).
+"""Claims about a treated law, decided in the limit of the treatment (docs/paper/reading.md,
+item 5: the decision rule).
 
 A numerical treatment with parameter m (the barrier margin) makes a law computable; the law
 is the paper's exactly where the treatment is inactive, and the treated law tends to the

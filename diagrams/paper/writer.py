@@ -28,7 +28,7 @@ def beyond_the_paper(runs) -> list[str]:
         if not L:
             L += ["## Beyond the paper: another controller in the same loop", "",
                   "Not in the paper and in no claim: a controller named by `controller.kind` through the extension "
-                  "point (README, *Your own controller*), under the same limits, disturbance and trajectory.", ""]
+                  "point (docs/guides/extending.md), under the same limits, disturbance and trajectory.", ""]
         verdict = lambda m: ("held" if m["bound_held"] else "not judged (nothing logged)" if m["bound_held"] is None  # noqa: E731
                              else f"crossed at t = {m['first_violation_t']:.4g} s")
         L += [f"`{key}` ({r['controller']}, {runs[key].status()}): bound {verdict(r)}, max |z| "
@@ -141,8 +141,8 @@ def treatment_section(df, runs, figure=None) -> list[str]:
     L = ["## Claims in the limit of the barrier treatment", "",
          "The law clamps z inside tan(πz/2) to ±(1 − margin): it is the paper's law exactly while every |z_i| < 1 − "
          "margin, and past that the barrier's gain is capped near 0.64 Γ4/margin. A verdict at one margin speaks of the "
-         "treated law; about the paper's law a claim is decided as the margin goes to 0, by the rule of the README "
-         "(*Reading of the paper*, the decision rule; `ffsm.diagrams.paper.limit`): the claim's excess (max |z| − 1, "
+         "treated law; about the paper's law a claim is decided as the margin goes to 0, by the decision rule "
+         "(docs/paper/reading.md, 5; `ffsm.diagrams.paper.limit`): the claim's excess (max |z| − 1, "
          "or max peak |u_c|/u_max − 1) at every margin of the study (`ffsm sweep barrier-margin`), each at the "
          "scenario's accuracy A and at A/10; a value counts where both accuracies show it and it exceeds their "
          "difference, only margins at which both runs complete count, and three are needed.", "",

@@ -1,4 +1,4 @@
-"""Shipped scenarios load, build and run; files and shapes as documented in the README."""
+"""Shipped scenarios load, build and run; files and shapes as docs/reference/outputs.md documents them."""
 
 import json
 

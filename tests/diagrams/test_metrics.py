@@ -14,7 +14,7 @@ from ffsm.diagrams.metrics import error_indices, settling_times
 
 import section4
 
-# README, "metrics.json": every key with its shape. "7": a list of 7 numbers.
+# docs/reference/outputs.md, "metrics.json": every key with its shape. "7": a list of 7 numbers.
 PER_JOINT = ["time_outside_per_joint_s", "max_abs_z", "max_excess_rad", "peak_abs_u_c",
              "peak_abs_u_c_any_step", "peak_abs_u", "saturated_fraction", "IAE", "ITAE", "EC",
              "IAE_paper", "ITAE_paper", "EC_paper", "IAE_sum1ms", "ITAE_sum1ms", "EC_sum1ms",

@@ -144,18 +144,20 @@ def test_half_peak_rule_on_a_short_healthy_run(tmp_path):
 
 
 def test_treatment_study_loads_from_the_shipped_csv(tmp_path):
-    """`--study diagrams/studies/results/barrier-margin` (the shipped results keep summary.csv):
-    the ten margins of the study for each of the five runs that read the margin, each at two
+    """`--study docs/studies/barrier-margin` (the shipped results keep summary.csv): the ten margins of the study for each of the five runs that read the margin, each at two
     accuracies."""
     from pathlib import Path
 
     from ffsm.diagrams.paper.runs import TREATED
     from ffsm.diagrams.paper.treatment import load_treatment_study
     from ffsm.systems.params import ParameterError
-    df = load_treatment_study(Path(__file__).resolve().parents[2] / "diagrams" / "studies" / "results"
-                              / "barrier-margin")
+    df = load_treatment_study(Path(__file__).resolve().parents[2] / "docs" / "studies" / "barrier-margin")
     assert sorted(df[TREATMENT_KEY].unique()) == [1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 3e-6, 5e-6, 1e-5, 1e-4, 1e-3]
     assert sorted(df["variant"].unique()) == sorted(TREATED) and len(df) == 100
     assert sorted(df["simulator_config.accuracy"].unique()) == [1e-7, 1e-6]
     with pytest.raises(ParameterError, match="--study: must be the output folder"):
         load_treatment_study(tmp_path)
+    # the results' old folder says where they are now
+    with pytest.raises(ParameterError, match="moved from diagrams/studies/results/ to docs/studies/: use "
+                                             "--study docs/studies/barrier-margin"):
+        load_treatment_study(tmp_path / "diagrams" / "studies" / "results" / "barrier-margin")

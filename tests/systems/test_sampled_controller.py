@@ -1,14 +1,12 @@
 """The sampled-data controller (controller.sample_period): held commands, sample instants,
 law computations counted exactly, no algebraic loop, bad periods and delays."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
 from ffsm.diagrams import build_diagram, load_scenario, simulate
+from ffsm.diagrams.cli import main
 from ffsm.models import initial_state
 from ffsm.systems.baselines import FTSMCController
 from ffsm.systems.ppc_controller import FixedTimePPCController
@@ -86,8 +84,9 @@ def test_no_algebraic_loop_and_delta_c_reaches_only_derivatives():
      "controller.compute_delay: must lie in [0, sample_period"),
     (["--set", "controller.compute_delay=1e-3"], "controller.compute_delay: must be 0 unless"),
 ])
-def test_bad_period_or_delay_is_bad_input(tmp_path, args, message):
-    r = subprocess.run([sys.executable, "-m", "ffsm.diagrams", "run", "saturated-ftsmc", "--out", str(tmp_path / "o"),
-                        *args], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+def test_bad_period_or_delay_is_bad_input(tmp_path, capsys, args, message):
+    """Through the command's main (a real subprocess of the same path: tests/diagrams/test_cli.py)."""
+    code = main(["run", "saturated-ftsmc", "--out", str(tmp_path / "o"), *args])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
     assert not (tmp_path / "o").exists()
