@@ -1,13 +1,14 @@
 """The control laws' arithmetic, as kernels: functions of arrays, numbers and tuples only.
 
 Compiled by numba when ``ffsm[fast]`` is installed, else run as Python on numpy (the same
-source; ``ffsm.models.jit``); eq. (3)'s Schur complement is ``ffsm.models.dynamics.schur_complement``. Uncompiled they compute what the laws computed before they
-were kernels, bit for bit (``tests/systems/test_law_oracle.py``); compiled they agree with
+source; ``ffsm.models.jit``); eq. (3)'s Schur complement is
+``ffsm.models.dynamics.schur_complement``. Uncompiled they compute what the laws computed before
+they were kernels, bit for bit (``tests/systems/test_law_oracle.py``); compiled they agree with
 that to rounding. The LeafSystems (``ppc_controller``, ``baselines``) call them and wrap
 what they return; nothing here knows Drake.
 
 Numbers and arrays only: no ``SimpleNamespace``, no ``np.errstate`` (an unused branch is
-kept finite instead), the reductions and products of ``ffsm.systems.jit``.
+kept finite instead), the reductions and products of ``ffsm.models.jit``.
 """
 
 from __future__ import annotations
