@@ -1,9 +1,9 @@
-"""The compiled law (``ffsm[fast]``: numba) against the uncompiled one and the oracle, and a
-cache folder that cannot be written. Each runs in a subprocess with ``FFSM_JIT=1`` (the rest
-of the suite runs uncompiled, see tests/conftest.py) and a numba cache folder of this session,
-so that the kernels compile once."""
+"""The compiled law (``ffsm[fast]``: numba) against the oracle and the uncompiled law, with a
+cache folder that cannot be written, and the on-disk cache written and read back. Each runs in
+a subprocess with ``FFSM_JIT=1`` (the rest of the suite runs uncompiled, see
+tests/conftest.py). One numba compilation of every kernel serves the first three checks: it
+happens in memory, because that process's cache folder cannot be written."""
 
-import json
 import os
 import subprocess
 import sys
@@ -17,22 +17,16 @@ from ffsm.models import jit
 numba = pytest.importorskip("numba", reason="numba is not installed (pip install -e '.[fast]')")
 
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
 
 
-@pytest.fixture(scope="session")
-def numba_cache(tmp_path_factory):
-    return tmp_path_factory.mktemp("numba-cache")
-
-
-def run(code, env_extra, cwd):
+def run(code, env_extra, cwd, *args):
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")]), **env_extra}
-    return subprocess.run([sys.executable, "-c", code], cwd=cwd, env=env, capture_output=True, text=True, timeout=600)
+    return subprocess.run([sys.executable, "-c", code, *args], cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=900)
 
 
 CLOSED_LOOP = r'''
-import json, sys, numpy as np
-from ffsm.models import jit
+import sys, numpy as np
 from ffsm.diagrams import load_scenario, simulate
 runs = {"proposed": ("healthy-proposed", {"horizon": 0.1}),
         "omega": ("saturated-proposed", {"horizon": 0.05, "controller.proposed.Omega_init": 0.1}),
@@ -43,59 +37,71 @@ for key, (name, over) in runs.items():
     r = simulate(load_scenario(name, over), out=None)
     assert r.ok, key
     out.update({f"{key}/{k}": v for k, v in r.logs.items()})
-np.savez(sys.argv[1] if len(sys.argv) > 1 else "{path}", **out)
-print(jit.MODE)
+np.savez(sys.argv[1], **out)
 '''
 
-
-ORACLE_COMPILED = r'''
-import sys, pytest
-sys.exit(pytest.main(["-q", "-p", "no:cacheprovider", "-n", "0", sys.argv[1]]))
-'''
-
-
-def test_compiled_law_equals_the_oracle_and_the_uncompiled_closed_loop(numba_cache, tmp_path):
-    """Compiled (one numba cache, so the kernels compile once for both parts):
-
-    * test_law_oracle.py: every output of the nine configurations within 1e-12 of its norm
-      (the uncompiled law gives the oracle's bytes);
-    * short runs of the proposed law (Ω moving in one), FTSMC and ANFTSMC: every logged signal
-      equals the uncompiled run's (NUMBA_DISABLE_JIT=1) to 1e-9 of its scale."""
-    compiled = {"FFSM_JIT": "1", "NUMBA_CACHE_DIR": str(numba_cache)}
-    p = subprocess.run([sys.executable, "-c", ORACLE_COMPILED, str(HERE / "test_law_oracle.py")], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=900, env={**os.environ, **compiled})
-    assert p.returncode == 0 and "10 passed" in p.stdout, p.stdout[-3000:] + p.stderr[-2000:]
-    logs = {}
-    for mode, env in (("compiled", compiled), ("uncompiled", {"FFSM_JIT": "1", "NUMBA_DISABLE_JIT": "1"})):
-        path = tmp_path / f"{mode}.npz"
-        p = run(CLOSED_LOOP.replace("{path}", str(path)), env, tmp_path)
-        assert p.returncode == 0, p.stderr[-3000:]
-        assert p.stdout.split()[-1] == ("numpy" if mode == "uncompiled" else numba.__version__), p.stdout
-        logs[mode] = dict(np.load(path))
-    a, b = logs["compiled"], logs["uncompiled"]
-    assert a.keys() == b.keys() and len(a) > 40
-    for k in a:
-        scale = max(1.0, float(np.max(np.abs(b[k]))))
-        assert np.max(np.abs(a[k] - b[k])) <= 1e-9 * scale, k
-
-
-UNWRITABLE = r'''
+UNWRITABLE_THEN_ALL = r'''
+import sys
 import numba.core.caching as caching
 def refuse(self):
     raise PermissionError(13, "Permission denied", self.get_cache_path())
 caching._CacheLocator.ensure_cache_path = refuse     # no folder numba may write to
 from ffsm.diagrams import load_scenario, simulate
 r = simulate(load_scenario("saturated-computed-torque", {"horizon": 0.02}), out=None)
-print("ok" if r.ok else "failed")
+print("run", "ok" if r.ok else "failed")
+''' + CLOSED_LOOP + r'''
+import pytest
+from ffsm.models import jit
+print("oracle", pytest.main(["-q", "-p", "no:cacheprovider", "-n", "0", sys.argv[2]]))
+print("mode", jit.MODE)
 '''
 
 
-def test_an_unwritable_cache_compiles_in_memory_with_one_warning(tmp_path):
-    p = run(UNWRITABLE, {"FFSM_JIT": "1"}, tmp_path)
-    assert p.returncode == 0, p.stderr[-3000:]
-    assert p.stdout.split()[-1] == "ok"
+def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompiled_loop(tmp_path):
+    """One process whose cache folder cannot be written (numba's cache locator patched to
+    raise; CI runs as root, so chmod proves nothing) compiles every kernel in memory, once:
+
+    * a computed-torque run completes, and ffsm prints one warning line;
+    * test_law_oracle.py passes compiled: every output of the nine configurations within 1e-12
+      of its norm (the uncompiled law gives the oracle's bytes);
+    * short runs of the proposed law (Ω moving in one), FTSMC and ANFTSMC: every logged signal
+      equals the uncompiled run's (NUMBA_DISABLE_JIT=1, another process) to 1e-9 of its scale.
+
+    One test, not three, so that pytest-xdist cannot split them and compile twice."""
+    p = run(UNWRITABLE_THEN_ALL, {"FFSM_JIT": "1"}, tmp_path, str(tmp_path / "compiled.npz"),
+            str(HERE / "test_law_oracle.py"))
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-3000:]
+    lines = p.stdout.splitlines()
+    assert "run ok" in lines and f"mode numba {numba.__version__}" in lines, p.stdout[-2000:]
     warnings = [l for l in p.stderr.splitlines() if l.startswith("ffsm: warning: numba cache")]
     assert len(warnings) == 1 and "compiling in memory" in warnings[0], p.stderr[-2000:]
+    assert "oracle 0" in lines and "10 passed" in p.stdout, p.stdout[-3000:]
+
+    q = run(CLOSED_LOOP + "from ffsm.models import jit; print(jit.MODE)\n",
+            {"FFSM_JIT": "1", "NUMBA_DISABLE_JIT": "1"}, tmp_path, str(tmp_path / "uncompiled.npz"))
+    assert q.returncode == 0 and q.stdout.split()[-1] == "numpy", q.stderr[-3000:]
+    a, b = dict(np.load(tmp_path / "compiled.npz")), dict(np.load(tmp_path / "uncompiled.npz"))
+    assert a.keys() == b.keys() and len(a) > 40
+    for k in a:
+        scale = max(1.0, float(np.max(np.abs(b[k]))))
+        assert np.max(np.abs(a[k] - b[k])) <= 1e-9 * scale, k
+
+
+CACHED = r'''
+from ffsm.systems.kernels import switch_power
+print(switch_power(1.5, 0.25), len(switch_power.stats.cache_hits), len(switch_power.stats.cache_misses))
+'''
+
+
+def test_the_cache_is_written_then_read(tmp_path):
+    """A kernel compiled in one process is on disk (NUMBA_CACHE_DIR) and the next process loads
+    it instead of compiling: a cache miss, then a hit, the same result."""
+    env = {"FFSM_JIT": "1", "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    first, second = (run(CACHED, env, tmp_path) for _ in range(2))
+    assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
+    assert first.stdout.split() == ["0.5", "0", "1"] and second.stdout.split() == ["0.5", "1", "0"], \
+        (first.stdout, second.stdout)
+    assert any((tmp_path / "cache").rglob("*.nbi")) and "warning" not in first.stderr + second.stderr
 
 
 def test_a_failed_cache_write_warns_once_and_keeps_the_code():
