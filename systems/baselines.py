@@ -87,7 +87,7 @@ from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.registry import register
 from ffsm.systems.params import (PER_JOINT, ParameterError, n_joints, joint_vector, nonnegative, odd_ratio,
                                  positive, vector)
-from ffsm.systems.kernels import anftsmc_law, ftsmc_law, ftsmc_u2_factor
+from ffsm.systems.kernels import anftsmc_law, ftsmc_law
 from ffsm.systems.sliding_surface import rho_switch_constants
 
 
@@ -206,14 +206,6 @@ class FTSMCController(JointSpaceController):
         u_c, s, u1, u2, u3 = ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, self._alpha1, self._beta1,
                                        self._neg_alpha_gamma, self._k, self._abs_2ma)
         return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3)
-
-    def u2_factor(self, sigma, e2):
-        """diag(w) μ_τ of u2 (see the module docstring), per joint, finite for every e2.
-        fixed_time: |σe2|^(1−a) μ_τ with g = |e2|^(a−1): σ^(1−a)/g outside the sine branch
-        (g > τ > 0) and σ^(1−a) sin(πg/(2τ))/g = σ^(1−a) (π/(2τ)) sinc(g/(2τ)) inside it,
-        which is (π/(2τ)) σ^(1−a) at e2 = 0 (the kernel ``ftsmc_u2_factor``)."""
-        return ftsmc_u2_factor(np.asarray(sigma, float), np.asarray(e2, float), self._a, float(self.params.tau),
-                               self._abs_2ma)
 
 
 class ANFTSMCController(JointSpaceController):

@@ -153,8 +153,10 @@ _EPS = float(np.finfo(np.float64).eps)   # np.sinc's stand-in for y = 0 in sin(y
 
 @kernel
 def ftsmc_u2_factor(sigma, e2, a, tau, abs_2ma):
-    """diag(w) μ_τ of FTSMC's u2, per joint, finite for every e2 (``baselines``' docstring):
-    fixed_time |σe2|^(1−a) μ_τ, abs_2ma |σe2|^(2−a) μ_τ."""
+    """diag(w) μ_τ of FTSMC's u2, per joint, finite for every e2 (``baselines``' docstring).
+    abs_2ma: |σe2|^(2−a) μ_τ. fixed_time: |σe2|^(1−a) μ_τ with g = |e2|^(a−1): σ^(1−a)/g
+    outside the sine branch (g > τ > 0) and σ^(1−a) sin(πg/(2τ))/g = σ^(1−a) (π/(2τ))
+    sinc(g/(2τ)) inside it, which is (π/(2τ)) σ^(1−a) at e2 = 0."""
     g = np.abs(e2) ** (a - 1.0)
     if abs_2ma:
         mu = np.where(g <= tau, np.sin(0.5 * math.pi * g / tau), 1.0)

@@ -60,11 +60,9 @@ class FixedTimePPCController(JointSpaceController):
         self._Gamma4 = joint_vector("controller.Gamma4", params.Gamma4, self.n)
         self._eta = np.array(params.eta, float)
         self._zeta = np.array(params.zeta, float)
-        self._zmax = 1.0 - params.barrier_margin
-        self._inv2eps2 = 1.0 / (2.0 * params.eps_N ** 2)
         p = params   # the kernel's constants (ffsm.systems.kernels.ppc_law)
         self._k = tuple(float(c) for c in (p.alpha1, p.beta1, p.gamma1, p.gamma2, p.gamma3, p.gamma5, p.chi, p.v1,
-                                           p.k, self._inv2eps2, self._zmax))
+                                           p.k, 1.0 / (2.0 * p.eps_N ** 2), 1.0 - p.barrier_margin))
         self._options = (bool(p.ppc_term), bool(p.compensator), bool(p.ueq_with_N))
         self._b = (float(p.b1), float(p.b2), float(p.b3), float(p.b4))
         self._Omega0 = float(p.Omega0)
