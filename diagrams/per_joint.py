@@ -24,6 +24,7 @@ joints. For a model of any other n, a per-joint field that the scenario does not
 """
 
 import dataclasses as dc
+import functools
 import typing
 
 from ffsm.systems.params import ParameterError, per_joint_fields
@@ -85,13 +86,18 @@ def expand(value, form: str, n: int):
 def fields(schema, prefix: str = "") -> dict[str, str]:
     """Dotted key -> form of every per-joint field of dataclass ``schema`` and its nested ones
     (the controller blocks included)."""
-    out = {}
-    for name, form in per_joint_fields(schema).items():
-        out[prefix + name] = form
+    return dict(_fields(schema, prefix))
+
+
+@functools.lru_cache(maxsize=256)
+def _fields(schema, prefix: str) -> dict[str, str]:
+    """``fields``, computed once per dataclass (a class's type hints do not change)."""
+    out = {prefix + name: form for name, form in per_joint_fields(schema).items()}
+    hints = typing.get_type_hints(schema)
     for f in dc.fields(schema):
-        t = typing.get_type_hints(schema).get(f.name)
+        t = hints.get(f.name)
         if isinstance(t, type) and dc.is_dataclass(t):
-            out.update(fields(t, f"{prefix}{f.name}."))
+            out.update(_fields(t, f"{prefix}{f.name}."))
     return out
 
 

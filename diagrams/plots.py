@@ -128,6 +128,6 @@ def fixed_margins(fig, left=1.05, right=0.2, bottom=0.55, top=0.75, hspace=0.3, 
 def _save(fig, path: Path) -> Path:
     longest = max((len(ax.get_ylabel()) for ax in fig.axes), default=0)
     fixed_margins(fig, left=max(1.05, 0.3 + 0.075 * longest))   # room for long joint names
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})   # zlib's fastest: ~4 % larger, ~10 % less time
     plt.close(fig)
     return path

@@ -17,10 +17,12 @@ from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_load as drake_yaml_load
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.diagrams import per_joint
+from ffsm.diagrams.yamlio import yaml_load
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0
 from ffsm.models.robot import RobotModel, is_url, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
@@ -265,7 +267,7 @@ def _floats(value):
 
 def _parse_override(text: str):
     try:
-        value = yaml_load(data=f"value: {text}")["value"]
+        value = drake_yaml_load(data=f"value: {text}")["value"]   # its parse errors decide
     except Exception:
         return text
     return _floats(value)

@@ -8,6 +8,7 @@ rule and its message exist in one place. Every failure is a :class:`ParameterErr
 
 
 import dataclasses as dc
+import functools
 import math
 import typing
 from typing import Any, Optional, Sequence
@@ -156,8 +157,13 @@ def is_dataclass_type(t) -> bool:
 
 def dataclass_fields(t) -> dict[str, Any]:
     if dc.is_dataclass(t):
-        return typing.get_type_hints(t)
+        return dict(_type_hints(t))
     return {f.name: f.type for f in t.__fields__}
+
+
+@functools.lru_cache(maxsize=256)
+def _type_hints(t) -> dict[str, Any]:
+    return typing.get_type_hints(t)
 
 
 def check_raw(path: str, value, t) -> None:

@@ -14,8 +14,6 @@ import shutil
 import sys
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load
-
 from ffsm.diagrams.files import atomic_write, check_writable
 from ffsm.diagrams.paper.figures import make_figures, treatment_figure
 from ffsm.diagrams.paper.runs import (ALTERNATIVES, BEYOND, EXPECTED_S, HALF_PEAK, REPLAYED, SECTION4, TIGHT,
@@ -26,6 +24,7 @@ from ffsm.diagrams.replay import replay
 from ffsm.diagrams.scenario import load_scenario, tighter
 from ffsm.diagrams.provenance import run_versions
 from ffsm.diagrams.sweeps.engine import Task, is_complete, run_tasks
+from ffsm.diagrams.yamlio import yaml_load
 from ffsm.systems.params import ParameterError, positive
 
 

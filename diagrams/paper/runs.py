@@ -9,8 +9,8 @@ Adding a run to the reproduction is an entry here (and, for a claim, a row in
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_load
 
+from ffsm.diagrams.yamlio import yaml_load
 from ffsm.systems.params import PPCParams
 
 SECTION4 = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturated-no-compensator",

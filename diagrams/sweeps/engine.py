@@ -25,10 +25,9 @@ import time
 from pathlib import Path
 from typing import Callable, Optional
 
-from pydrake.common.yaml import yaml_load
-
 from ffsm.diagrams.scenario import CONTROLLER_KINDS, scenario_from_dict
 from ffsm.diagrams.simulate import simulate, write_run
+from ffsm.diagrams.yamlio import yaml_load
 from ffsm.systems.params import ParameterError
 from ffsm.systems.registry import kind_source_hash
 

@@ -1,9 +1,12 @@
 """The compiled law (``ffsm[fast]``: numba) against the oracle and the uncompiled law, with a
-cache folder that cannot be written, and the on-disk cache written and read back. Each runs in
-a subprocess with ``FFSM_JIT=1`` (the rest of the suite runs uncompiled, see
-tests/conftest.py). One numba compilation of every kernel serves the first three checks: it
-happens in memory, because that process's cache folder cannot be written."""
+cache folder that cannot be written, and the on-disk cache written and read back. The compiled
+law runs in subprocesses with ``FFSM_JIT=1``; the uncompiled reference is this process's (the
+suite runs the law uncompiled, see tests/conftest.py). One numba compilation of every kernel
+serves the first three checks: it happens in memory, because that process's cache folder
+cannot be written."""
 
+import importlib.metadata
+import importlib.util
 import os
 import subprocess
 import sys
@@ -14,7 +17,9 @@ import pytest
 
 from ffsm.models import jit
 
-numba = pytest.importorskip("numba", reason="numba is not installed (pip install -e '.[fast]')")
+if importlib.util.find_spec("numba") is None:   # found, not imported: this process runs uncompiled
+    pytest.skip("numba is not installed (pip install -e '.[fast]')", allow_module_level=True)
+NUMBA_VERSION = importlib.metadata.version("numba")
 
 HERE = Path(__file__).resolve().parent
 
@@ -28,16 +33,19 @@ def run(code, env_extra, cwd, *args):
 CLOSED_LOOP = r'''
 import sys, numpy as np
 from ffsm.diagrams import load_scenario, simulate
-runs = {"proposed": ("healthy-proposed", {"horizon": 0.1}),
-        "omega": ("saturated-proposed", {"horizon": 0.05, "controller.proposed.Omega_init": 0.1}),
-        "ftsmc": ("saturated-ftsmc", {"horizon": 0.05}),
-        "anftsmc": ("saturated-anftsmc", {"horizon": 0.05})}
-out = {}
-for key, (name, over) in runs.items():
-    r = simulate(load_scenario(name, over), out=None)
-    assert r.ok, key
-    out.update({f"{key}/{k}": v for k, v in r.logs.items()})
-np.savez(sys.argv[1], **out)
+def closed_loop():
+    runs = {"proposed": ("healthy-proposed", {"horizon": 0.1}),
+            "omega": ("saturated-proposed", {"horizon": 0.05, "controller.proposed.Omega_init": 0.1}),
+            "ftsmc": ("saturated-ftsmc", {"horizon": 0.05}),
+            "anftsmc": ("saturated-anftsmc", {"horizon": 0.05})}
+    out = {}
+    for key, (name, over) in runs.items():
+        r = simulate(load_scenario(name, over), out=None)
+        assert r.ok, key
+        out.update({f"{key}/{k}": v for k, v in r.logs.items()})
+    return out
+if __name__ == "__main__":
+    np.savez(sys.argv[1], **closed_loop())
 '''
 
 UNWRITABLE_THEN_ALL = r'''
@@ -65,22 +73,23 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
     * test_law_oracle.py passes compiled: every output of the nine configurations within 1e-12
       of its norm (the uncompiled law gives the oracle's bytes);
     * short runs of the proposed law (Ω moving in one), FTSMC and ANFTSMC: every logged signal
-      equals the uncompiled run's (NUMBA_DISABLE_JIT=1, another process) to 1e-9 of its scale.
+      equals the uncompiled run's (this process, which runs the law uncompiled) to 1e-9 of
+      its scale.
 
     One test, not three, so that pytest-xdist cannot split them and compile twice."""
     p = run(UNWRITABLE_THEN_ALL, {"FFSM_JIT": "1"}, tmp_path, str(tmp_path / "compiled.npz"),
             str(HERE / "test_law_oracle.py"))
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-3000:]
     lines = p.stdout.splitlines()
-    assert "run ok" in lines and f"mode numba {numba.__version__}" in lines, p.stdout[-2000:]
+    assert "run ok" in lines and f"mode numba {NUMBA_VERSION}" in lines, p.stdout[-2000:]
     warnings = [l for l in p.stderr.splitlines() if l.startswith("ffsm: warning: numba cache")]
     assert len(warnings) == 1 and "compiling in memory" in warnings[0], p.stderr[-2000:]
     assert "oracle 0" in lines and "10 passed" in p.stdout, p.stdout[-3000:]
 
-    q = run(CLOSED_LOOP + "from ffsm.models import jit; print(jit.MODE)\n",
-            {"FFSM_JIT": "1", "NUMBA_DISABLE_JIT": "1"}, tmp_path, str(tmp_path / "uncompiled.npz"))
-    assert q.returncode == 0 and q.stdout.split()[-1] == "numpy", q.stderr[-3000:]
-    a, b = dict(np.load(tmp_path / "compiled.npz")), dict(np.load(tmp_path / "uncompiled.npz"))
+    assert jit.MODE == "numpy"   # tests/conftest.py: FFSM_JIT=0
+    namespace = {"__name__": "uncompiled"}
+    exec(CLOSED_LOOP, namespace)
+    a, b = dict(np.load(tmp_path / "compiled.npz")), namespace["closed_loop"]()
     assert a.keys() == b.keys() and len(a) > 40
     for k in a:
         scale = max(1.0, float(np.max(np.abs(b[k]))))
