@@ -1,22 +1,32 @@
 """Plots of one run (matplotlib, PNG): errors with ±ρ(t), velocity errors, torques with
 limits, controller states, base drift. One row per joint, labelled with the joint's name and
-its units (rad or m)."""
+its units (rad or m).
+
+The figures are matplotlib ``Figure`` objects drawn straight to PNG, without pyplot: no
+backend is chosen for the process (a notebook keeps its own) and no figure is left open.
+matplotlib is imported when a plot is drawn, not with this module, so a process that draws
+none (``--no-plots``, a sweep's worker, ``ffsm list``) starts ~0.8 s sooner."""
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from ffsm.diagrams.metrics import base_attitude_change
 
-from ffsm.diagrams.metrics import base_attitude_change  # noqa: E402
+
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize, **kwargs):
+    """(figure, axes) as ``pyplot.subplots`` gives them, on a pyplot-free ``Figure``."""
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
+
 
 def joint_color(i: int):
     """The colour of joint i in every plot (tab10, then tab20's lighter shades, then cycling)."""
+    from matplotlib import colormaps
     if i < 10:
-        return plt.cm.tab10(i)
-    return plt.cm.tab20((2 * (i - 10) + 1) % 20)
+        return colormaps["tab10"](i)
+    return colormaps["tab20"]((2 * (i - 10) + 1) % 20)
 
 
 def _joints(ax, t, y, names):
@@ -39,7 +49,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     torque = ["N·m" if u == "rad" else "N" for u in units]
     h = max(3.0, 1.85 * n)
 
-    fig, axes = plt.subplots(n, 2, figsize=(11, h), sharex=True, squeeze=False)
+    fig, axes = subplots(n, 2, figsize=(11, h), sharex=True, squeeze=False)
     for i in range(n):
         ax = axes[i, 0]
         ax.plot(t, logs["e1"][:, i], color=joint_color(i), lw=0.9)
@@ -56,7 +66,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     axes[-1, 1].set_xlabel("t (s)")
     files.append(_save(fig, out / "position_errors.png"))
 
-    fig, ax = plt.subplots(figsize=(9, 4))
+    fig, ax = subplots(figsize=(9, 4))
     _joints(ax, t, logs["x"][:, robot.joint_v_in_x] - logs["dqd"], names)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("e2 (rad/s or m/s)" if "m" in units else "e2 (rad/s)")
@@ -64,7 +74,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     _legend(ax, n)
     files.append(_save(fig, out / "velocity_errors.png"))
 
-    fig, axes = plt.subplots(n, 1, figsize=(9, h), sharex=True, squeeze=False)
+    fig, axes = subplots(n, 1, figsize=(9, h), sharex=True, squeeze=False)
     axes = axes[:, 0]
     u_max = scenario.actuators.u_max
     for i in range(n):
@@ -82,7 +92,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
 
     states = [k for k in _state_outputs(scenario) if k in logs]
     if states:
-        fig, axes = plt.subplots(len(states), 1, figsize=(9, 3 * len(states)), sharex=True, squeeze=False)
+        fig, axes = subplots(len(states), 1, figsize=(9, 3 * len(states)), sharex=True, squeeze=False)
         for ax, k in zip(axes[:, 0], states):
             width = logs[k].shape[1]
             _joints(ax, t, logs[k], names if width == n else [f"{k}{j + 1}" for j in range(width)])
@@ -94,7 +104,7 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
 
     x = logs["x"]
     att = base_attitude_change(x)
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    fig, axes = subplots(2, 1, figsize=(9, 5), sharex=True)
     axes[0].plot(t, np.degrees(att), "k", lw=0.9)
     axes[0].set_ylabel("base attitude change (deg)")
     for j, name in enumerate("xyz"):
@@ -129,5 +139,4 @@ def _save(fig, path: Path) -> Path:
     longest = max((len(ax.get_ylabel()) for ax in fig.axes), default=0)
     fixed_margins(fig, left=max(1.05, 0.3 + 0.075 * longest))   # room for long joint names
     fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})   # zlib's fastest: ~4 % larger, ~10 % less time
-    plt.close(fig)
     return path

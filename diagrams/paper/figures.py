@@ -6,14 +6,11 @@ import numpy as np
 
 from ffsm.diagrams.paper.runs import HALF_PEAK, TREATED, TREATMENT_KEY
 from ffsm.diagrams.paper.treatment import ACCURACY_KEY
-from ffsm.diagrams.plots import fixed_margins
+from ffsm.diagrams.plots import fixed_margins, subplots
 from ffsm.systems.params import PAPER_U_MAX
 
 
 def make_figures(runs, folder: Path) -> dict:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     folder.mkdir(parents=True, exist_ok=True)
     figs = {}
@@ -22,7 +19,7 @@ def make_figures(runs, folder: Path) -> dict:
         usable = [(k, l) for k, l in zip(keys, labels) if k in runs and runs[k].usable]
         if not usable:
             return
-        fig, axes = plt.subplots(7, len(usable), figsize=(4.2 * len(usable), 13), sharex=True, squeeze=False)
+        fig, axes = subplots(7, len(usable), figsize=(4.2 * len(usable), 13), sharex=True, squeeze=False)
         for c, (k, label) in enumerate(usable):
             L = runs[k].logs
             for i in range(7):
@@ -40,7 +37,7 @@ def make_figures(runs, folder: Path) -> dict:
         usable = [(k, l) for k, l in zip(keys, labels) if k in runs and runs[k].usable]
         if not usable:
             return
-        fig, axes = plt.subplots(7, 1, figsize=(9, 13), sharex=True)
+        fig, axes = subplots(7, 1, figsize=(9, 13), sharex=True)
         for k, label in usable:
             L = runs[k].logs
             y = signal(L)
@@ -94,10 +91,8 @@ def make_figures(runs, folder: Path) -> dict:
 
 
 def _save(fig, path):
-    import matplotlib.pyplot as plt
     fixed_margins(fig, bottom=0.6, top=0.85)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path.name
 
 
@@ -108,16 +103,13 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
     run did not complete; solid at the scenario's accuracy, dashed at 10x tighter; grey dots:
     the run's first crossing alone (followed by its time, paper.treatment.crossing_events),
     at 10x tighter."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     from ffsm.diagrams.paper.treatment import crossing_events, first_crossing_time
     folder.mkdir(parents=True, exist_ok=True)
     variants = [v for v in TREATED if v in set(df["variant"])]
     cols = 3
     rows = -(-len(variants) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False, sharey=True)
+    fig, axes = subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False, sharey=True)
     accs = sorted(df[ACCURACY_KEY].dropna().unique(), reverse=True) if ACCURACY_KEY in df.columns else [None]
     for ax, variant in zip(axes.flat, variants):
         sub = df[df["variant"] == variant]
@@ -158,5 +150,4 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
     fig.suptitle("max |z| over accepted steps against the barrier margin (× = did not complete)", fontsize=10)
     fig.tight_layout()
     fig.savefig(folder / name, dpi=100)
-    plt.close(fig)
     return name

@@ -151,14 +151,14 @@ def rate(df, spec, folder: Path | None = None) -> list[str]:
 
 
 def _plot_rate(curves, folder):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
+
+    from ffsm.diagrams.plots import subplots
     folder.mkdir(parents=True, exist_ok=True)
     for idx, name, ylabel in ((1, "rate_iae_ratio.png", "IAE(T) / IAE(continuous), max over joints"),
                               (2, "rate_max_z.png", "max |z| after 1 s")):
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        colors = plt.get_cmap("tab20").colors
+        fig, ax = subplots(figsize=(7, 4.5))
+        colors = colormaps["tab20"].colors
         top = max((p[idx] for pts in curves.values() for p in pts if p[3] and p[idx] is not None), default=1.0)
         for k, (variant, pts) in enumerate(curves.items()):
             style = dict(color=colors[(2 * k) % 20 if k < 10 else (2 * k + 1) % 20], ls="-" if k < 10 else "--")
@@ -178,7 +178,6 @@ def _plot_rate(curves, folder):
         ax.grid(alpha=0.3, which="both")
         fig.tight_layout()
         fig.savefig(folder / name, dpi=90)
-        plt.close(fig)
 
 
 ANALYSES = {"distributions": distributions, "grid": grid, "rate": rate}

@@ -21,6 +21,7 @@ import numpy as np
 from ffsm.diagrams.files import atomic_write, check_writable
 from ffsm.diagrams.metrics import PER_JOINT_METRICS, RUN_KEYS
 from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
+from ffsm.diagrams.plots import subplots
 from ffsm.diagrams.scenario import load_scenario
 from ffsm.diagrams.sweeps.analysis import write_analysis
 from ffsm.diagrams.sweeps.engine import Outcome, Task, _cluster_client, is_complete, run_tasks
@@ -262,9 +263,6 @@ def _metric_column(df, metric):
 def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
     """Each chosen metric against each varied field (scatter, per variant, log axes where the
     data span decades); a histogram per metric and variant when the spec has draws."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     folder.mkdir(parents=True, exist_ok=True)
     written = []
@@ -283,7 +281,7 @@ def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
         for fname, values in fields:
             if not np.issubdtype(np.asarray(values).dtype, np.number):
                 continue
-            fig, ax = plt.subplots(figsize=(6, 4))
+            fig, ax = subplots(figsize=(6, 4))
             for variant, sub in ok.groupby("variant", sort=False):
                 x = values.loc[sub.index]
                 if spec.random:  # a cloud of draws
@@ -301,13 +299,12 @@ def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
             ax.grid(alpha=0.3)
             written.append(_save(fig, ax, folder / f"{col}_vs_{_slug(fname)}.png"))
         if spec.random and len(ok):
-            fig, ax = plt.subplots(figsize=(6, 4))
+            fig, ax = subplots(figsize=(6, 4))
             data = [sub[col].dropna().to_numpy() for _, sub in ok.groupby("variant", sort=False)]
             names = [v for v, _ in ok.groupby("variant", sort=False)]
             allv = np.concatenate(data) if data else np.zeros(0)
             wide = len(allv) and np.all(allv > 0) and allv.max() / allv.min() > 100
             if not len(allv):
-                plt.close(fig)
                 continue
             lo, hi = float(allv.min()), float(allv.max())  # common bins for every variant
             bins = np.geomspace(lo, hi, 26) if wide else np.linspace(lo, hi if hi > lo else lo + 1.0, 26)
@@ -324,11 +321,9 @@ def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
 
 
 def _save(fig, ax, path):
-    import matplotlib.pyplot as plt
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
-    plt.close(fig)
     return path
 
 

@@ -140,3 +140,30 @@ def test_no_sliver_steps_at_log_times():
     n_default, n_equal = steps(2e-3), steps(1e-3)
     assert 1100 <= n_default <= 1103
     assert n_equal >= n_default + 40   # slivers at 1.001, 1.003, ... (one per 2 ms)
+
+
+PLOTS_LEAVE_MATPLOTLIB_ALONE = r'''
+import sys
+from pathlib import Path
+from ffsm.diagrams.cli import main
+assert main(["run", "healthy-afsmtc", "--horizon", "0.02", "--no-plots", "--out", sys.argv[1] + "/a"]) == 0
+print("matplotlib after --no-plots:", "matplotlib" in sys.modules)
+import matplotlib
+matplotlib.use("svg")                      # the user's own choice, e.g. a notebook's backend
+assert main(["run", "healthy-afsmtc", "--horizon", "0.02", "--out", sys.argv[1] + "/b"]) == 0
+print("backend:", matplotlib.get_backend(), "pyplot:", "matplotlib.pyplot" in sys.modules,
+      "pngs:", len(list(Path(sys.argv[1], "b").glob("*.png"))))
+'''
+
+
+def test_plots_import_matplotlib_only_to_draw_and_keep_the_users_backend(tmp_path):
+    """A run without plots never imports matplotlib (a sweep's worker, ``--no-plots``); a run
+    with plots draws on pyplot-free figures: the process's backend stays the user's."""
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-c", PLOTS_LEAVE_MATPLOTLIB_ALONE, str(tmp_path)], capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    lines = p.stdout.splitlines()
+    assert "matplotlib after --no-plots: False" in lines
+    assert "backend: svg pyplot: False pngs: 5" in lines, p.stdout
