@@ -16,7 +16,7 @@ import math
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 
-from ffsm.models.jit import kernel, matvec, mtm, solve_spd
+from ffsm.models.jit import augment, kernel, matvec, msub, mtm, solve_spd
 
 
 def all_finite(x: np.ndarray) -> bool:
@@ -31,11 +31,8 @@ def schur_complement(M, bias):
     ``ffsm.models.jit``)."""
     n = M.shape[0] - 6
     Mbm = M[:6, 6:]
-    rhs = np.empty((6, n + 1))
-    rhs[:, :n] = Mbm
-    rhs[:, n] = bias[:6]
-    X = solve_spd(M[:6, :6], rhs)
-    H = M[6:, 6:] - mtm(Mbm, X[:, :n])
+    X = solve_spd(M[:6, :6], augment(Mbm, bias[:6]))
+    H = msub(M[6:, 6:], mtm(Mbm, X[:, :n]))
     c = bias[6:] - matvec(Mbm.T, X[:, n])
     return H, c
 

@@ -15,6 +15,13 @@ and ``mtm`` (Aᵀ B) (numpy's BLAS uncompiled; loops compiled, since numba's BLA
 (LAPACK's LU uncompiled; a Cholesky compiled, for the symmetric positive-definite blocks of
 eq. 3). They agree to rounding (about 1e-16 relative), not bit for bit.
 
+The selections ``where`` / ``where_sa`` / ``where_as`` (``np.where`` with two vectors, a
+number then a vector, a vector then a number), ``msub`` (A − B of two matrices), ``augment``
+([A | b]) and ``padded`` (a vector followed by zeros) give the same bytes both ways; they are
+loops when compiled because numba's generic ``np.where``, 2-D broadcasting and slice
+assignment compile their shape checks' error messages: about a third of the kernels'
+compilation time (docs/performance.md, *Start-up*).
+
 A cache folder that cannot be written never stops a run: the kernels are then compiled in
 memory in each process, and ffsm prints one warning line.
 """
@@ -176,9 +183,73 @@ if ENABLED:
                     v -= L[k, i] * X[k, c]
                 X[i, c] = v / L[i, i]
         return X
+
+    @_primitive
+    def where(cond, a, b):
+        """``np.where(cond, a, b)`` for a boolean vector and two vectors of its length."""
+        out = np.empty(cond.shape[0])
+        for i in range(cond.shape[0]):
+            out[i] = a[i] if cond[i] else b[i]
+        return out
+
+    @_primitive
+    def where_sa(cond, a, b):
+        """``np.where(cond, a, b)`` with a number ``a`` and a vector ``b``."""
+        out = np.empty(cond.shape[0])
+        for i in range(cond.shape[0]):
+            out[i] = a if cond[i] else b[i]
+        return out
+
+    @_primitive
+    def where_as(cond, a, b):
+        """``np.where(cond, a, b)`` with a vector ``a`` and a number ``b``."""
+        out = np.empty(cond.shape[0])
+        for i in range(cond.shape[0]):
+            out[i] = a[i] if cond[i] else b
+        return out
+
+    @_primitive
+    def augment(A, b):
+        """[A | b]: the matrix A with the vector b appended as its last column."""
+        n, m = A.shape
+        out = np.empty((n, m + 1))
+        for i in range(n):
+            for j in range(m):
+                out[i, j] = A[i, j]
+            out[i, m] = b[i]
+        return out
+
+    @_primitive
+    def padded(v, n):
+        """The vector v followed by zeros, n entries in all."""
+        out = np.zeros(n)
+        for i in range(v.shape[0]):
+            out[i] = v[i]
+        return out
+
+    @_primitive
+    def msub(A, B):
+        """A − B of two matrices of one shape."""
+        out = np.empty(A.shape)
+        for i in range(A.shape[0]):
+            for j in range(A.shape[1]):
+                out[i, j] = A[i, j] - B[i, j]
+        return out
 else:
     vmax, vmin, vfmin = np.maximum.reduce, np.minimum.reduce, np.fmin.reduce
     dot = np.dot
+    where = where_sa = where_as = np.where
+    msub = np.subtract
+
+    def augment(A, b):
+        """[A | b]: the matrix A with the vector b appended as its last column."""
+        return np.column_stack((A, b))
+
+    def padded(v, n):
+        """The vector v followed by zeros, n entries in all."""
+        out = np.zeros(n)
+        out[:v.shape[0]] = v
+        return out
 
     def matvec(A, x):
         """A x."""

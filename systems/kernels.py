@@ -8,7 +8,8 @@ that to rounding. The LeafSystems (``ppc_controller``, ``baselines``) call them 
 what they return; nothing here knows Drake.
 
 Numbers and arrays only: no ``SimpleNamespace``, no ``np.errstate`` (an unused branch is
-kept finite instead), the reductions and products of ``ffsm.models.jit``.
+kept finite instead), the reductions, products and selections of ``ffsm.models.jit`` (its
+``where`` for ``np.where``: the same bytes, compiled in a fraction of the time).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import math
 
 import numpy as np
 
-from ffsm.models.jit import dot, kernel, matvec, solve_spd, vfmin, vmax, vmin
+from ffsm.models.jit import dot, kernel, matvec, padded, solve_spd, vfmin, vmax, vmin, where, where_as, where_sa
 
 
 # ---------------------------------------------------------------- the NFTSS, eqs. (13)-(15), (25)
@@ -43,9 +44,9 @@ def s_rho_terms(e1, abs_e, sig_a, e2, s_bar, a, eps0, l1, l2):
     if vmax(abs_e) < eps0 and vmin(np.abs(s_bar)) > 0.0:   # every joint on the linear one
         return l1 * e1 + l2 * e1 * abs_e, (l1 + 2.0 * l2 * abs_e) * e2, False
     near = (abs_e < eps0) & ((s_bar != 0.0) | (abs_e == 0.0))
-    safe = np.where(near, 1.0, abs_e)   # keeps the unused branch finite at e1i = 0
-    s_rho = np.where(near, l1 * e1 + l2 * e1 * abs_e, sig_a)
-    s_rho_dot = np.where(near, (l1 + 2.0 * l2 * abs_e) * e2, a * safe ** (a - 1.0) * e2)
+    safe = where_sa(near, 1.0, abs_e)   # keeps the unused branch finite at e1i = 0
+    s_rho = where(near, l1 * e1 + l2 * e1 * abs_e, sig_a)
+    s_rho_dot = where(near, (l1 + 2.0 * l2 * abs_e) * e2, a * safe ** (a - 1.0) * e2)
     return s_rho, s_rho_dot, False
 
 
@@ -121,8 +122,7 @@ def ppc_law(q, v, e1, e2, z, qddot_d, xc, H0, c0, K1, K2, Gamma4, surface, k, op
 def ppc_state_rate(chat_drive, xc, eta, zeta, Omega0, compensator):
     """(ĉ̇m of eq. 31 followed by n zeros for Ω̇, whether Ω is inside its dead zone ‖Ω‖ ≤ Ω0
     or the compensator is off: then Ω̇ = 0, else Ω̇ is ``omega_rate``'s)."""
-    out = np.zeros(xc.shape[0])
-    out[:3] = eta * (chat_drive - zeta * xc[:3])
+    out = padded(eta * (chat_drive - zeta * xc[:3]), xc.shape[0])
     Omega = xc[3:]
     inside = (not compensator) or math.sqrt(dot(Omega, Omega)) <= Omega0
     return out, inside
@@ -159,15 +159,15 @@ def ftsmc_u2_factor(sigma, e2, a, tau, abs_2ma):
     sinc(g/(2τ)) inside it, which is (π/(2τ)) σ^(1−a) at e2 = 0."""
     g = np.abs(e2) ** (a - 1.0)
     if abs_2ma:
-        mu = np.where(g <= tau, np.sin(0.5 * math.pi * g / tau), 1.0)
+        mu = where_as(g <= tau, np.sin(0.5 * math.pi * g / tau), 1.0)
         return np.abs(sigma * e2) ** (2.0 - a) * mu
     s1a = sigma ** (1.0 - a)
     outside = s1a / np.maximum(g, tau)
     if not vfmin(g) <= tau:   # no joint in the sine branch (NaN entries are in none)
         return outside
     y = math.pi * (0.5 * g / tau)   # sinc(0.5 g/τ) = sin(y)/y, written out
-    y = np.where(y != 0.0, y, _EPS)
-    return np.where(g <= tau, s1a * (0.5 * math.pi / tau) * (np.sin(y) / y), outside)
+    y = where_as(y != 0.0, y, _EPS)
+    return where(g <= tau, s1a * (0.5 * math.pi / tau) * (np.sin(y) / y), outside)
 
 
 @kernel
@@ -180,7 +180,7 @@ def ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, alpha1, beta1, neg_alpha_gamma, k, 
     if vmin(abs_e) > 0.0:   # the usual case (no joint exactly on its target)
         grad = abs_e ** (gamma - 1.0) * np.sign(e1)
     else:                   # |e1i|^(γ−1) at e1i = 0 is not used (its sign is 0)
-        grad = np.where(abs_e > 0, np.where(abs_e > 0, abs_e, 1.0) ** (gamma - 1.0), 0.0) * np.sign(e1)
+        grad = where_as(abs_e > 0, where_as(abs_e > 0, abs_e, 1.0) ** (gamma - 1.0), 0.0) * np.sign(e1)
     sigma_sq = sigma ** 2
     Phi = neg_alpha_gamma * grad * sigma_sq * e2
     se2 = sigma * e2
