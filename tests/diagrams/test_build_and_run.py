@@ -146,11 +146,11 @@ PLOTS_LEAVE_MATPLOTLIB_ALONE = r'''
 import sys
 from pathlib import Path
 from ffsm.diagrams.cli import main
-assert main(["run", "healthy-afsmtc", "--horizon", "0.02", "--no-plots", "--out", sys.argv[1] + "/a"]) == 0
+assert main(["run", "planar-proposed", "--horizon", "0.02", "--no-plots", "--out", sys.argv[1] + "/a"]) == 0
 print("matplotlib after --no-plots:", "matplotlib" in sys.modules)
 import matplotlib
 matplotlib.use("svg")                      # the user's own choice, e.g. a notebook's backend
-assert main(["run", "healthy-afsmtc", "--horizon", "0.02", "--out", sys.argv[1] + "/b"]) == 0
+assert main(["run", "planar-proposed", "--horizon", "0.02", "--out", sys.argv[1] + "/b"]) == 0
 print("backend:", matplotlib.get_backend(), "pyplot:", "matplotlib.pyplot" in sys.modules,
       "pngs:", len(list(Path(sys.argv[1], "b").glob("*.png"))))
 '''
