@@ -35,17 +35,18 @@ if FAST:
 
 def yaml_load(*, data=None, filename=None, private: bool = False):
     """``pydrake.common.yaml.yaml_load``: a ``data`` string xor a ``filename``, as plain dicts,
-    lists and scalars."""
-    if not FAST:
-        return drake_yaml_load(data=data, filename=filename, private=private)
+    lists and scalars. Text with a tab goes to pydrake's parser: libyaml accepts a tab as a
+    separator (``a:<TAB>1``) where the pure-Python parser, and so pydrake, rejects it."""
     if (data is None) == (filename is None):
         raise RuntimeError("Exactly one of `data=...` or `filename=...` must be provided")
     if filename is not None:
         with open(filename) as f:
-            result = yaml.load(f, Loader=_Loader)
-    else:
-        result = yaml.load(data, Loader=_Loader)
+            data = f.read()
+    if not FAST or "\t" in data:
+        return drake_yaml_load(data=data, private=private)
+    result = yaml.load(data, Loader=_Loader)
     if not private and isinstance(result, dict):
-        for key in [k for k in result if isinstance(k, str) and k.startswith("_")]:
-            del result[key]
+        for key in list(result):
+            if key.startswith("_"):   # a key that is no string raises, as in pydrake
+                del result[key]
     return result

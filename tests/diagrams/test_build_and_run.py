@@ -151,14 +151,19 @@ print("matplotlib after --no-plots:", "matplotlib" in sys.modules)
 import matplotlib
 matplotlib.use("svg")                      # the user's own choice, e.g. a notebook's backend
 assert main(["run", "planar-proposed", "--horizon", "0.02", "--out", sys.argv[1] + "/b"]) == 0
+from ffsm.diagrams.sweeps.sweep import sweep
+sweep({"scenario": "planar-proposed", "overrides": {"horizon": 0.02}, "grid": {"bound.l0": [2.0, 3.0]}},
+      Path(sys.argv[1], "c"), workers=0)
 print("backend:", matplotlib.get_backend(), "pyplot:", "matplotlib.pyplot" in sys.modules,
-      "pngs:", len(list(Path(sys.argv[1], "b").glob("*.png"))))
+      "pngs:", len(list(Path(sys.argv[1], "b").glob("*.png"))),
+      "sweep pngs:", len(list(Path(sys.argv[1], "c", "plots").glob("*.png"))) > 0)
 '''
 
 
 def test_plots_import_matplotlib_only_to_draw_and_keep_the_users_backend(tmp_path):
     """A run without plots never imports matplotlib (a sweep's worker, ``--no-plots``); a run
-    with plots draws on pyplot-free figures: the process's backend stays the user's."""
+    with plots, and a sweep's summary plots, draw on pyplot-free figures: the process's
+    backend stays the user's."""
     import subprocess
     import sys
     p = subprocess.run([sys.executable, "-c", PLOTS_LEAVE_MATPLOTLIB_ALONE, str(tmp_path)], capture_output=True,
@@ -166,4 +171,4 @@ def test_plots_import_matplotlib_only_to_draw_and_keep_the_users_backend(tmp_pat
     assert p.returncode == 0, p.stderr[-3000:]
     lines = p.stdout.splitlines()
     assert "matplotlib after --no-plots: False" in lines
-    assert "backend: svg pyplot: False pngs: 5" in lines, p.stdout
+    assert "backend: svg pyplot: False pngs: 5 sweep pngs: True" in lines, p.stdout

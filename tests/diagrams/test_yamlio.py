@@ -58,3 +58,22 @@ def test_tags_private_keys_anchors_and_scalars():
     assert ours["m"] == {"rate": 2.0, "k": "v"} and ours["s"][3:5] == ["1e-3", 1e-3]   # YAML 1.1's floats
     with pytest.raises(RuntimeError, match="Exactly one"):
         yamlio.yaml_load()
+
+
+def test_what_pydrake_rejects_is_rejected(tmp_path):
+    """Tabs as separators (libyaml alone would accept them), a key that is no string at the
+    root, YAML that is not valid: the error pydrake raises, and for a scenario file the one-line
+    message that names it."""
+    from ffsm.diagrams.scenario import load_raw
+    from ffsm.systems.params import ParameterError
+    for text in ("a: 1\t# c\n", "a:\tb\n", "a: b\tc\n", "a: [1, 2]\t\n", "1: 2\n", "a: [1, 2\n"):
+        with pytest.raises(Exception) as theirs:
+            drake_yaml_load(data=text)
+        with pytest.raises(type(theirs.value)):
+            yamlio.yaml_load(data=text)
+    for i, text in enumerate(("horizon: 0.1\t# a tab\n", "horizon: [0.1\n")):
+        path = tmp_path / f"s{i}.yaml"
+        path.write_text(text)
+        with pytest.raises(ParameterError, match=r"scenario: .* is not valid YAML: ") as err:
+            load_raw(str(path))
+        assert "\n" not in str(err.value)

@@ -62,6 +62,17 @@ import pytest
 from ffsm.models import jit
 print("oracle", pytest.main(["-q", "-p", "no:cacheprovider", "-n", "0", sys.argv[2]]))
 print("mode", jit.MODE)
+# the selections and assemblies that are loops compiled give numpy's bytes (NaN and -0.0 kept)
+rng = np.random.default_rng(7)
+a, b = rng.normal(size=9), rng.normal(size=9)
+a[2], b[5], b[6] = np.nan, -0.0, np.nan
+c = a > 0.0
+A, B = rng.normal(size=(4, 3)), rng.normal(size=(4, 3))
+A[1, 2] = np.nan
+pairs = [(jit.where(c, a, b), np.where(c, a, b)), (jit.where_sa(c, -0.0, b), np.where(c, -0.0, b)),
+         (jit.where_as(c, a, np.nan), np.where(c, a, np.nan)), (jit.msub(A, B), A - B),
+         (jit.augment(A, a[:4]), np.column_stack((A, a[:4]))), (jit.padded(b[:3], 7), np.r_[b[:3], np.zeros(4)])]
+print("primitives", all(x.shape == y.shape and x.tobytes() == y.tobytes() for x, y in pairs))
 '''
 
 
@@ -72,9 +83,10 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
     * a computed-torque run completes, and ffsm prints one warning line;
     * test_law_oracle.py passes compiled: every output of the nine configurations within 1e-12
       of its norm (the uncompiled law gives the oracle's bytes);
+    * ``ffsm.models.jit``'s compiled selections and assemblies give numpy's bytes;
     * short runs of the proposed law (Ω moving in one), FTSMC and ANFTSMC: every logged signal
-      equals the uncompiled run's (this process, which runs the law uncompiled) to 1e-9 of
-      its scale.
+      equals the uncompiled run's (this process, which runs the law uncompiled; a subprocess
+      with ``FFSM_JIT=0`` when the suite runs compiled) to 1e-9 of its scale.
 
     One test, not three, so that pytest-xdist cannot split them and compile twice."""
     p = run(UNWRITABLE_THEN_ALL, {"FFSM_JIT": "1"}, tmp_path, str(tmp_path / "compiled.npz"),
@@ -85,11 +97,17 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
     warnings = [l for l in p.stderr.splitlines() if l.startswith("ffsm: warning: numba cache")]
     assert len(warnings) == 1 and "compiling in memory" in warnings[0], p.stderr[-2000:]
     assert "oracle 0" in lines and "10 passed" in p.stdout, p.stdout[-3000:]
+    assert "primitives True" in lines, p.stdout[-2000:]
 
-    assert jit.MODE == "numpy"   # tests/conftest.py: FFSM_JIT=0
-    namespace = {"__name__": "uncompiled"}
-    exec(CLOSED_LOOP, namespace)
-    a, b = dict(np.load(tmp_path / "compiled.npz")), namespace["closed_loop"]()
+    if jit.MODE == "numpy":   # tests/conftest.py: FFSM_JIT=0 unless the suite is run with FFSM_JIT=1
+        namespace = {"__name__": "uncompiled"}
+        exec(CLOSED_LOOP, namespace)
+        b = namespace["closed_loop"]()
+    else:
+        q = run(CLOSED_LOOP, {"FFSM_JIT": "0"}, tmp_path, str(tmp_path / "uncompiled.npz"))
+        assert q.returncode == 0, q.stderr[-3000:]
+        b = dict(np.load(tmp_path / "uncompiled.npz"))
+    a = dict(np.load(tmp_path / "compiled.npz"))
     assert a.keys() == b.keys() and len(a) > 40
     for k in a:
         scale = max(1.0, float(np.max(np.abs(b[k]))))
