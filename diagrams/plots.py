@@ -5,7 +5,7 @@ its units (rad or m).
 The figures are matplotlib ``Figure`` objects drawn straight to PNG, without pyplot: no
 backend is chosen for the process (a notebook keeps its own) and no figure is left open.
 matplotlib is imported when a plot is drawn, not with this module, so a process that draws
-none (``--no-plots``, a sweep's worker, ``ffsm list``) starts ~0.8 s sooner."""
+none (``--no-plots``, a sweep's worker, ``ffsm list``) starts ~0.5 s sooner."""
 
 from pathlib import Path
 

@@ -2,8 +2,8 @@
 
 pydrake's ``yaml_load`` parses with a subclass of PyYAML's pure-Python ``SafeLoader``. A
 scenario of the paper is ~450 YAML nodes, and a sweep parses each of its cases' scenarios
-several times (loading, the case id, the task a worker receives), so that parser was a large
-share of a short run's and a sweep's expansion time. ``yaml_load`` here returns the same
+several times (loading, the case id, the task a worker receives): with that parser the YAML
+is a large share of a short run's set-up and of a sweep's expansion. ``yaml_load`` here returns the same
 Python objects (PyYAML's safe resolver and constructors; a tagged mapping as a dict with an
 extra ``_tag`` item; the root's keys that begin with ``_`` removed unless ``private``) from
 PyYAML's C parser (``CSafeLoader``), about 8× faster. Where PyYAML was built without libyaml

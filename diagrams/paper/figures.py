@@ -11,7 +11,6 @@ from ffsm.systems.params import PAPER_U_MAX
 
 
 def make_figures(runs, folder: Path) -> dict:
-
     folder.mkdir(parents=True, exist_ok=True)
     figs = {}
 
@@ -103,7 +102,6 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
     run did not complete; solid at the scenario's accuracy, dashed at 10x tighter; grey dots:
     the run's first crossing alone (followed by its time, paper.treatment.crossing_events),
     at 10x tighter."""
-
     from ffsm.diagrams.paper.treatment import crossing_events, first_crossing_time
     folder.mkdir(parents=True, exist_ok=True)
     variants = [v for v in TREATED if v in set(df["variant"])]

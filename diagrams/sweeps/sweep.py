@@ -263,7 +263,6 @@ def _metric_column(df, metric):
 def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
     """Each chosen metric against each varied field (scatter, per variant, log axes where the
     data span decades); a histogram per metric and variant when the spec has draws."""
-
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     ok = df[df["status"] == "ok"]
