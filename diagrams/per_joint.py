@@ -25,9 +25,8 @@ joints. For a model of any other n, a per-joint field that the scenario does not
 
 import dataclasses as dc
 import functools
-import typing
 
-from ffsm.systems.params import ParameterError, per_joint_fields
+from ffsm.systems.params import ParameterError, dataclass_fields, per_joint_fields
 
 PAPER_N = 7
 #: per-joint fields a model of another n may leave out, and the value they then take (the
@@ -91,9 +90,9 @@ def fields(schema, prefix: str = "") -> dict[str, str]:
 
 @functools.lru_cache(maxsize=256)
 def _fields(schema, prefix: str) -> dict[str, str]:
-    """``fields``, computed once per dataclass (a class's type hints do not change)."""
+    """``fields``, computed once per dataclass (its fields and their types do not change)."""
     out = {prefix + name: form for name, form in per_joint_fields(schema).items()}
-    hints = typing.get_type_hints(schema)
+    hints = dataclass_fields(schema)   # the type hints, cached per class
     for f in dc.fields(schema):
         t = hints.get(f.name)
         if isinstance(t, type) and dc.is_dataclass(t):
