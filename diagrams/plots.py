@@ -38,18 +38,53 @@ def _legend(ax, n):
     ax.legend(ncol=min(n, 7), fontsize=7)
 
 
-def plot_run(scenario, logs, out: Path) -> list[Path]:
-    out = Path(out)
-    t = logs["t"]
-    files = []
-    if len(t) < 2:
-        return files
-    robot = scenario.robot()
-    n, names, units = robot.n, robot.joint_names, robot.units
-    torque = ["N·m" if u == "rad" else "N" for u in units]
-    h = max(3.0, 1.85 * n)
+#: the figures of one run, in the order ``plot_run`` draws them (file ``<name>.png``)
+FIGURES = ("position_errors", "velocity_errors", "torques", "controller_states", "base_drift")
 
-    fig, axes = subplots(n, 2, figsize=(11, h), sharex=True, squeeze=False)
+
+def plot_run(scenario, logs, out: Path, figures=None) -> list[Path]:
+    """Draws a run's figures into the folder ``out``; returns the PNG files written.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run's scenario (its robot names the rows; its limits and controller kind say what
+        the torque and controller-state figures show).
+    logs : dict of numpy arrays
+        The run's logs (``RunResult.logs`` or a ``log.npz``).
+    out : Path
+        An existing folder.
+    figures : iterable of str, optional
+        Names from ``FIGURES`` (default: all). ``controller_states`` is drawn only for a
+        controller kind with continuous states.
+
+    Returns
+    -------
+    list of Path
+        The files written; none when the log holds fewer than two samples.
+    """
+    names = FIGURES if figures is None else tuple(figures)
+    unknown = sorted(set(names) - set(FIGURES))
+    if unknown:
+        raise ValueError(f"figures: unknown {', '.join(unknown)}; allowed: {', '.join(FIGURES)}")
+    out = Path(out)
+    if len(logs["t"]) < 2:
+        return []
+    draw = {"position_errors": _position_errors, "velocity_errors": _velocity_errors, "torques": _torques,
+            "controller_states": _controller_states, "base_drift": _base_drift}
+    files = []
+    for name in FIGURES:
+        if name in names:
+            fig = draw[name](scenario, logs)
+            if fig is not None:
+                files.append(_save(fig, out / f"{name}.png"))
+    return files
+
+
+def _position_errors(scenario, logs):
+    t, robot = logs["t"], scenario.robot()
+    n, names, units = robot.n, robot.joint_names, robot.units
+    fig, axes = subplots(n, 2, figsize=(11, _height(n)), sharex=True, squeeze=False)
     for i in range(n):
         ax = axes[i, 0]
         ax.plot(t, logs["e1"][:, i], color=joint_color(i), lw=0.9)
@@ -64,17 +99,25 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     axes[0, 1].set_title("|position error| and ρ(t), log scale")
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
-    files.append(_save(fig, out / "position_errors.png"))
+    return fig
 
+
+def _velocity_errors(scenario, logs):
+    t, robot = logs["t"], scenario.robot()
     fig, ax = subplots(figsize=(9, 4))
-    _joints(ax, t, logs["x"][:, robot.joint_v_in_x] - logs["dqd"], names)
+    _joints(ax, t, logs["x"][:, robot.joint_v_in_x] - logs["dqd"], robot.joint_names)
     ax.set_xlabel("t (s)")
-    ax.set_ylabel("e2 (rad/s or m/s)" if "m" in units else "e2 (rad/s)")
+    ax.set_ylabel("e2 (rad/s or m/s)" if "m" in robot.units else "e2 (rad/s)")
     ax.set_title("velocity errors")
-    _legend(ax, n)
-    files.append(_save(fig, out / "velocity_errors.png"))
+    _legend(ax, robot.n)
+    return fig
 
-    fig, axes = subplots(n, 1, figsize=(9, h), sharex=True, squeeze=False)
+
+def _torques(scenario, logs):
+    t, robot = logs["t"], scenario.robot()
+    n, names = robot.n, robot.joint_names
+    torque = ["N·m" if u == "rad" else "N" for u in robot.units]
+    fig, axes = subplots(n, 1, figsize=(9, _height(n)), sharex=True, squeeze=False)
     axes = axes[:, 0]
     u_max = scenario.actuators.u_max
     for i in range(n):
@@ -88,21 +131,27 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     axes[0].legend(fontsize=7)
     axes[0].set_title("torques (limits dotted)")
     axes[-1].set_xlabel("t (s)")
-    files.append(_save(fig, out / "torques.png"))
+    return fig
 
+
+def _controller_states(scenario, logs):
+    t, robot = logs["t"], scenario.robot()
     states = [k for k in _state_outputs(scenario) if k in logs]
-    if states:
-        fig, axes = subplots(len(states), 1, figsize=(9, 3 * len(states)), sharex=True, squeeze=False)
-        for ax, k in zip(axes[:, 0], states):
-            width = logs[k].shape[1]
-            _joints(ax, t, logs[k], names if width == n else [f"{k}{j + 1}" for j in range(width)])
-            ax.set_ylabel(k)
-            _legend(ax, width)
-        axes[-1, 0].set_xlabel("t (s)")
-        axes[0, 0].set_title("controller states")
-        files.append(_save(fig, out / "controller_states.png"))
+    if not states:
+        return None
+    fig, axes = subplots(len(states), 1, figsize=(9, 3 * len(states)), sharex=True, squeeze=False)
+    for ax, k in zip(axes[:, 0], states):
+        width = logs[k].shape[1]
+        _joints(ax, t, logs[k], robot.joint_names if width == robot.n else [f"{k}{j + 1}" for j in range(width)])
+        ax.set_ylabel(k)
+        _legend(ax, width)
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[0, 0].set_title("controller states")
+    return fig
 
-    x = logs["x"]
+
+def _base_drift(scenario, logs):
+    t, x = logs["t"], logs["x"]
     att = base_attitude_change(x)
     fig, axes = subplots(2, 1, figsize=(9, 5), sharex=True)
     axes[0].plot(t, np.degrees(att), "k", lw=0.9)
@@ -113,8 +162,12 @@ def plot_run(scenario, logs, out: Path) -> list[Path]:
     axes[1].legend(fontsize=7)
     axes[1].set_xlabel("t (s)")
     axes[0].set_title("base drift (free-floating)")
-    files.append(_save(fig, out / "base_drift.png"))
-    return files
+    return fig
+
+
+def _height(n: int) -> float:
+    """The height (inches) of a figure with one row per joint."""
+    return max(3.0, 1.85 * n)
 
 
 def _state_outputs(scenario) -> list[str]:

@@ -7,6 +7,8 @@ joint torque, internal to the free-floating system, so total momentum stays cons
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -14,7 +16,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from ffsm.systems.params import DisturbanceParams
 
 
-@TemplateSystem.define("Disturbance_")
+@TemplateSystem.define("Disturbance_", scope=sys.modules[__name__])   # no stack walk
 def Disturbance_(T):
 
     class Impl(LeafSystem_[T]):

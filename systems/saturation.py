@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -9,7 +11,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from ffsm.systems.params import ParameterError, joint_vector
 
 
-@TemplateSystem.define("ActuatorSaturation_")
+@TemplateSystem.define("ActuatorSaturation_", scope=sys.modules[__name__])   # no stack walk
 def ActuatorSaturation_(T):
 
     class Impl(LeafSystem_[T]):

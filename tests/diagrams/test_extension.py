@@ -256,5 +256,10 @@ def test_state_plot_shows_every_kinds_logged_states(user_path, tmp_path):
     scen = load_scenario("saturated-ftsmc", {"controller.kind": "user_controller:IntegralComputedTorque",
                                              "horizon": "0.02"})
     assert _state_outputs(scen) == ["xi"]
-    r = simulate(scen, tmp_path / "u", plots=True, handle_sigint=False)
-    assert "xi" in r.logs and (tmp_path / "u" / "controller_states.png").is_file()
+    r = simulate(scen, out=None, handle_sigint=False)
+    assert "xi" in r.logs
+    assert plot_run(scen, r.logs, tmp_path, figures=["controller_states"]) == [tmp_path / "controller_states.png"]
+    assert (tmp_path / "controller_states.png").stat().st_size > 10_000 and len(list(tmp_path.iterdir())) == 1
+    assert plot_run(load_scenario("saturated-ftsmc"), r.logs, tmp_path / "none", figures=["controller_states"]) == []
+    with pytest.raises(ValueError, match="figures: unknown states; allowed: position_errors, velocity_errors"):
+        plot_run(scen, r.logs, tmp_path, figures=["states"])

@@ -7,6 +7,12 @@ expected to exit 0. Both run in a scratch folder whose ``models``, ``diagrams``,
 ``docs`` and ``tests`` are the repository's, so that the paths the docs show resolve and what
 the commands write stays out of the repository.
 
+A run's PNG plots are not drawn while a block runs (``plots_not_drawn``): every other file is
+written as the block asks, and the block still fails if the run would not have reached its
+plots. Drawing them is tested where the figures are the subject (tests/diagrams/
+test_build_and_run.py, test_own_robot.py, test_extension.py); in the blocks it would cost
+~1.3 s per run (~2.5 s for the 14-joint dual arm), most of the blocks' time.
+
 A block whose first line is ``# docs-test: skip (why)`` is not run (the reason shows in the
 rendered page); one whose first line is ``# docs-test: file PATH`` must equal that file's code
 after its module docstring. Notebooks (``{code-cell}``) are run by ``test_notebooks.py``.
@@ -104,10 +110,27 @@ def module_code(path: Path) -> str:
     return "\n".join(src.splitlines()[start:]).strip("\n") + "\n"
 
 
+@contextlib.contextmanager
+def plots_not_drawn():
+    """``ffsm.diagrams.plots.plot_run`` records its calls (the folders) instead of drawing."""
+    from ffsm.diagrams import plots
+    calls, draw = [], plots.plot_run
+
+    def record(scenario, logs, out, figures=None):
+        calls.append(Path(out))
+        return []
+    plots.plot_run = record
+    try:
+        yield calls
+    finally:
+        plots.plot_run = draw
+
+
 def run_python(code: str, name: str) -> dict:
     """Executes a Python block in a fresh namespace; returns it. Raises what the block raises."""
     namespace = {"__name__": "__docs_block__"}
-    exec(compile(code, name, "exec"), namespace)
+    with plots_not_drawn():
+        exec(compile(code, name, "exec"), namespace)
     return namespace
 
 
@@ -132,7 +155,8 @@ def run_shell(code: str) -> None:
     """Runs each command of a shell block in this process; AssertionError on a non-zero exit."""
     from ffsm.diagrams import cli
     for argv in shell_commands(code):
-        rc = cli.main(argv)
+        with plots_not_drawn():
+            rc = cli.main(argv)
         assert rc == 0, f"`ffsm {shlex.join(argv)}` exited {rc}"
 
 

@@ -52,3 +52,15 @@ def test_file_marker_catches_a_drifted_copy():
     shown = block.code.split("\n", 1)[1]
     assert shown == B.module_code(block.marker[1])
     assert shown.replace("Kd * e2", "Kd * e1") != B.module_code(block.marker[1])
+
+
+def test_blocks_run_without_drawing_the_plots(tmp_path):
+    """A run in a block writes its log, metrics and scenario but no PNG (blocks.plots_not_drawn);
+    the drawing function is ffsm's again afterwards."""
+    from ffsm.diagrams import plots
+    draw = plots.plot_run
+    with B.scratch(tmp_path):
+        B.run_shell("ffsm run healthy-afsmtc --horizon 0.02 --out o\n")
+    assert plots.plot_run is draw
+    files = {p.name for p in (tmp_path / "o").iterdir()}
+    assert {"log.npz", "metrics.json", "scenario.yaml"} <= files and not any(f.endswith(".png") for f in files)

@@ -1,6 +1,9 @@
 """The tutorials (MyST notebooks, docs/tutorials/*.md) execute cell by cell, once, with their
-tiny horizons; a cell that raises fails. The site renders them without executing them again."""
+tiny horizons; a cell that raises fails. The site renders them without executing them again.
+The three run at once, each in its own kernel and folder: a kernel's start is mostly waiting
+(~1 s of its ~2.5 s), which the others' work fills."""
 
+import asyncio
 from pathlib import Path
 
 import pytest
@@ -10,20 +13,33 @@ import blocks as B
 NOTEBOOKS = sorted((B.ROOT / "docs" / "tutorials").glob("*.md"))
 
 
-def execute(path: Path, cwd: Path):
+def client(path: Path, cwd: Path):
     import jupytext
     import nbclient
-    nb = jupytext.read(path)
-    nbclient.NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}},
-                            allow_errors=False).execute()
-    return nb
+    return nbclient.NotebookClient(jupytext.read(path), timeout=600, kernel_name="python3",
+                                   resources={"metadata": {"path": str(cwd)}}, allow_errors=False)
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_tutorial_executes(path, tmp_path):
-    nb = execute(path, tmp_path)
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    assert len(code) >= 3 and all(c.get("execution_count") for c in code)
+def execute_all(paths, folder: Path) -> dict:
+    """Executes the notebooks concurrently (one kernel each, cwd ``folder/<stem>``): for each
+    path its executed notebook, or the exception its execution raised."""
+    clients = {}
+    for p in paths:
+        (folder / p.stem).mkdir(parents=True)
+        clients[p] = client(p, folder / p.stem)
+
+    async def run():
+        return await asyncio.gather(*(c.async_execute() for c in clients.values()), return_exceptions=True)
+    return dict(zip(clients, asyncio.run(run())))
+
+
+def test_tutorials_execute(tmp_path):
+    results = execute_all(NOTEBOOKS, tmp_path)
+    failed = {p.stem: r for p, r in results.items() if isinstance(r, BaseException)}
+    assert not failed, "\n\n".join(f"{stem}: {type(e).__name__}: {e}" for stem, e in failed.items())
+    for p, nb in results.items():
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        assert len(code) >= 3 and all(c.get("execution_count") for c in code), p.stem
 
 
 def test_the_three_tutorials_exist():
@@ -36,5 +52,5 @@ def test_a_cell_that_raises_fails(tmp_path):
     header = (B.ROOT / "docs" / "tutorials" / "first-run.md").read_text().split("\n---\n")[0] + "\n---\n"
     page.write_text(header + "\n# t\n\n```{code-cell} ipython3\nx = 1\n```\n\n"
                     "```{code-cell} ipython3\nraise ValueError('cell fails')\n```\n")
-    with pytest.raises(nbclient.exceptions.CellExecutionError, match="cell fails"):
-        execute(page, tmp_path)
+    results = execute_all([page], tmp_path / "run")
+    assert isinstance(results[page], nbclient.exceptions.CellExecutionError) and "cell fails" in str(results[page])
