@@ -17,12 +17,12 @@ from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_load_typed
 from pydrake.common.yaml import yaml_load as drake_yaml_load
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.diagrams import per_joint
-from ffsm.diagrams.yamlio import yaml_load
+from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0
 from ffsm.models.robot import RobotModel, is_url, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams

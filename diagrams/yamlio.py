@@ -1,20 +1,32 @@
-"""Untyped YAML loads with libyaml's parser: what ``pydrake.common.yaml.yaml_load`` returns, faster.
+"""YAML with libyaml's parser and emitter: what ``pydrake.common.yaml``'s ``yaml_load``,
+``yaml_dump`` and ``yaml_dump_typed`` give, faster.
 
-pydrake's ``yaml_load`` parses with a subclass of PyYAML's pure-Python ``SafeLoader``. A
-scenario of the paper is ~450 YAML nodes, and a sweep parses each of its cases' scenarios
-several times (loading, the case id, the task a worker receives): with that parser the YAML
-is a large share of a short run's set-up and of a sweep's expansion. ``yaml_load`` here returns the same
-Python objects (PyYAML's safe resolver and constructors; a tagged mapping as a dict with an
-extra ``_tag`` item; the root's keys that begin with ``_`` removed unless ``private``) from
-PyYAML's C parser (``CSafeLoader``), about 8× faster. Where PyYAML was built without libyaml
-it is pydrake's own ``yaml_load``. The typed load (``yaml_load_typed``) and every dump stay
-pydrake's; tests/diagrams/test_yamlio.py checks that both loaders agree on every YAML file
-ffsm ships.
+pydrake parses and writes with subclasses of PyYAML's pure-Python ``SafeLoader`` and
+``SafeDumper``. A scenario of the paper is ~450 YAML nodes, and a sweep parses and writes each
+of its cases' scenarios several times (loading, the case id, the task a worker receives, the
+run's ``scenario.yaml``): in pure Python that is a large share of a short run's set-up and of a
+sweep's expansion.
+
+* ``yaml_load`` returns the same Python objects (PyYAML's safe resolver and constructors; a
+  tagged mapping as a dict with an extra ``_tag`` item; the root's keys that begin with ``_``
+  removed unless ``private``) from PyYAML's C parser (``CSafeLoader``), about 8× faster.
+* ``yaml_dump`` and ``yaml_dump_typed`` (a dataclass, as a string) write the same text from
+  PyYAML's C emitter (``CSafeDumper``) with pydrake's representers and layout (a mapping's
+  ``_tag`` as its tag; in a typed dump, mappings in block style unless empty, keys in field
+  order), about 4× faster. A value that needs one of pydrake's explicit scalar tags (a union
+  field holding its second or later primitive type) is written by pydrake itself.
+
+Where PyYAML was built without libyaml, these are pydrake's own functions. The typed load
+(``yaml_load_typed``) stays pydrake's. tests/diagrams/test_yamlio.py checks both ways on every
+YAML file and scenario ffsm ships, every case of the shipped sweeps, and random documents.
 """
 
 from __future__ import annotations
 
 import yaml
+from pydrake.common import yaml as drake_yaml
+from pydrake.common.yaml import yaml_dump as drake_yaml_dump
+from pydrake.common.yaml import yaml_dump_typed as drake_yaml_dump_typed
 from pydrake.common.yaml import yaml_load as drake_yaml_load
 
 #: True when libyaml's parser is used (PyYAML built with it, as its wheels are)
@@ -31,6 +43,66 @@ if FAST:
         return result
 
     _Loader.add_multi_constructor("", _variant)
+
+    class _Explicit(Exception):
+        """A value needs pydrake's explicit scalar tag: pydrake's dumper writes it."""
+
+    class _Dumper(yaml.CSafeDumper):
+        """CSafeDumper with pydrake's representers (``_SchemaDumper``)."""
+
+        def _represent_dict(self, data):
+            if "_tag" in data:
+                data = dict(data)
+                return self.represent_mapping(data.pop("_tag"), data)
+            return self.represent_dict(data)
+
+        def _represent_undefined(self, data):
+            if getattr(type(data), "__module__", "").startswith("pydrake"):
+                raise yaml.representer.RepresenterError(
+                    "yaml_dump does not operate on pydrake objects; use yaml_dump_typed instead", data)
+            return self.represent_undefined(data)
+
+        def _represent_explicit(self, data):
+            raise _Explicit
+
+    _Dumper.add_representer(None, _Dumper._represent_undefined)
+    _Dumper.add_representer(dict, _Dumper._represent_dict)
+    _Dumper.add_representer(drake_yaml._SchemaDumper.ExplicitScalar, _Dumper._represent_explicit)
+
+    class _FlowDumper(_Dumper):
+        """pydrake's 'drake flow' layout (``_DrakeFlowSchemaDumper``): a mapping in flow style
+        only when it is empty."""
+
+        def represent_mapping(self, tag, mapping, flow_style=None):
+            node = super().represent_mapping(tag, mapping, flow_style)
+            node.flow_style = len(node.value) == 0
+            return node
+
+def _emitters_agree(node) -> bool:
+    """True when libyaml's emitter writes ``node`` as PyYAML's pure-Python one does: every key
+    a non-empty string shorter than 120 characters, and every string of printable ASCII on one
+    line. The two emitters differ where a long string must be double-quoted (they fold it
+    differently), on an empty key (``? ''`` against ``''``) and on keys of exactly 128
+    characters; such documents are written by pydrake's dumper."""
+    stack = [node]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, str):
+            if not (x.isascii() and x.isprintable()):
+                return False
+        elif isinstance(x, dict):
+            for k, v in x.items():
+                if not (isinstance(k, str) and 0 < len(k) < 120 and k.isascii() and k.isprintable()):
+                    return False
+                stack.append(v)
+        elif isinstance(x, (list, tuple)):
+            stack.extend(x)
+    return True
+
+
+#: pydrake's conversion of a dataclass to plain dicts, lists and scalars (private to pydrake:
+#: without it, ``yaml_dump_typed`` is pydrake's own)
+_typed_item = getattr(drake_yaml, "_yaml_dump_typed_item", None)
 
 
 def yaml_load(*, data=None, filename=None, private: bool = False):
@@ -50,3 +122,25 @@ def yaml_load(*, data=None, filename=None, private: bool = False):
             if key.startswith("_"):   # a key that is no string raises, as in pydrake
                 del result[key]
     return result
+
+
+def yaml_dump(data) -> str:
+    """``pydrake.common.yaml.yaml_dump(data)``: plain dicts, lists and scalars as YAML text."""
+    if FAST and isinstance(data, (dict, list)) and _emitters_agree(data):   # a root scalar ends with '...'
+        try:
+            return yaml.dump(data, Dumper=_Dumper, default_flow_style=None)
+        except _Explicit:
+            pass
+    return drake_yaml_dump(data)
+
+
+def yaml_dump_typed(data) -> str:
+    """``pydrake.common.yaml.yaml_dump_typed(data)``: a dataclass as YAML text."""
+    if FAST and _typed_item is not None:
+        root = _typed_item(obj=data, schema=type(data))
+        if isinstance(root, dict) and _emitters_agree(root):
+            try:
+                return yaml.dump(root, Dumper=_FlowDumper, default_flow_style=None, sort_keys=False)
+            except _Explicit:
+                pass
+    return drake_yaml_dump_typed(data)

@@ -42,14 +42,13 @@ from pathlib import Path
 from typing import Optional
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump
 
 from ffsm.diagrams.metrics import PER_JOINT_METRICS, SCALAR_METRICS, is_metric_name
 from ffsm.models.plant import MODEL_URL
 from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _plain, apply_overrides,
                                     key_path, load_raw, resolve, scenario_from_dict)
 from ffsm.diagrams.sweeps.analysis import ANALYSES
-from ffsm.diagrams.yamlio import yaml_load
+from ffsm.diagrams.yamlio import yaml_dump, yaml_load
 from ffsm.systems.params import ParameterError
 from ffsm.systems.registry import kind_source_hash
 

@@ -1,11 +1,18 @@
-"""ffsm.diagrams.yamlio.yaml_load (libyaml's parser) returns what pydrake's yaml_load returns:
-on every YAML file ffsm ships, on every shipped scenario as ffsm writes it, and on the forms
-pydrake treats specially (tags, private root keys, anchors)."""
+"""ffsm.diagrams.yamlio (libyaml's parser and emitter) gives what pydrake's yaml functions give:
+yaml_load on every YAML file ffsm ships, on every shipped scenario as ffsm writes it, and on the
+forms pydrake treats specially (tags, private root keys, anchors); yaml_dump and
+yaml_dump_typed, character for character, on every shipped scenario, every case of the shipped
+sweeps, random documents, and the documents the two emitters would write differently."""
 
 import math
+import random
+import string
 from pathlib import Path
 
 import pytest
+import yaml
+from pydrake.common.yaml import yaml_dump as drake_yaml_dump
+from pydrake.common.yaml import yaml_dump_typed as drake_yaml_dump_typed
 from pydrake.common.yaml import yaml_load as drake_yaml_load
 
 from ffsm.diagrams import load_scenario, shipped_scenarios, yamlio
@@ -77,3 +84,85 @@ def test_what_pydrake_rejects_is_rejected(tmp_path):
         with pytest.raises(ParameterError, match=r"scenario: .* is not valid YAML: ") as err:
             load_raw(str(path))
         assert "\n" not in str(err.value)
+
+
+def test_every_shipped_scenario_and_sweep_case_dumps_the_same():
+    """The text of a scenario (typed) and of its plain form (what a case id hashes), for every
+    shipped scenario, the cases of a shipped sweep, and a controller kind with params."""
+    from ffsm.diagrams.sweeps.spec import expand, load_spec
+    scenarios = [load_scenario(name) for name in shipped_scenarios()]
+    scenarios += [c.resolved for c in expand(load_spec("omega-init"))]
+    scenarios.append(load_scenario("saturated-ftsmc", {"controller.kind": "computed-torque",
+                                                       "description": "a long description " * 9}))
+    assert len(scenarios) > 25
+    for sc in scenarios:
+        if sc.controller.params is None:   # to_yaml dumps a kind's params apart (pydrake cannot type them)
+            assert yamlio.yaml_dump_typed(sc) == drake_yaml_dump_typed(sc), sc.name
+        raw = drake_yaml_load(data=sc.to_yaml())
+        assert yamlio.yaml_dump(raw) == drake_yaml_dump(raw), sc.name
+
+
+ASCII = string.ascii_letters + string.digits + " -_:#,[]{}'\"!&*?|>%@`.+=~/\\"
+WORDS = ["yes", "no", "on", "null", "~", "True", "1e3", "0x1F", "0o17", "1_000", "12:30", ".inf", "-.nan",
+         "2001-12-14", "+1", "-0", ".5", "<<", "-", "?", ":", "#", "- a", "a: b", "a #b", " a", "a ", "'", '"']
+SPECIAL = ["", "é", "ρ(t) ± ĉm", "x\ny", "a \nb", "\ty", "\x7f", "\ufeff", "\u2028", "ρ " * 50, "\n" * 3]
+
+
+def _random_document(r, depth=0):
+    def text(lengths=(1, 5, 30, 79, 80, 81, 119, 127, 128, 129, 200)):
+        if r.random() < 0.01:
+            return r.choice(SPECIAL)
+        if r.random() < 0.4:
+            return r.choice(WORDS)
+        return "".join(r.choice(ASCII) for _ in range(r.choice(lengths)))
+    k = r.randrange(4) if depth < 3 else 0
+    if k == 0:
+        return r.choice([text(), text(), r.randrange(-10**6, 10**6), 10**20, r.uniform(-1e3, 1e3), 1e-300, -0.0,
+                         math.inf, math.nan, 1 / 3, True, None])
+    if k == 1:
+        return [_random_document(r, depth + 1) for _ in range(r.randrange(6))]
+    d = {text((1, 5, 30, 80, 119) if r.random() < 0.97 else (128,)): _random_document(r, depth + 1)
+         for _ in range(r.randrange(6))}
+    if k == 3 and r.random() < 0.3:
+        d["_tag"] = r.choice(["!Gaussian", "!Uniform"])
+    return d
+
+
+def test_random_documents_dump_the_same(monkeypatch):
+    """150 documents of nasty keys and strings (YAML 1.1 words, indicators, quotes, lengths
+    around the emitters' 80-column and 128-character limits, tags, and some that only pydrake's
+    dumper writes): the same text as pydrake's, and those with no such string (two thirds)
+    written by libyaml."""
+    fast, dump = [0], yaml.dump
+
+    def counting(data, *args, **kwargs):
+        fast[0] += kwargs.get("Dumper") is yamlio._Dumper
+        return dump(data, *args, **kwargs)
+    monkeypatch.setattr(yaml, "dump", counting)
+    r = random.Random(20261222)
+    for _ in range(150):
+        doc = {"root": _random_document(r), "k": _random_document(r)}
+        assert yamlio.yaml_dump(doc) == drake_yaml_dump(doc), doc
+    assert fast[0] > 90
+
+
+def test_what_the_emitters_write_differently_goes_to_pydrake():
+    """Long double-quoted strings (the emitters fold them differently), an empty key, a key of
+    128 characters, a root scalar (pydrake's ends with '...'), a union's explicit scalar tag."""
+    long = "the proposed law keeps e1 within ±ρ(t) " * 4
+    for doc in ({"d": long}, {"d": "a\tb " * 40}, {"": 1}, {"k" * 128: 1}, 1.5, "x", None,
+                {"a": [{"b": long}]}):
+        assert not yamlio._emitters_agree(doc) or not isinstance(doc, dict)
+        assert yamlio.yaml_dump(doc) == drake_yaml_dump(doc)
+    assert yamlio.yaml_dump({"d": long}) != yaml.dump({"d": long}, Dumper=yamlio._Dumper, default_flow_style=None)
+    sc = load_scenario("healthy-proposed", {"description": long})
+    assert yamlio.yaml_dump_typed(sc) == drake_yaml_dump_typed(sc)
+
+    import dataclasses
+    import typing
+
+    @dataclasses.dataclass
+    class Variant:
+        value: typing.Union[str, float] = 2.5     # a float here takes pydrake's explicit '!!float' tag
+    text = yamlio.yaml_dump_typed(Variant())
+    assert text == drake_yaml_dump_typed(Variant()) and text.startswith("value: !!float")

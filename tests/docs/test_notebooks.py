@@ -6,8 +6,6 @@ The three run at once, each in its own kernel and folder: a kernel's start is mo
 import asyncio
 from pathlib import Path
 
-import pytest
-
 import blocks as B
 
 NOTEBOOKS = sorted((B.ROOT / "docs" / "tutorials").glob("*.md"))
