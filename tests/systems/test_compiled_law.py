@@ -62,6 +62,12 @@ import pytest
 from ffsm.models import jit
 print("oracle", pytest.main(["-q", "-p", "no:cacheprovider", "-n", "0", sys.argv[2]]))
 print("mode", jit.MODE)
+import numba
+import ffsm.models.dynamics, ffsm.systems.kernels
+kernels = [f for m in (jit, ffsm.models.dynamics, ffsm.systems.kernels) for f in vars(m).values()
+           if isinstance(f, numba.core.registry.CPUDispatcher)]
+print("opt", int(numba.config.OPT), "kernels", len(kernels), "ieee", all(
+    k.targetoptions.get("fastmath") is False and k.targetoptions.get("error_model") == "numpy" for k in kernels))
 # the selections and assemblies that are loops compiled give numpy's bytes (NaN and -0.0 kept)
 rng = np.random.default_rng(7)
 a, b = rng.normal(size=9), rng.normal(size=9)
@@ -88,8 +94,13 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
       equals the uncompiled run's (this process, which runs the law uncompiled; a subprocess
       with ``FFSM_JIT=0`` when the suite runs compiled) to 1e-9 of its scale.
 
-    One test, not three, so that pytest-xdist cannot split them and compile twice."""
-    p = run(UNWRITABLE_THEN_ALL, {"FFSM_JIT": "1"}, tmp_path, str(tmp_path / "compiled.npz"),
+    One test, not three, so that pytest-xdist cannot split them and compile twice. The kernels
+    compile at LLVM's -O0 here (``NUMBA_OPT=0``: ~12 s instead of ~18 s): numba's typing and
+    lowering, where a kernel's arithmetic is decided, are those of the default -O3, and with
+    fastmath off (checked on every kernel) LLVM's optimizations keep IEEE results bit for bit
+    (the 82 logged arrays of these closed loops are byte-identical at -O0 and -O3, measured).
+    The cache test below compiles at the default level."""
+    p = run(UNWRITABLE_THEN_ALL, {"FFSM_JIT": "1", "NUMBA_OPT": "0"}, tmp_path, str(tmp_path / "compiled.npz"),
             str(HERE / "test_law_oracle.py"))
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-3000:]
     lines = p.stdout.splitlines()
@@ -98,6 +109,8 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
     assert len(warnings) == 1 and "compiling in memory" in warnings[0], p.stderr[-2000:]
     assert "oracle 0" in lines and "10 passed" in p.stdout, p.stdout[-3000:]
     assert "primitives True" in lines, p.stdout[-2000:]
+    opt = next(l for l in lines if l.startswith("opt ")).split()
+    assert opt[1] == "0" and int(opt[3]) >= 20 and opt[5] == "True", opt
 
     if jit.MODE == "numpy":   # tests/conftest.py: FFSM_JIT=0 unless the suite is run with FFSM_JIT=1
         namespace = {"__name__": "uncompiled"}
