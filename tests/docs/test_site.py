@@ -1,7 +1,6 @@
 """The documentation site builds offline with warnings as errors (Sphinx, MyST, myst-nb with
 the notebooks not executed, sphinx-argparse, autodoc)."""
 
-
 import blocks as B
 
 
