@@ -18,7 +18,7 @@ sweep's expansion.
 
 Where PyYAML was built without libyaml, these are pydrake's own functions. The typed load
 (``yaml_load_typed``) stays pydrake's. tests/diagrams/test_yamlio.py checks both ways on every
-YAML file and scenario ffsm ships, every case of the shipped sweeps, and random documents.
+YAML file and scenario ffsm ships, a shipped sweep's cases, and random documents.
 """
 
 from __future__ import annotations
@@ -77,6 +77,7 @@ if FAST:
             node = super().represent_mapping(tag, mapping, flow_style)
             node.flow_style = len(node.value) == 0
             return node
+
 
 def _emitters_agree(node) -> bool:
     """True when libyaml's emitter writes ``node`` as PyYAML's pure-Python one does: every key

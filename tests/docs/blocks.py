@@ -11,7 +11,7 @@ A run's PNG plots are not drawn while a block runs (``plots_not_drawn``): every 
 written as the block asks, and the block still fails if the run would not have reached its
 plots. Drawing them is tested where the figures are the subject (tests/diagrams/
 test_build_and_run.py, test_own_robot.py, test_extension.py); in the blocks it would cost
-~1.3 s per run (~2.5 s for the 14-joint dual arm), most of the blocks' time.
+~1.3 s per run of the 7-joint arm, most of the blocks' time.
 
 A block whose first line is ``# docs-test: skip (why)`` is not run (the reason shows in the
 rendered page); one whose first line is ``# docs-test: file PATH`` must equal that file's code
@@ -112,16 +112,12 @@ def module_code(path: Path) -> str:
 
 @contextlib.contextmanager
 def plots_not_drawn():
-    """``ffsm.diagrams.plots.plot_run`` records its calls (the folders) instead of drawing."""
+    """``ffsm.diagrams.plots.plot_run`` writes no figure (and says it wrote none) meanwhile."""
     from ffsm.diagrams import plots
-    calls, draw = [], plots.plot_run
-
-    def record(scenario, logs, out, figures=None):
-        calls.append(Path(out))
-        return []
-    plots.plot_run = record
+    draw = plots.plot_run
+    plots.plot_run = lambda scenario, logs, out, figures=None: []
     try:
-        yield calls
+        yield
     finally:
         plots.plot_run = draw
 
