@@ -38,10 +38,6 @@ def _legend(ax, n):
     ax.legend(ncol=min(n, 7), fontsize=7)
 
 
-#: the figures of one run, in the order ``plot_run`` draws them (file ``<name>.png``)
-FIGURES = ("position_errors", "velocity_errors", "torques", "controller_states", "base_drift")
-
-
 def plot_run(scenario, logs, out: Path, figures=None) -> list[Path]:
     """Draws a run's figures into the folder ``out``; returns the PNG files written.
 
@@ -70,12 +66,10 @@ def plot_run(scenario, logs, out: Path, figures=None) -> list[Path]:
     out = Path(out)
     if len(logs["t"]) < 2:
         return []
-    draw = {"position_errors": _position_errors, "velocity_errors": _velocity_errors, "torques": _torques,
-            "controller_states": _controller_states, "base_drift": _base_drift}
     files = []
-    for name in FIGURES:
+    for name, draw in _DRAW.items():
         if name in names:
-            fig = draw[name](scenario, logs)
+            fig = draw(scenario, logs)
             if fig is not None:
                 files.append(_save(fig, out / f"{name}.png"))
     return files
@@ -163,6 +157,14 @@ def _base_drift(scenario, logs):
     axes[1].set_xlabel("t (s)")
     axes[0].set_title("base drift (free-floating)")
     return fig
+
+
+#: each figure of a run and the function that draws it, in the order ``plot_run`` draws them
+#: (file ``<name>.png``)
+_DRAW = {"position_errors": _position_errors, "velocity_errors": _velocity_errors, "torques": _torques,
+         "controller_states": _controller_states, "base_drift": _base_drift}
+#: the names of a run's figures (``plot_run``'s ``figures``)
+FIGURES = tuple(_DRAW)
 
 
 def _height(n: int) -> float:

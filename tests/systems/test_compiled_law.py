@@ -64,8 +64,8 @@ print("oracle", pytest.main(["-q", "-p", "no:cacheprovider", "-n", "0", sys.argv
 print("mode", jit.MODE)
 import numba
 import ffsm.models.dynamics, ffsm.systems.kernels
-kernels = [f for m in (jit, ffsm.models.dynamics, ffsm.systems.kernels) for f in vars(m).values()
-           if isinstance(f, numba.core.registry.CPUDispatcher)]
+kernels = list({id(f): f for m in (jit, ffsm.models.dynamics, ffsm.systems.kernels) for f in vars(m).values()
+                if isinstance(f, numba.core.registry.CPUDispatcher)}.values())   # each once (re-imported names)
 print("opt", int(numba.config.OPT), "kernels", len(kernels), "ieee", all(
     k.targetoptions.get("fastmath") is False and k.targetoptions.get("error_model") == "numpy" for k in kernels))
 # the selections and assemblies that are loops compiled give numpy's bytes (NaN and -0.0 kept)
