@@ -17,12 +17,11 @@ from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 from pydrake.common.yaml import yaml_load as drake_yaml_load
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.diagrams import per_joint
-from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load
+from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0
 from ffsm.models.robot import RobotModel, is_url, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
@@ -436,7 +435,7 @@ def scenario_from_dict(raw: dict) -> Scenario:
             raise ParameterError("controller.params", "must be a mapping of the kind's parameters", params)
     check_raw("", raw, Scenario)
     try:
-        scenario = yaml_load_typed(schema=Scenario, data=yaml_dump(raw), defaults=Scenario())
+        scenario = yaml_load_typed(schema=Scenario, data=yaml_dump(raw))
     except Exception as err:  # the walk above should have caught it; keep one line anyway
         raise ParameterError("scenario", str(err).splitlines()[0]) from None
     scenario.controller.params = params

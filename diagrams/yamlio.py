@@ -16,18 +16,27 @@ sweep's expansion.
   order), about 4× faster. A value that needs one of pydrake's explicit scalar tags (a union
   field holding its second or later primitive type) is written by pydrake itself.
 
-Where PyYAML was built without libyaml, these are pydrake's own functions. The typed load
-(``yaml_load_typed``) stays pydrake's. tests/diagrams/test_yamlio.py checks both ways on every
-YAML file and scenario ffsm ships, a shipped sweep's cases, and random documents.
+* ``yaml_load_typed`` parses with ``yaml_load`` and fills the dataclass with pydrake's own
+  merge (its schema checks, defaults and messages are pydrake's).
+
+Where PyYAML was built without libyaml, these are pydrake's own functions. The load and the
+typed merge call pydrake's private helpers (``_yaml_dump_typed_item``, ``_LoadYamlOptions``,
+``_merge_yaml_dict_into_target``); a pydrake without them gets pydrake's public functions.
+tests/diagrams/test_yamlio.py checks both ways on every YAML file and scenario ffsm ships, a
+shipped sweep's cases, and random documents.
 """
 
 from __future__ import annotations
+
+import collections.abc
+import copy
 
 import yaml
 from pydrake.common import yaml as drake_yaml
 from pydrake.common.yaml import yaml_dump as drake_yaml_dump
 from pydrake.common.yaml import yaml_dump_typed as drake_yaml_dump_typed
 from pydrake.common.yaml import yaml_load as drake_yaml_load
+from pydrake.common.yaml import yaml_load_typed as drake_yaml_load_typed
 
 #: True when libyaml's parser is used (PyYAML built with it, as its wheels are)
 FAST = bool(getattr(yaml, "__with_libyaml__", False))
@@ -122,6 +131,29 @@ def yaml_load(*, data=None, filename=None, private: bool = False):
         for key in list(result):
             if key.startswith("_"):   # a key that is no string raises, as in pydrake
                 del result[key]
+    return result
+
+
+#: pydrake's typed merge of parsed YAML into a dataclass (private to pydrake: without it,
+#: ``yaml_load_typed`` is pydrake's own)
+_merge = getattr(drake_yaml, "_merge_yaml_dict_into_target", None)
+_Options = getattr(drake_yaml, "_LoadYamlOptions", None)
+
+
+def yaml_load_typed(*, schema=None, data: str, defaults=None):
+    """``pydrake.common.yaml.yaml_load_typed(schema=..., data=..., defaults=...)`` with its
+    default options: ``data`` parsed by ``yaml_load``, merged into a copy of ``defaults`` (or
+    ``schema()``) by pydrake."""
+    if not FAST or _merge is None or _Options is None or "\t" in data:
+        return drake_yaml_load_typed(schema=schema, data=data, defaults=defaults)
+    schema = type(defaults) if schema is None else schema
+    result = copy.deepcopy(defaults) if defaults is not None else schema()
+    root = yaml_load(data=data)
+    if not isinstance(root, collections.abc.Mapping):
+        raise RuntimeError(f"YAML root was a {type(root)} but should have been a dict")
+    _merge(options=_Options(allow_yaml_with_no_schema=False, allow_schema_with_no_yaml=True,
+                            retain_map_defaults=True),
+           yaml_dict=root, target=result, target_schema=schema)
     return result
 
 

@@ -2,7 +2,8 @@
 yaml_load on every YAML file ffsm ships, on every shipped scenario as ffsm writes it, and on the
 forms pydrake treats specially (tags, private root keys, anchors); yaml_dump and
 yaml_dump_typed, character for character, on every shipped scenario, every case of the shipped
-sweeps, random documents, and the documents the two emitters would write differently."""
+sweeps, random documents, and the documents the two emitters would write differently;
+yaml_load_typed, the same dataclasses and the same errors."""
 
 import math
 import random
@@ -14,6 +15,7 @@ import yaml
 from pydrake.common.yaml import yaml_dump as drake_yaml_dump
 from pydrake.common.yaml import yaml_dump_typed as drake_yaml_dump_typed
 from pydrake.common.yaml import yaml_load as drake_yaml_load
+from pydrake.common.yaml import yaml_load_typed as drake_yaml_load_typed
 
 from ffsm.diagrams import load_scenario, shipped_scenarios, yamlio
 
@@ -100,6 +102,35 @@ def test_every_shipped_scenario_and_sweep_case_dumps_the_same():
             assert yamlio.yaml_dump_typed(sc) == drake_yaml_dump_typed(sc), sc.name
         raw = drake_yaml_load(data=sc.to_yaml())
         assert yamlio.yaml_dump(raw) == drake_yaml_dump(raw), sc.name
+
+
+def test_typed_load_gives_pydrakes_dataclasses_and_errors():
+    """Every shipped scenario's text loads into the same Scenario (compared as pydrake writes
+    it); a document pydrake rejects (an unknown key, a wrong type, a root that is no mapping)
+    raises pydrake's exception with pydrake's message."""
+    from ffsm.diagrams.scenario import Scenario
+    n = 0
+    for name in shipped_scenarios():
+        sc = load_scenario(name)
+        if sc.controller.params is not None:
+            continue
+        text = drake_yaml_dump_typed(sc)
+        ours = yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+        theirs = drake_yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+        assert type(ours) is Scenario and drake_yaml_dump_typed(ours) == drake_yaml_dump_typed(theirs) == text, name
+        n += 1
+    assert n >= 12
+    for text in ("horizon: 0.1\nbogus: 1\n", "horizon: [0.1]\n", "- 1\n", "disturbance: {scale: abc}\n",
+                 "horizon: !Gaussian {mean: 1.0}\n", "horizon: 1\n_private: 2\n"):
+        try:
+            theirs = drake_yaml_dump_typed(drake_yaml_load_typed(schema=Scenario, data=text, defaults=Scenario()))
+        except Exception as err:
+            with pytest.raises(type(err)) as ours:
+                yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+            assert str(ours.value) == str(err), text
+        else:
+            ours = yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+            assert drake_yaml_dump_typed(ours) == theirs, text
 
 
 ASCII = string.ascii_letters + string.digits + " -_:#,[]{}'\"!&*?|>%@`.+=~/\\"
