@@ -224,7 +224,7 @@ def test_unreachable_scheduler_is_bad_input(tmp_path, capsys):
     spec = tmp_path / "spec.yaml"
     spec.write_text("scenario: healthy-afsmtc\noverrides: {horizon: 0.01}\n")
     code = main(["sweep", str(spec), "--out", str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9",
-                 "--connect-timeout", "1"])
+                 "--connect-timeout", "0.2"])
     err = capsys.readouterr().err
     assert code == 2 and "--scheduler: cannot reach the scheduler" in err, err
     assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
