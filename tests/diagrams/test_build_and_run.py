@@ -129,16 +129,16 @@ def test_no_sliver_steps_at_log_times():
     """The default max step (2 ms) is above the 1 ms log period, so the publish times bound
     the step and no one-ulp step is taken to reach them. With the max step equal to the
     period Drake clips the stretched step and then takes a sliver, from t = 1.001 s on
-    (this is the regression the default avoids). ANFTSMC at accuracy 1e-5 over 1.1 s takes
-    1 ms steps only after the first millisecond."""
+    (this is the regression the default avoids). ANFTSMC at accuracy 1e-5, started at
+    t = 0.9 s and run to 1.1 s, takes 1 ms steps only after its first millisecond."""
     def steps(max_step):
         sc = load_scenario("saturated-anftsmc", overrides={
-            "horizon": 1.1, "simulator_config.accuracy": 1e-5,
+            "horizon": 1.1, "simulator_config.start_time": 0.9, "simulator_config.accuracy": 1e-5,
             "simulator_config.max_step_size": max_step})
         return simulate(sc).metrics["simulator"]["steps"]
     assert load_scenario("saturated-anftsmc").simulator_config.max_step_size > 1e-3
     n_default, n_equal = steps(2e-3), steps(1e-3)
-    assert 1100 <= n_default <= 1103
+    assert 200 <= n_default <= 203
     assert n_equal >= n_default + 40   # slivers at 1.001, 1.003, ... (one per 2 ms)
 
 

@@ -91,7 +91,7 @@ def test_grid_sweep_rows_equal_single_runs_and_resume(client, tmp_path, capsys):
 
 
 def test_variants_naming_different_scenarios_and_failures_are_rows(client, tmp_path):
-    spec = {"overrides": {"horizon": 0.5},
+    spec = {"overrides": {"horizon": 0.35},
             "variants": {"afsmtc": {"scenario": "healthy-afsmtc", "on_bound_violation": "stop"},
                          "ftsmc": {"scenario": "saturated-ftsmc", "controller.ftsmc.u2_form": "abs_2ma"}},
             "random": {"n": 2, "seed": 3, "fields": {"initial.q": {"offset": {"uniform": [-0.02, 0.02]}}}}}
@@ -105,11 +105,11 @@ def test_variants_naming_different_scenarios_and_failures_are_rows(client, tmp_p
         if row["status"] == "ok":
             continue
         assert row["status"] == "failed"
-        assert row["variant"] == "afsmtc" and "bound" in row["cause"] and 0.1 < row["t_fail"] < 0.5
+        assert row["variant"] == "afsmtc" and "bound" in row["cause"] and 0.1 < row["t_fail"] < 0.35
     # a variant's row equals its single run
     row = df[df["variant"] == "ftsmc"].iloc[0]
     q = (np.array(load_scenario("saturated-ftsmc").initial.q) + np.array(off[("ftsmc", 0)])).tolist()
-    single = simulate(load_scenario("saturated-ftsmc", {"horizon": 0.5, "controller.ftsmc.u2_form": "abs_2ma",
+    single = simulate(load_scenario("saturated-ftsmc", {"horizon": 0.35, "controller.ftsmc.u2_form": "abs_2ma",
                                                         "initial.q": json.dumps(q)}), None,
                       plots=False, handle_sigint=False).metrics
     ran = json.loads((tmp_path / "sw" / "cases" / row["id"] / "metrics.json").read_text())
@@ -491,7 +491,8 @@ def test_metric_names_are_those_of_a_runs_metrics_file(tmp_path):
     the summary columns made of them): a metric added to the file must be added to the list."""
     from ffsm.diagrams.metrics import NESTED_METRICS, PER_JOINT_METRICS, RUN_KEYS, SCALAR_METRICS, is_metric_name
     from ffsm.diagrams.sweeps.spec import spec_from_dict
-    m = simulate(load_scenario("saturated-anftsmc", {"horizon": 1.05}), handle_sigint=False).metrics   # > 1 s: max_abs_z_after_1s
+    m = simulate(load_scenario("saturated-anftsmc", {"horizon": 1.05, "simulator_config.start_time": 0.95}),
+                 handle_sigint=False).metrics   # samples after 1 s: max_abs_z_after_1s
     assert set(m) == set(SCALAR_METRICS) | set(PER_JOINT_METRICS) | set(NESTED_METRICS) | set(RUN_KEYS)
     assert {k for k, v in m.items() if isinstance(v, list) and len(v) == 7} == \
         set(PER_JOINT_METRICS) | {"u_max", "joints", "joint_units"}
