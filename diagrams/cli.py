@@ -282,7 +282,7 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="KEY=VALUE")
     p.set_defaults(func=cmd_graph)
 
-    p = sub.add_parser("list", help="the shipped scenarios")
+    p = sub.add_parser("list", help="the shipped scenarios, studies and controller kinds")
     p.set_defaults(func=cmd_list)
 
     p = sub.add_parser("check-model", help="check a robot model file: its rules, H*, Pinocchio, momentum")

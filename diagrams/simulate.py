@@ -160,7 +160,8 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         A folder to write ``log.npz``, ``scenario.yaml``, ``metrics.json`` and the plots to
         (atomically: a killed run leaves no half-written folder); None writes nothing.
     progress : callable, optional
-        Called with (t, wall time) as the run advances; default: a bar on a terminal.
+        Called as ``progress(t, horizon, wall_seconds)`` about every 0.5 s of wall time as
+        the run advances; None reports nothing (``ffsm run`` passes its progress line).
     plots : bool
         Write the PNG plots (with ``out``).
     handle_sigint : bool

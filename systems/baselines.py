@@ -157,8 +157,8 @@ class ANFTSMCParams:
     epsilon: float = 0.01        # ε of u3's tanh(s/ε)
     eps0: float = 0.001          # s_ρ switch width (not stated for ANFTSMC; Table 2's ε0)
     chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # ĉ1-ĉ3 at the start
-    # 1/s, cap on u3's slope (ĉ·Φ)/ε at s = 0 (null = eq. 58 as printed). 1e5: the tightest value
-    # of the treatment study at which every ANFTSMC run completes (1e6 and null stall at 6.02 s).
+    # 1/s, cap on u3's slope (ĉ·Φ)/ε at s = 0 (null = eq. 58 as printed). 1e5: the largest value
+    # of the switch-gain-cap study at which every ANFTSMC run completes (1e6 and null stall at 6.02 s).
     switch_gain_cap: Optional[float] = 1e5
 
     def validate(self, prefix: str = "controller.anftsmc.", n: int | None = None) -> "ANFTSMCParams":

@@ -212,7 +212,7 @@ def test_checker_finds_a_circle_through_an_import_inside_a_function(tmp_path):
 
 
 def test_checker_would_have_caught_both_circles_of_the_flat_layout(tmp_path):
-    """The two circles of the earlier flat diagrams/ folder, by their import statements:
+    """Two import circles of a flat diagrams/ folder (rebuilt here), by their import statements:
     simulate imported replay inside a function (``run --replay``) while replay imported
     simulate's UMASK; sweep_spec imported ANALYSES inside a function while analysis imported
     sweep_spec's varied_keys. A relative import and a package re-export are resolved too."""

@@ -291,8 +291,9 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
     if hp is not None and hp.metrics is not None:
         add("On the 1 ms log the paper's limits are never reached, so half-peak scenarios are run too, with limits "
             "from a rule fixed before their outcome was seen (diagrams/paper/halfpeak.py): u_max,i = ½ × peak |u_c,i| of "
-            "the healthy proposed run on its 1 ms log, computed once (healthy-proposed at barrier_margin 1e-6, the "
-            "tightest value of the treatment study; scenarios/halfpeak-provenance.json) and frozen in the "
+            "the healthy proposed run on its 1 ms log, computed once (healthy-proposed at barrier_margin 1e-6, a margin "
+            "at which it completes at both accuracies of the treatment study; scenarios/halfpeak-provenance.json) and "
+            "frozen in the "
             f"halfpeak-*.yaml files: u_max = {hp.metrics['u_max']} N·m. Every half-peak run at accuracy 1e-6.")
         add("")
         add("| half-peak run | status | bound verdict | saturated fraction per joint |")

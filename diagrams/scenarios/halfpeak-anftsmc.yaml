@@ -6,6 +6,6 @@ base: saturated-anftsmc
 actuators:
   u_max: [4.97049, 1.87885, 6.11174, 8.84704, 1.19335, 4.24092, 1.11554]
 # Accuracy 1e-6, the proposed controller's: the baselines' 1e-5 is justified on their smooth
-# Section-4 runs only; under these limits they chatter (README, Findings).
+# Section-4 runs only; under these limits they chatter (docs/paper/findings.md).
 simulator_config:
   accuracy: 1.0e-6

@@ -1,5 +1,5 @@
 # Beyond the paper: the proposed controller on a planar two-link free-floating arm
-# (models/planar_two_link.urdf: Siciliano et al.'s two-link arm on a 500 kg base; README, Your own robot).
+# (models/planar_two_link.urdf: Siciliano et al.'s two-link arm on a 500 kg base; docs/guides/own-robot.md).
 # A model of 2 joints: every per-joint field is given for its 2 joints (one number stands for
 # both), the disturbance is off and the actuators healthy (the defaults for a model other than
 # the paper's 7-joint arm, ffsm.diagrams.per_joint).

@@ -4,7 +4,7 @@
 # held at its value there (sign of z kept): the margin sets the largest barrier gain,
 # Gamma4 (1 - m) tan(pi (1 - m) / 2) ~ 0.64 Gamma4 / m, and the law is the paper's exactly while
 # every |z| < 1 - m. A claim about the paper's law is read from its measures as m -> 0, by the
-# decision rule of the README's reading section (ffsm.diagrams.paper.limit): a run that stalls
+# decision rule of docs/paper/reading.md, 5 (ffsm.diagrams.paper.limit): a run that stalls
 # is a result at that margin, and the trend stops there.
 # Full horizon (10 s). Then `ffsm reproduce --study <this sweep's folder>` decides claims (a),
 # (c) and (f) in the limit of the treatment.

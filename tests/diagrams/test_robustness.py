@@ -191,8 +191,8 @@ def test_rename_failure_restores_the_old_folder(tmp_path, monkeypatch, two_runs,
 
 def test_saturated_proposed_runs_past_the_old_stall():
     """The shipped main scenario, restarted from its state at t = 4.3 s (a saved 1 ms log
-    sample of a full run), runs past t = 4.5 s without stalling: with the old barrier clamp
-    (margin 1e-6) the stall guard ended it at t = 4.368 s."""
+    sample of a full run), runs past t = 4.5 s without stalling: with the barrier clamped at
+    margin 1e-6 the stall guard ends it at t = 4.368 s (the barrier-margin study)."""
     import json
     from pathlib import Path
     from ffsm.diagrams import load_scenario, simulate

@@ -159,21 +159,53 @@ def run_shell(code: str) -> None:
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 
 
-def broken_links(path: Path) -> list[str]:
-    """The relative links and images of a Markdown file that do not resolve (outside code
-    blocks; URLs and in-page anchors are not checked)."""
-    text = Path(path).read_text()
-    in_code = set()
+def _code_lines(path: Path) -> set[int]:
+    lines = set()
     for b in blocks(path):
-        in_code.update(range(b.line, b.line + b.code.count("\n") + 2))
+        lines.update(range(b.line, b.line + b.code.count("\n") + 2))
+    return lines
+
+
+def anchors(path: Path) -> set[str]:
+    """The in-page anchors of a Markdown file: its headings' slugs as GitHub and MyST make them
+    (lower case, punctuation dropped, spaces as hyphens; a repeated slug gets -1, -2, ...)
+    and MyST's explicit targets, ``(name)=``."""
+    found, seen = set(), {}
+    code = _code_lines(path)
+    for n, line in enumerate(Path(path).read_text().splitlines(), 1):
+        if n in code:
+            continue
+        target = re.match(r"^\(([^)\s]+)\)=\s*$", line)
+        if target:
+            found.add(target.group(1))
+            continue
+        heading = re.match(r"^#{1,6} +(.+?) *#* *$", line)
+        if heading:
+            text = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", heading.group(1))
+            slug = re.sub(r"[^\w\- ]", "", text.strip().lower()).replace(" ", "-")
+            k = seen.get(slug, 0)
+            seen[slug] = k + 1
+            found.add(slug if k == 0 else f"{slug}-{k}")
+    return found
+
+
+def broken_links(path: Path) -> list[str]:
+    """The relative links and images of a Markdown file that do not resolve, anchors included:
+    ``page.md#section`` and ``#section`` must name a heading (or a MyST target) of that page.
+    Links inside code blocks and URLs are not checked, nor anchors into other kinds of files."""
+    path = Path(path)
+    code = _code_lines(path)
     bad = []
-    for n, line in enumerate(text.splitlines(), 1):
-        if n in in_code:
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        if n in code:
             continue
         for target in LINK.findall(line):
-            if re.match(r"^[a-z][a-z0-9+.-]*:", target) or target.startswith("#"):
+            if re.match(r"^[a-z][a-z0-9+.-]*:", target):
                 continue
-            file = target.split("#", 1)[0]
-            if not (Path(path).parent / file).exists():
+            file, _, fragment = target.partition("#")
+            dest = path.parent / file if file else path
+            if not dest.exists():
+                bad.append(f"{path}:{n}: {target}")
+            elif fragment and dest.suffix == ".md" and fragment not in anchors(dest):
                 bad.append(f"{path}:{n}: {target}")
     return bad

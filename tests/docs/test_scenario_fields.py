@@ -47,3 +47,10 @@ def test_each_listed_key_is_accepted_by_set():
     load_scenario("healthy-proposed", overrides)
     with pytest.raises(ParameterError, match="controller.proposed.gamma4: unknown key"):
         load_scenario("healthy-proposed", {"controller.proposed.gamma4": 1.0})
+
+
+def test_the_cli_reference_names_every_shipped_scenario():
+    from ffsm.diagrams import shipped_scenarios
+    page = (B.ROOT / "docs" / "reference" / "cli.md").read_text().split("## Every option")[0]
+    missing = [name for name in shipped_scenarios() if f"`{name}`" not in page]
+    assert len(shipped_scenarios()) >= 14 and missing == [], f"docs/reference/cli.md does not name {missing}"
