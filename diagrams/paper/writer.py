@@ -232,8 +232,10 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
     add = L.append
     add("# ffsm: reproduction of Section 4 (Yan, Cui and Han)")
     add("")
+    laws = sorted({str((r.metrics.get("versions") or {}).get("law")) for r in runs.values() if r.metrics})
     add(f"Generated {_dt.datetime.now().isoformat(timespec='seconds')} with drake {version('drake')}, "
-        f"Python {sys.version.split()[0]}. Horizon: {horizon if horizon else 'each scenario (10 s)'}.")
+        f"Python {sys.version.split()[0]}, the law {' and '.join(laws) or 'of no run'} (`versions.law`). "
+        f"Horizon: {horizon if horizon else 'each scenario (10 s)'}.")
     add("")
     add("What the simulation shows is reported as it is: where it contradicts the paper, that is a finding.")
     add("")

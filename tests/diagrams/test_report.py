@@ -62,6 +62,8 @@ def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     assert claims.count("held over the whole horizon at accuracy 1e-06 only (--check-accuracy") == 3, claims
     assert claims.count("held over the whole horizon at accuracy 1e-05 only (--check-accuracy") == 1, claims
     assert "44.6329" in md and "845770" in md  # the paper's numbers beside ours
+    from ffsm.models.jit import MODE
+    assert f", the law {MODE} (`versions.law`)." in md.split("\n")[2], md.split("\n")[2]
     assert "T_s ≤ 5.0947 s" in md
     assert not (out / "figures").exists() and "(not drawn: `--no-figures`)" in md   # drawn in the next test
     html = (out / "report.html").read_text()
