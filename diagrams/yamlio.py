@@ -19,9 +19,10 @@ sweep's expansion.
 * ``yaml_load_typed`` parses with ``yaml_load`` and fills the dataclass with pydrake's own
   merge (its schema checks, defaults and messages are pydrake's).
 
-Where PyYAML was built without libyaml, these are pydrake's own functions. The load and the
-typed merge call pydrake's private helpers (``_yaml_dump_typed_item``, ``_LoadYamlOptions``,
-``_merge_yaml_dict_into_target``); a pydrake without them gets pydrake's public functions.
+Where PyYAML was built without libyaml, these are pydrake's own functions. The typed dump and
+the typed load call pydrake's private helpers (``_yaml_dump_typed_item``; ``_LoadYamlOptions``
+and ``_merge_yaml_dict_into_target``); with a pydrake without them they are pydrake's public
+functions.
 tests/diagrams/test_yamlio.py checks both ways on every YAML file and scenario ffsm ships, a
 shipped sweep's cases, and random documents.
 """

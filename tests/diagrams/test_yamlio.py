@@ -115,9 +115,10 @@ def test_typed_load_gives_pydrakes_dataclasses_and_errors():
         if sc.controller.params is not None:
             continue
         text = drake_yaml_dump_typed(sc)
-        ours = yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
         theirs = drake_yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
-        assert type(ours) is Scenario and drake_yaml_dump_typed(ours) == drake_yaml_dump_typed(theirs) == text, name
+        for ours in (yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario()),
+                     yamlio.yaml_load_typed(schema=Scenario, data=text)):   # as scenario_from_dict calls it
+            assert type(ours) is Scenario and drake_yaml_dump_typed(ours) == drake_yaml_dump_typed(theirs) == text, name
         n += 1
     assert n >= 12
     for text in ("horizon: 0.1\nbogus: 1\n", "horizon: [0.1]\n", "- 1\n", "disturbance: {scale: abc}\n",
