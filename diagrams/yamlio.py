@@ -15,16 +15,14 @@ sweep's expansion.
   ``_tag`` as its tag; in a typed dump, mappings in block style unless empty, keys in field
   order), about 4× faster. A value that needs one of pydrake's explicit scalar tags (a union
   field holding its second or later primitive type) is written by pydrake itself.
-
 * ``yaml_load_typed`` parses with ``yaml_load`` and fills the dataclass with pydrake's own
   merge (its schema checks, defaults and messages are pydrake's).
 
 Where PyYAML was built without libyaml, these are pydrake's own functions. The typed dump and
 the typed load call pydrake's private helpers (``_yaml_dump_typed_item``; ``_LoadYamlOptions``
 and ``_merge_yaml_dict_into_target``); with a pydrake without them they are pydrake's public
-functions.
-tests/diagrams/test_yamlio.py checks both ways on every YAML file and scenario ffsm ships, a
-shipped sweep's cases, and random documents.
+functions. tests/diagrams/test_yamlio.py checks both ways on every YAML file and scenario ffsm
+ships, a shipped sweep's cases, and random documents.
 """
 
 from __future__ import annotations
@@ -135,26 +133,26 @@ def yaml_load(*, data=None, filename=None, private: bool = False):
     return result
 
 
-#: pydrake's typed merge of parsed YAML into a dataclass (private to pydrake: without it,
-#: ``yaml_load_typed`` is pydrake's own)
+#: pydrake's typed merge of parsed YAML into a dataclass, and the options of pydrake's
+#: ``yaml_load_typed`` defaults (private to pydrake: without them, ``yaml_load_typed`` is pydrake's own)
 _merge = getattr(drake_yaml, "_merge_yaml_dict_into_target", None)
-_Options = getattr(drake_yaml, "_LoadYamlOptions", None)
+_OPTIONS = drake_yaml._LoadYamlOptions(allow_yaml_with_no_schema=False, allow_schema_with_no_yaml=True,
+                                       retain_map_defaults=True) if hasattr(drake_yaml, "_LoadYamlOptions") else None
 
 
 def yaml_load_typed(*, schema=None, data: str, defaults=None):
     """``pydrake.common.yaml.yaml_load_typed(schema=..., data=..., defaults=...)`` with its
     default options: ``data`` parsed by ``yaml_load``, merged into a copy of ``defaults`` (or
-    ``schema()``) by pydrake."""
-    if not FAST or _merge is None or _Options is None or "\t" in data:
+    ``schema()``) by pydrake. (``yaml_load`` itself hands the text to pydrake's parser where
+    libyaml is missing or would read it differently.)"""
+    if _merge is None or _OPTIONS is None:
         return drake_yaml_load_typed(schema=schema, data=data, defaults=defaults)
     schema = type(defaults) if schema is None else schema
     result = copy.deepcopy(defaults) if defaults is not None else schema()
     root = yaml_load(data=data)
     if not isinstance(root, collections.abc.Mapping):
         raise RuntimeError(f"YAML root was a {type(root)} but should have been a dict")
-    _merge(options=_Options(allow_yaml_with_no_schema=False, allow_schema_with_no_yaml=True,
-                            retain_map_defaults=True),
-           yaml_dict=root, target=result, target_schema=schema)
+    _merge(options=_OPTIONS, yaml_dict=root, target=result, target_schema=schema)
     return result
 
 

@@ -195,6 +195,7 @@ def broken_links(path: Path) -> list[str]:
     Links inside code blocks and URLs are not checked, nor anchors into other kinds of files."""
     path = Path(path)
     code = _code_lines(path)
+    targets = {}   # anchors of each page linked to with a fragment, read once
     bad = []
     for n, line in enumerate(path.read_text().splitlines(), 1):
         if n in code:
@@ -206,6 +207,9 @@ def broken_links(path: Path) -> list[str]:
             dest = path.parent / file if file else path
             if not dest.exists():
                 bad.append(f"{path}:{n}: {target}")
-            elif fragment and dest.suffix == ".md" and fragment not in anchors(dest):
-                bad.append(f"{path}:{n}: {target}")
+            elif fragment and dest.suffix == ".md":
+                if dest not in targets:
+                    targets[dest] = anchors(dest)
+                if fragment not in targets[dest]:
+                    bad.append(f"{path}:{n}: {target}")
     return bad
