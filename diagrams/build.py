@@ -40,10 +40,11 @@ class Handles:
     robot: object = None     # the model's RobotModel (joints, bodies, actuators)
 
 
-def _load_model(url: str, mass_scale: float, packages=()):
-    """(plant, its RobotModel, (nominal plant, its context with the masses scaled))."""
-    plant, robot = build_plant(url, packages)
-    nominal_plant, _ = build_plant(url, packages)
+def _load_model(source, mass_scale: float):
+    """(plant, its RobotModel, (nominal plant, its context with the masses scaled)) of a
+    ``ModelSource``."""
+    plant, robot = build_plant(source=source)
+    nominal_plant, _ = build_plant(source=source)
     context = nominal_plant.CreateDefaultContext()
     set_mass_scale(nominal_plant, context, mass_scale, robot)
     return plant, robot, (nominal_plant, context)
@@ -66,7 +67,7 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
         ports and contexts; ``collect_logs(handles, root_context)`` gives the logs after a run.
     """
     builder = DiagramBuilder()
-    plant, robot, nominal = _load_model(scenario.model.url, scenario.model.nominal_mass_scale, scenario.model.packages)
+    plant, robot, nominal = _load_model(scenario.model.source(), scenario.model.nominal_mass_scale)
     n = robot.n
     builder.AddNamedSystem("plant", plant)
     kind = resolve_kind(scenario.controller.kind)   # a shipped kind, an entry point or an import path

@@ -105,7 +105,7 @@ def invariants(plant, x: np.ndarray, robot=None) -> dict:
     scale sums m_i ‖v_i‖ over the model's bodies (``robot``; every body of the plant without it)."""
     x = x[np.all(np.isfinite(x), axis=1)]
     ctx = plant.CreateDefaultContext()
-    bodies = [plant.GetBodyByName(b.name) for b in robot.bodies] if robot is not None else \
+    bodies = [robot.body(plant, b.name) for b in robot.bodies] if robot is not None else \
         [plant.get_body(i) for i in range(plant.num_bodies()) if i != plant.world_body().index()]
     masses = [b.default_mass() for b in bodies]
     L, P, com, scale = [], [], [], []
@@ -155,9 +155,12 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
         "versions": run_versions(),
         "scenario": scenario.name,
         "controller": scenario.controller.kind,
-        "model": scenario.model.url,
+        "model": scenario.model.url if not robot.composed else " + ".join(
+            [f"bus {robot.source.bus.name}"] + [a.url for a in robot.source.arms]),
         "joints": robot.joint_names,
         "joint_units": robot.units,
+        # what the model's pre-pass dropped (one heading per kind), modelled and refused
+        "model_report": robot.report,
         "horizon_s": scenario.horizon,
         "t_end_s": float(t[-1]) if len(t) else 0.0,
         "samples": int(len(t)),

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ffsm.diagrams.files import UMASK, check_writable
+from ffsm.diagrams.yamlio import yaml_dump, yaml_load_typed
 from ffsm.diagrams.scenario import EndEffector, ModelConfig, load_raw
 from ffsm.models.plant import MODEL_URL, PAPER_END_EFFECTOR
 from ffsm.models.robot import load_robot
@@ -69,8 +70,12 @@ def _load(run) -> tuple[dict, ModelConfig, str, Path | None]:
     packages = model.get("packages") or {}
     effectors = [EndEffector(e.get("body", ""), list(e.get("point", [0.0, 0.0, 0.0])))
                  for e in model.get("end_effectors") or [] if isinstance(e, dict)]
-    return logs, ModelConfig(url=url, packages=dict(packages), end_effectors=effectors), \
-        str(raw.get("name", folder.name)), folder
+    config = ModelConfig(url=url, packages=dict(packages), end_effectors=effectors)
+    if any(k in model for k in ("bus", "arms", "lock", "strict")):   # a composed robot, locked joints
+        typed = yaml_load_typed(schema=ModelConfig, data=yaml_dump({k: model[k] for k in ("bus", "arms", "lock",
+                                                                                       "strict") if k in model}))
+        config.bus, config.arms, config.lock, config.strict = typed.bus, typed.arms, typed.lock, typed.strict
+    return logs, config, str(raw.get("name", folder.name)), folder
 
 
 def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
@@ -78,7 +83,7 @@ def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
     point on B7 for its model, else the origin of every body without a child."""
     if model.end_effectors:
         return [(e.body, tuple(e.point)) for e in model.end_effectors]
-    if model.url == MODEL_URL:
+    if model.url == MODEL_URL and not robot.composed:
         return [PAPER_END_EFFECTOR]
     return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -130,13 +135,13 @@ def _diagram(model: ModelConfig, meshcat):
     from pydrake.systems.rendering import MultibodyPositionToGeometryPose
     from pydrake.visualization import AddFrameTriadIllustration
 
-    from ffsm.models.robot import add_model
+    from ffsm.models.robot import add_robot
 
     builder = DiagramBuilder()
     scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
     plant = MultibodyPlant(0.0)
     plant.RegisterAsSourceForSceneGraph(scene_graph)
-    instances = add_model(plant, model.url, tuple(dict(model.packages).items()))
+    instances, prefixes, _ = add_robot(plant, model.source())
     plant.Finalize()
     # long enough to reach out of the base body, whose centre starts at the World origin
     AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6,
@@ -145,7 +150,8 @@ def _diagram(model: ModelConfig, meshcat):
     builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
     builder.ExportInput(to_pose.get_input_port(), "positions")
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
-    bodies = [plant.get_body(b) for inst in instances for b in plant.GetBodyIndices(inst)]
+    bodies = {prefixes[inst] + plant.get_body(b).name(): plant.get_body(b)
+              for inst in instances for b in plant.GetBodyIndices(inst)}   # by the robot's names
     return builder.Build(), plant, bodies
 
 
@@ -174,7 +180,7 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
 
     fps, base_scale = check_fps(fps), check_base_scale(base_scale)
     logs, model, name, _ = loaded or _load(run)
-    robot = load_robot(model.url, tuple(dict(model.packages).items()))
+    robot = load_robot(source=model.source())
     t = np.asarray(logs["t"], float)
     if logs["x"].shape[1] != robot.nq + robot.nv:
         raise ParameterError("RUN_DIR", f"log.npz's plant state has {logs['x'].shape[1]} entries per sample, but "
@@ -194,7 +200,7 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
     times, qf = _frames(t, q, fps)
     idx = np.unique(np.r_[np.arange(0, len(t), max(1, int(math.ceil(len(t) / MAX_PATH_POINTS)))), len(t) - 1])
     effectors = end_effectors(model, robot)
-    known = {b.name(): b for b in bodies}
+    known, bodies = bodies, list(bodies.values())
     paths = []
     for k, (body, point) in enumerate(effectors):
         if body not in known:

@@ -23,7 +23,8 @@ from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 from ffsm.diagrams import per_joint
 from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0
-from ffsm.models.robot import RobotModel, is_url, load_robot
+from ffsm.models.compose import ArmSpec, BusSpec
+from ffsm.models.robot import ModelSource, RobotModel, is_url, load_robot, model_source
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (PER_JOINT, ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
@@ -45,6 +46,32 @@ class EndEffector:
 
 
 @dc.dataclass
+class BusConfig:
+    """The spacecraft's bus (ffsm.models.compose): a rigid body at the root of the robot."""
+    name: str = "bus"
+    mass: float = 0.0                   # kg
+    # about its centre of mass, in its frame: 3 principal moments or [ixx, iyy, izz, ixy, ixz, iyz]
+    # (kg m^2); empty: a box of `size` with uniform density
+    inertia: list[float] = dc.field(default_factory=list)
+    size: list[float] = dc.field(default_factory=list)          # m, the box of uniform density
+    visual_size: list[float] = dc.field(default_factory=list)   # m, the box the replay draws (default size)
+
+
+@dc.dataclass
+class MountConfig:
+    xyz: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the bus's frame
+    rpy: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # rad (roll, pitch, yaw)
+
+
+@dc.dataclass
+class ArmConfig:
+    """A fixed-base arm file as published, its root welded to the bus at ``mount``."""
+    url: str = ""            # URDF, SDFormat or MJCF: a path (relative to the scenario file) or a URI
+    mount: MountConfig = dc.field(default_factory=MountConfig)
+    prefix: str = ""         # before its joint and body names (two copies of one file coexist)
+
+
+@dc.dataclass
 class ModelConfig:
     # A URDF, SDFormat or MJCF file: a path (relative to the scenario file) or a package:// or
     # file:// URI; its rules in ffsm.models.robot (`ffsm check-model FILE` checks it).
@@ -56,6 +83,27 @@ class ModelConfig:
     # the points whose paths the replay draws; none given: the paper's model its point 0.6 m
     # along B7, any other model the origin of each body with no child (the end of each arm)
     end_effectors: list[EndEffector] = dc.field(default_factory=list)
+    # the file exactly as written (Drake's strict parser, no pre-pass: nothing dropped or rewritten)
+    strict: bool = False
+    # joints held still: the robot's joint name -> its position (rad, m), welded there
+    lock: dict[str, float] = dc.field(default_factory=dict)
+    # a spacecraft composed by ffsm instead of one free-floating file: a bus and arms on it
+    bus: Optional[BusConfig] = None
+    arms: list[ArmConfig] = dc.field(default_factory=list)
+
+    def source(self) -> ModelSource:
+        """What the robot is built from (``ffsm.models.robot.ModelSource``)."""
+        composed = bool(self.arms) or self.bus is not None
+        if composed and self.url not in ("", MODEL_URL):
+            raise ParameterError("model.url", "is for a robot that is free-floating already; with model.bus and "
+                                 "model.arms leave it out", self.url)
+        if not composed and (not isinstance(self.url, str) or not self.url):
+            raise ParameterError("model.url", "must name a model file or a package:// or file:// URI", self.url)
+        bus = None if self.bus is None else BusSpec(self.bus.name, self.bus.mass, tuple(self.bus.inertia),
+                                                    tuple(self.bus.size), tuple(self.bus.visual_size))
+        arms = [ArmSpec(a.url, tuple(a.mount.xyz), tuple(a.mount.rpy), a.prefix) for a in self.arms]
+        return model_source("" if composed else self.url, self.packages, strict=self.strict, lock=self.lock,
+                            bus=bus, arms=arms)
 
 
 @dc.dataclass
@@ -123,17 +171,16 @@ class Scenario:
 
     # ------------------------------------------------------------------ rules
     def robot(self) -> RobotModel:
-        """The checked description of the scenario's model (``model.url``; cached)."""
-        if not isinstance(self.model.url, str) or not self.model.url:
-            raise ParameterError("model.url", "must name a model file or a package:// or file:// URI", self.model.url)
-        return load_robot(self.model.url, self.model.packages)
+        """The checked description of the scenario's model (``model.url``, or ``model.bus`` and
+        ``model.arms``; cached)."""
+        return load_robot(source=self.model.source())
 
     def end_effectors(self) -> list[tuple[str, tuple]]:
         """(body, point) of each end effector the replay draws (``model.end_effectors``)."""
         if self.model.end_effectors:
             return [(e.body, tuple(e.point)) for e in self.model.end_effectors]
         robot = self.robot()
-        if self.model.url == MODEL_URL:
+        if self.model.url == MODEL_URL and not robot.composed:
             return [PAPER_END_EFFECTOR]
         return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -395,6 +442,9 @@ def _resolve_paths(raw: dict, folder: Path) -> None:
             model["url"] = absolute(model["url"])
         if isinstance(model.get("packages"), dict):
             model["packages"] = {k: absolute(v) for k, v in model["packages"].items()}
+        if isinstance(model.get("arms"), list):
+            model["arms"] = [{**a, "url": absolute(a["url"])} if isinstance(a, dict) and isinstance(a.get("url"), str)
+                             and not is_url(a["url"]) else a for a in model["arms"]]
         raw["model"] = model
 
 
@@ -402,6 +452,13 @@ def _joints_of(raw: dict) -> int | None:
     """n of the raw scenario's model, when its model block is well formed (else the schema
     check that follows says what is wrong)."""
     model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
+    if any(k in model for k in ("bus", "arms", "lock", "strict")):
+        try:
+            check_raw("model.", model, ModelConfig)
+            config = yaml_load_typed(schema=ModelConfig, data=yaml_dump(model))
+        except Exception:
+            return None
+        return load_robot(source=config.source()).n
     url, packages = model.get("url", MODEL_URL), model.get("packages") or {}
     if not isinstance(url, str) or not isinstance(packages, dict) or \
             not all(isinstance(v, str) for v in packages.values()):

@@ -188,7 +188,7 @@ def check_momentum(plant, robot, rng) -> dict:
     H, _ = reduced_dynamics(plant, ctx)
     tau = rng.uniform(-1.0, 1.0, robot.n) * np.diag(H)    # about 1 rad/s² (m/s²) per joint
     plant.get_actuation_input_port().FixValue(ctx, robot.actuation_from_joints() @ tau)
-    bodies = [plant.GetBodyByName(b.name) for b in robot.bodies]
+    bodies = [robot.body(plant, b.name) for b in robot.bodies]
     L0, P0, _, _ = _momenta(plant, ctx, bodies)
     dL = dP = ang = lin = 0.0
     for t in np.linspace(MOMENTUM_T / 20, MOMENTUM_T, 20):

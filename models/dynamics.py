@@ -6,7 +6,10 @@ with n joints eliminate the base acceleration exactly: with M = [[Mb, Mbm], [Mbm
 
     H* = Mm − Mbmᵀ Mb⁻¹ Mbm,     c* = cm − Mbmᵀ Mb⁻¹ cb,     H* q̈ + c* = u + d.
 
-This holds for any base state (the base velocity enters c*).
+This holds for any base state (the base velocity enters c*). A joint's viscous damping (a
+model file's ``damping``) is a force D q̇ against the motion that Drake's bias term leaves out:
+c* here includes it (``bias = C v + D v``), and the armature (reflected rotor inertia) is
+in Drake's mass matrix already.
 """
 
 from __future__ import annotations
@@ -37,6 +40,16 @@ def schur_complement(M, bias):
     return H, c
 
 
+def damping_vector(plant: MultibodyPlant) -> np.ndarray | None:
+    """Each velocity's viscous damping (zeros for the base), or None when no joint has any."""
+    d = np.zeros(plant.num_velocities())
+    for i in plant.GetJointIndices():
+        j = plant.get_joint(i)
+        if j.num_velocities():
+            d[j.velocity_start():j.velocity_start() + j.num_velocities()] = j.default_damping_vector()
+    return d if d.any() else None
+
+
 def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray]:
     """H* and c* of eq. (3) at the state stored in ``context``.
 
@@ -52,9 +65,13 @@ def reduced_dynamics(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.nda
     H : ndarray (n, n)
         H* = Mm − Mbmᵀ Mb⁻¹ Mbm.
     c : ndarray (n,)
-        c* = cm − Mbmᵀ Mb⁻¹ cb.
+        c* = cm − Mbmᵀ Mb⁻¹ cb, the joints' damping included in cm.
     """
-    return schur_complement(plant.CalcMassMatrix(context), plant.CalcBiasTerm(context))
+    bias = plant.CalcBiasTerm(context)
+    d = damping_vector(plant)
+    if d is not None:
+        bias = bias + d * plant.GetVelocities(context)
+    return schur_complement(plant.CalcMassMatrix(context), bias)
 
 
 class ReducedDynamics:
@@ -65,13 +82,17 @@ class ReducedDynamics:
         self.plant = plant
         self.context = plant.CreateDefaultContext() if context is None else context
         self.n = plant.num_velocities() - 6
+        self._damping = damping_vector(plant)
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x = np.asarray(x, float)
         if not all_finite(x):  # an integrator's wild trial stage: Drake would abort
             return np.full((self.n, self.n), np.nan), np.full(self.n, np.nan)
         self.plant.SetPositionsAndVelocities(self.context, x)
-        return reduced_dynamics(self.plant, self.context)
+        bias = self.plant.CalcBiasTerm(self.context)
+        if self._damping is not None:
+            bias = bias + self._damping * x[self.plant.num_positions():]
+        return schur_complement(self.plant.CalcMassMatrix(self.context), bias)
 
 
 def system_momentum(plant: MultibodyPlant, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

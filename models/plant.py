@@ -74,7 +74,7 @@ def set_mass_scale(plant: MultibodyPlant, context, scale: float, robot: RobotMod
     names = [b.name for b in robot.bodies] if robot is not None else \
         [plant.get_body(i).name() for i in range(plant.num_bodies()) if i != plant.world_body().index()]
     for name in names:
-        body = plant.GetBodyByName(name)
+        body = robot.body(plant, name) if robot is not None else plant.GetBodyByName(name)
         M = body.default_spatial_inertia()
         if M.get_mass() <= 0.0:
             continue

@@ -32,13 +32,16 @@ import dataclasses as dc
 import functools
 import hashlib
 import math
+import tempfile
 from pathlib import Path
 
 import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
+from ffsm.models.compose import ArmSpec, BusSpec, add_bus, lock_joints, mount_arm
 from ffsm.models.errors import ParameterError
+from ffsm.models.parse import ModelReport, clean_file, original_names
 
 PACKAGE_NAME = "ffsm_models"
 MODEL_DIR = Path(__file__).resolve().parent
@@ -57,6 +60,10 @@ class JointInfo:
     child: str
     actuator: str             # the actuator that drives it
     units: str                # rad (revolute) or m (prismatic): its position, error and bound
+    instance: str = ""        # its Drake model instance (the robot's name may carry a prefix)
+    local: str = ""           # its name in the plant, inside that instance
+    damping: float = 0.0      # viscous damping, N m s/rad (N s/m)
+    reflected_inertia: float = 0.0   # armature: rotor inertia × gear ratio², kg m² (kg)
 
 
 @dc.dataclass(frozen=True)
@@ -66,6 +73,8 @@ class BodyInfo:
     com: tuple                # m, in the body frame
     inertia: tuple            # central rotational inertia (3x3, kg m^2, body axes)
     welded: bool              # joined to its parent by a weld (it may be massless)
+    instance: str = ""        # its Drake model instance
+    local: str = ""           # its name in the plant, inside that instance
 
 
 @dc.dataclass(frozen=True)
@@ -81,6 +90,19 @@ class RobotModel:
     added_actuators: bool
     leaves: tuple             # bodies with no child body: the end of each arm
     file_sha256: str | None   # of the model file (None when it cannot be read as one file)
+    source: "ModelSource" = None   # what it is built from (to build it again)
+    #: what the pre-pass dropped, modelled and refused (``ffsm.models.parse.ModelReport.as_dict``)
+    report: dict = dc.field(default_factory=dict, compare=False, hash=False)
+
+    @property
+    def composed(self) -> bool:
+        return self.source is not None and bool(self.source.arms)
+
+    def body(self, plant, name: str):
+        """The plant's body of the robot's body ``name``."""
+        b = next(b for b in self.bodies if b.name == name)
+        return plant.GetBodyByName(b.local or b.name, plant.GetModelInstanceByName(b.instance)) if b.instance \
+            else plant.GetBodyByName(b.name)
 
     @property
     def n(self) -> int:
@@ -127,6 +149,29 @@ class RobotModel:
         """Names of the entries of x = [q, v] (documents ``log.npz['x']``)."""
         return ([*BASE_Q_NAMES] + [f"q_{j}" for j in self.joint_names] + [*BASE_V_NAMES]
                 + [f"qdot_{j}" for j in self.joint_names])
+
+
+@dc.dataclass(frozen=True)
+class ModelSource:
+    """What a robot is built from: one file (``url``), or a bus with arms mounted on it
+    (``ffsm.models.compose``); joints held still (``lock``: (name, position) pairs); the
+    pre-pass skipped when ``strict`` (``ffsm.models.parse``)."""
+    url: str = ""
+    packages: tuple = ()
+    strict: bool = False
+    lock: tuple = ()
+    bus: BusSpec | None = None
+    arms: tuple = ()
+
+    def files(self) -> list:
+        return [model_file(u, self.packages) for u in ([a.url for a in self.arms] if self.arms else [self.url])]
+
+
+def model_source(url: str = "", packages=(), *, strict: bool = False, lock=(), bus=None, arms=()) -> ModelSource:
+    """A hashable ModelSource from plain values (``lock`` a mapping, ``arms`` ArmSpecs)."""
+    packages = tuple((str(k), str(v)) for k, v in (dict(packages) if packages else {}).items())
+    lock = tuple((str(k), v) for k, v in (dict(lock) if lock else {}).items())
+    return ModelSource(url or "", packages, bool(strict), lock, bus, tuple(arms))
 
 
 # ---------------------------------------------------------------------------- parsing
@@ -179,44 +224,62 @@ def _one_line(err) -> str:
     return " ".join(text.split())[:300]
 
 
-def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = True) -> list:
-    """Parses the model into ``plant`` (not finalised), strictly unless told; returns its model
-    instances."""
-    parser = Parser(plant)
+def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = True, field: str = FIELD,
+              scope: str = "", locked=(), prefix: str = "", report: ModelReport | None = None) -> list:
+    """Parses the model into ``plant`` (not finalised); returns every model instance it adds
+    (an SDFormat ``<include>`` adds one per included model), the file's own first.
+
+    With a ``report``, the file goes through the pre-pass first (``ffsm.models.parse``: what
+    does not change the dynamics dropped and listed in ``report``, every refusal raised at
+    once); Drake then parses strictly unless ``strict`` is False. ``scope`` prefixes the model
+    instances' names (two copies of one file in one plant)."""
+    parser = Parser(plant, scope) if scope else Parser(plant)
     if strict:
         parser.SetStrictParsing()
     _package_map(parser, url, packages)
+    first = plant.num_model_instances()
+    origin = {}
     try:
-        if is_url(url):
-            instances = parser.AddModelsFromUrl(url)
-        else:
-            path = Path(url)
-            if not path.is_file():
-                raise ParameterError(FIELD, "no such model file (a URDF, SDFormat or MJCF path, or a package:// "
-                                     "or file:// URI)", url)
-            instances = parser.AddModels(str(path))
+        path = model_file(url, packages)
+        if not is_url(url) and (path is None or not path.is_file()):
+            raise ParameterError(field, "no such model file (a URDF, SDFormat or MJCF path, or a package:// "
+                                 "or file:// URI)", url)
+        with tempfile.TemporaryDirectory(prefix="ffsm-model-") as workdir:
+            if report is not None and path is not None and path.is_file():
+                cleaned, found, origin = clean_file(path, Path(workdir), locked=locked, prefix=prefix)
+                found.raise_refused(field, url)
+                report.merge(found)
+                instances = parser.AddModels(str(cleaned))
+            elif is_url(url):
+                instances = parser.AddModelsFromUrl(url)
+            else:
+                instances = parser.AddModels(str(path))
     except ParameterError:
         raise
     except Exception as err:   # parse errors, unknown packages, strict warnings
-        raise ParameterError(FIELD, f"cannot load the model: {_one_line(err)}", url) from None
+        raise ParameterError(field, f"cannot load the model: {_one_line(original_names(str(err), origin))}",
+                             url) from None
     if not instances:
-        raise ParameterError(FIELD, "the file holds no model", url)
-    return list(instances)
+        raise ParameterError(field, "the file holds no model", url)
+    top = list(instances)
+    return top + [i for i in map(type(top[0]), range(first, plant.num_model_instances())) if i not in top]
 
 
 def _movable(joint) -> bool:
     return joint.num_velocities() > 0 and not joint.is_ephemeral()
 
 
-def build_plant(url: str, packages=(), *, gravity=(0.0, 0.0, 0.0)) -> tuple[MultibodyPlant, RobotModel]:
+def build_plant(url: str = "", packages=(), *, gravity=(0.0, 0.0, 0.0), source: ModelSource | None = None,
+                **options) -> tuple[MultibodyPlant, RobotModel]:
     """A finalised continuous plant of the model (time step 0, effort limits removed) and its
-    description; ParameterError (``model.url``) when the model breaks a rule. A file that
-    fails the strict parse is parsed once more leniently (Drake's warnings silenced), so
-    that a broken rule (a ball joint, say) is named as such rather than by the warning
-    Drake gives for it; the strict parser's message stands otherwise."""
-    packages = tuple((str(k), str(v)) for k, v in (dict(packages) if packages else {}).items())
+    description; ParameterError (``model.url``, ``model.arms``, ``model.lock``) when the model
+    breaks a rule. ``source`` (or ``options``: strict, lock, bus, arms of :func:`model_source`)
+    says what to build. A file that fails the strict parse is parsed once more leniently
+    (Drake's warnings silenced), so that a broken rule (a ball joint, say) is named as such
+    rather than by the warning Drake gives for it; the strict parser's message stands otherwise."""
+    source = source or model_source(url, packages, **options)
     try:
-        return _build(url, packages, gravity, strict=True)
+        return _build(source, gravity, drake_strict=True)
     except ParameterError as strict_error:
         if "cannot load the model" not in str(strict_error):
             raise
@@ -225,7 +288,7 @@ def build_plant(url: str, packages=(), *, gravity=(0.0, 0.0, 0.0)) -> tuple[Mult
         level = drake_log.level
         drake_log.setLevel(logging.CRITICAL)
         try:
-            _build(url, packages, gravity, strict=False)
+            _build(source, gravity, drake_strict=False)
         except ParameterError as rule:
             if "cannot load the model" not in str(rule):
                 raise rule from None
@@ -234,19 +297,73 @@ def build_plant(url: str, packages=(), *, gravity=(0.0, 0.0, 0.0)) -> tuple[Mult
         raise strict_error
 
 
-def _build(url, packages, gravity, *, strict: bool):
+def _prefixes(plant, instances, prefix: str) -> dict:
+    """The robot's name prefix of each model instance of one file: the file's own model keeps
+    ``prefix``; a model it includes adds its scoped name (``left::``, as SDFormat names it)."""
+    top = plant.GetModelInstanceName(instances[0])
+    out = {}
+    for i in instances:
+        name = plant.GetModelInstanceName(i)
+        out[i] = prefix if i == instances[0] else \
+            prefix + (name[len(top) + 2:] if name.startswith(top + "::") else name) + "::"
+    return out
+
+
+def add_robot(plant: MultibodyPlant, source: ModelSource, *, drake_strict: bool = True) \
+        -> tuple[list, dict, ModelReport]:
+    """The robot of ``source`` parsed (and composed, and its locked joints welded) into
+    ``plant``, not finalised: (its model instances, the name prefix of each, the pre-pass's
+    report). ``drake_strict``: Drake's parser turns warnings into errors."""
+    report = ModelReport()
+    locked = {name for name, _ in source.lock}
+    prefixes = {}
+    lenient = not source.strict
+    if source.arms or source.bus is not None:
+        if source.url:
+            raise ParameterError("model.url", "is for a robot that is free-floating already; with model.bus and "
+                                 "model.arms leave it out", source.url)
+        if source.bus is None or not source.arms:
+            raise ParameterError("model.bus" if source.bus is None else "model.arms",
+                                 "a composed spacecraft needs a bus (model.bus) and at least one arm (model.arms)")
+        bus_instance, bus_body = add_bus(plant, source.bus)
+        prefixes[bus_instance] = ""
+        for k, arm in enumerate(source.arms):
+            field = f"model.arms[{k}].url"
+            if not isinstance(arm.url, str) or not arm.url:
+                raise ParameterError(field, "must name an arm's model file", arm.url)
+            instances = add_model(plant, arm.url, source.packages, strict=drake_strict, field=field,
+                                  scope=f"arm{k}", locked=locked,
+                                  prefix=arm.prefix, report=report if lenient else None)
+            prefixes.update(_prefixes(plant, instances, arm.prefix))
+            mount_arm(plant, instances, bus_body, arm, f"model.arms[{k}]", report)
+    else:
+        instances = add_model(plant, source.url, source.packages, strict=drake_strict, locked=locked,
+                              report=report if lenient else None)
+        prefixes.update(_prefixes(plant, instances, ""))
+    if source.lock:
+        joints = {prefixes[plant.get_joint(i).model_instance()] + plant.get_joint(i).name(): plant.get_joint(i)
+                  for i in plant.GetJointIndices() if plant.get_joint(i).model_instance() in prefixes
+                  and _movable(plant.get_joint(i)) and plant.get_joint(i).num_velocities() < 6}
+        lock_joints(plant, joints, dict(source.lock), report)
+    return list(prefixes), prefixes, report
+
+
+def _build(source: ModelSource, gravity, *, drake_strict: bool):
     plant = MultibodyPlant(time_step=0.0)
-    instances = add_model(plant, url, packages, strict=strict)
+    field = "model.arms" if source.arms else FIELD
+    url = source.url
+    instances, prefixes, report = add_robot(plant, source, drake_strict=drake_strict)
     joints = [plant.get_joint(i) for i in plant.GetJointIndices()]
     for j in joints:
         if j.parent_body().index() == plant.world_body().index() and j.num_velocities() < 6:
-            raise ParameterError(FIELD, f"joint {j.name()!r} ({j.type_name()}) joins {j.child_body().name()!r} to "
+            raise ParameterError(field, f"joint {j.name()!r} ({j.type_name()}) joins {j.child_body().name()!r} to "
                                  "the world: a free-floating model has no joint to the world (its base is the one "
-                                 "body without a parent)", url)
+                                 "body without a parent; mount a fixed-base arm on a bus with model.bus and "
+                                 "model.arms)", url)
     movable = [j for j in joints if 0 < j.num_velocities() < 6]
     for j in movable:
         if j.type_name() not in JOINT_TYPES:
-            raise ParameterError(FIELD, f"joint {j.name()!r} is a {j.type_name()} joint: only revolute and prismatic "
+            raise ParameterError(field, f"joint {j.name()!r} is a {j.type_name()} joint: only revolute and prismatic "
                                  "joints (one degree of freedom) and welds are allowed", url)
     declared = plant.num_actuators()
     if declared == 0:
@@ -255,17 +372,28 @@ def _build(url, packages, gravity, *, strict: bool):
     plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, float))
     plant.Finalize()
     plant.RemoveAllJointActuatorEffortLimits()
-    return plant, describe(plant, instances, url, packages, added_actuators=declared == 0)
+    added = declared == 0 or "actuators added by ffsm" in report.modelled
+    return plant, describe(plant, instances, url, source.packages, added_actuators=added, prefixes=prefixes,
+                           source=source, report=report)
 
 
-def describe(plant, instances, url, packages, added_actuators: bool) -> RobotModel:
-    """Checks the finalised plant against the rules (module docstring); its RobotModel."""
+def describe(plant, instances, url, packages, added_actuators: bool, prefixes=None, source=None,
+             report: ModelReport | None = None) -> RobotModel:
+    """Checks the finalised plant against the rules (module docstring); its RobotModel. Every
+    model instance of ``instances`` is part of the robot, its names prefixed by ``prefixes``."""
+    FIELD = "model.arms" if source is not None and source.arms else globals()["FIELD"]
+    prefixes = prefixes or {i: "" for i in instances}
+
+    def name(element) -> str:
+        return prefixes.get(element.model_instance(), "") + element.name()
+
     floating = sorted(plant.GetFloatingBaseBodies())
     if not floating:
         raise ParameterError(FIELD, "has no floating base body: its root is welded or joined to the world (ffsm "
-                             "simulates a free-floating system; in MJCF give the base a <freejoint>)", url)
+                             "simulates a free-floating system; in MJCF give the base a <freejoint>; or mount a "
+                             "fixed-base arm on a bus with model.bus and model.arms)", url)
     if len(floating) > 1:
-        names = ", ".join(plant.get_body(b).name() for b in floating)
+        names = ", ".join(name(plant.get_body(b)) for b in floating)
         raise ParameterError(FIELD, f"has {len(floating)} floating bodies ({names}): one base, every other body "
                              "joined to it", url)
     base = plant.get_body(floating[0])
@@ -273,7 +401,7 @@ def describe(plant, instances, url, packages, added_actuators: bool) -> RobotMod
                       if plant.get_joint(i).child_body().index() == base.index())
     if base_joint.type_name() != "quaternion_floating" or base_joint.position_start() != 0 \
             or base_joint.velocity_start() != 0:
-        raise ParameterError(FIELD, f"the base {base.name()!r} must be a quaternion floating body whose state "
+        raise ParameterError(FIELD, f"the base {name(base)!r} must be a quaternion floating body whose state "
                              f"comes first (got a {base_joint.type_name()} joint)", url)
     joints = sorted((plant.get_joint(i) for i in plant.GetJointIndices() if _movable(plant.get_joint(i))),
                     key=lambda j: j.velocity_start())
@@ -289,10 +417,10 @@ def describe(plant, instances, url, packages, added_actuators: bool) -> RobotMod
     for k, j in enumerate(joints):
         cols = np.flatnonzero(B[k] != 0.0)
         if len(cols) == 0:
-            raise ParameterError(FIELD, f"joint {j.name()!r} has no actuator (declare one for every movable joint, "
-                                 "or none and ffsm adds them)", url)
+            raise ParameterError(FIELD, f"joint {name(j)!r} has no actuator (declare one for every movable joint, "
+                                 "or none and ffsm adds them; or hold it still with model.lock)", url)
         if len(cols) > 1 or B[k, cols[0]] != 1.0:
-            raise ParameterError(FIELD, f"joint {j.name()!r} must be driven by exactly one actuator", url)
+            raise ParameterError(FIELD, f"joint {name(j)!r} must be driven by exactly one actuator", url)
         actuator_of.append(int(cols[0]))
     if len(actuators) != n or len(set(actuator_of)) != n:
         raise ParameterError(FIELD, f"has {len(actuators)} actuators for {n} joints: one actuator per movable joint",
@@ -309,55 +437,73 @@ def describe(plant, instances, url, packages, added_actuators: bool) -> RobotMod
             com = M.get_com()
             central = M.Shift(com).CalcRotationalInertia()
             if not math.isfinite(mass) or mass < 0 or (mass <= 0 and not welded):
-                raise ParameterError(FIELD, f"body {body.name()!r} has no positive mass ({mass:g} kg; only a welded "
+                raise ParameterError(FIELD, f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded "
                                      "body may be massless)", url)
             if mass > 0 and not central.CouldBePhysicallyValid():
                 moments = np.linalg.eigvalsh(central.CopyToFullMatrix3())
-                raise ParameterError(FIELD, f"body {body.name()!r} has an inertia that violates the triangle "
+                raise ParameterError(FIELD, f"body {name(body)!r} has an inertia that violates the triangle "
                                      f"inequality (principal moments {', '.join(f'{m:.4g}' for m in moments)} kg m^2)",
                                      url)
-            bodies.append(BodyInfo(body.name(), mass, tuple(map(float, com)),
-                                   tuple(map(tuple, central.CopyToFullMatrix3().tolist())), welded))
+            bodies.append(BodyInfo(name(body), mass, tuple(map(float, com)),
+                                   tuple(map(tuple, central.CopyToFullMatrix3().tolist())), welded,
+                                   plant.GetModelInstanceName(body.model_instance()), body.name()))
             if joint is not None and joint.parent_body().index() != plant.world_body().index():
-                children.setdefault(joint.parent_body().name(), []).append(body.name())
-    bodies.sort(key=lambda b: b.name != base.name())
-    info = [JointInfo(j.name(), j.type_name(), tuple(map(float, j.revolute_axis() if j.type_name() == "revolute"
-                                                     else j.translation_axis())),
-                      j.parent_body().name(), j.child_body().name(), actuators[a].name(), JOINT_TYPES[j.type_name()])
+                children.setdefault(name(joint.parent_body()), []).append(name(body))
+    for what, names in (("body", [b.name for b in bodies]), ("joint", [name(j) for j in joints])):
+        twice = sorted({x for x in names if names.count(x) > 1})
+        if twice:
+            raise ParameterError(FIELD, f"two of its {what} names are {twice[0]!r}: give each arm its own prefix "
+                                 "(model.arms[i].prefix)", url)
+    bodies.sort(key=lambda b: b.name != name(base))
+    info = [JointInfo(name(j), j.type_name(), tuple(map(float, j.revolute_axis() if j.type_name() == "revolute"
+                                                        else j.translation_axis())),
+                      name(j.parent_body()), name(j.child_body()), name(actuators[a]), JOINT_TYPES[j.type_name()],
+                      plant.GetModelInstanceName(j.model_instance()), j.name(),
+                      float(j.default_damping_vector()[0]), float(actuators[a].default_reflected_inertia()))
             for j, a in zip(joints, actuator_of)]
-    leaves = tuple(b.name for b in bodies if b.name not in children and b.name != base.name())
-    path = model_file(url, packages)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest() if path is not None and path.is_file() else None
-    return RobotModel(url, packages, base.name(), tuple(info), tuple(bodies), tuple(actuator_of), added_actuators,
-                      leaves, digest)
+    leaves = tuple(b.name for b in bodies if b.name not in children and b.name != name(base))
+    files = source.files() if source is not None else [model_file(url, packages)]
+    if all(p is not None and p.is_file() for p in files):
+        digests = [hashlib.sha256(p.read_bytes()).hexdigest() for p in files]
+        digest = digests[0] if len(digests) == 1 else hashlib.sha256("".join(digests).encode()).hexdigest()
+    else:
+        digest = None
+    return RobotModel(url, packages, name(base), tuple(info), tuple(bodies), tuple(actuator_of), added_actuators,
+                      leaves, digest, source, (report or ModelReport()).as_dict())
 
 
 @functools.lru_cache(maxsize=32)
-def _cached(url: str, packages: tuple, stamp) -> RobotModel:
-    return build_plant(url, packages)[1]
+def _cached(source: ModelSource, stamp) -> RobotModel:
+    return build_plant(source=source)[1]
 
 
-def load_robot(url: str, packages=()) -> RobotModel:
-    """The checked description of a model (cached per file and its modification time).
+def load_robot(url: str = "", packages=(), *, source: ModelSource | None = None, **options) -> RobotModel:
+    """The checked description of a model (cached per source and its files' modification times).
 
     Parameters
     ----------
     url : str
-        The model file (a path or a ``package://`` / ``file://`` URI).
+        The model file (a path or a ``package://`` / ``file://`` URI); empty for a composed
+        spacecraft (``options`` bus and arms).
     packages : mapping, optional
         Package name → folder.
+    source : ModelSource, optional
+        What to build, instead of ``url``, ``packages`` and ``options``.
+    **options
+        ``strict``, ``lock``, ``bus``, ``arms`` of :func:`model_source`.
 
     Returns
     -------
     RobotModel
-        n, the joints (names, types, axes, units), the bodies, the state layout, the actuators.
+        n, the joints (names, types, axes, units, damping, armature), the bodies, the state
+        layout, the actuators, the pre-pass's report.
 
     Raises
     ------
     ParameterError
-        ``model.url``: a model that does not parse or breaks a rule, in one line.
+        ``model.url`` (``model.arms``, ``model.lock``): a model that does not parse or breaks
+        a rule, in one line.
     """
-    packages = tuple((str(k), str(v)) for k, v in (dict(packages) if packages else {}).items())
-    path = model_file(url, packages)
-    stamp = path.stat().st_mtime_ns if path is not None and path.is_file() else None
-    return _cached(url, packages, stamp)
+    source = source or model_source(url, packages, **options)
+    stamp = tuple(p.stat().st_mtime_ns if p is not None and p.is_file() else None for p in source.files())
+    return _cached(source, stamp)
