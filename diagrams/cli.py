@@ -215,8 +215,17 @@ def cmd_check_model(args) -> int:
         if not sep or not name or not folder:
             raise ParameterError("--package", "must be NAME=FOLDER", item)
         packages[name] = str(Path(folder).resolve())
-    url = args.model if args.model.startswith(("package://", "file://")) else str(Path(args.model).resolve())
-    report = check_model(url, packages, samples=args.samples, seed=args.seed)
+    from ffsm.models.robot import model_source
+    if Path(args.model).suffix in (".yaml", ".yml"):   # a scenario file: its model block
+        from ffsm.diagrams.scenario import model_config
+        config = model_config(args.model)
+        config.packages = {**config.packages, **packages}
+        config.strict = config.strict or args.strict
+        source = config.source()
+    else:
+        url = args.model if args.model.startswith(("package://", "file://")) else str(Path(args.model).resolve())
+        source = model_source(url, packages, strict=args.strict)
+    report = check_model(samples=args.samples, seed=args.seed, source=source)
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return EXIT_OK if report["status"] == "pass" else EXIT_FAILED
 
@@ -286,7 +295,10 @@ def make_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_list)
 
     p = sub.add_parser("check-model", help="check a robot model file: its rules, H*, Pinocchio, momentum")
-    p.add_argument("model", metavar="MODEL", help="a URDF, SDFormat or MJCF file, or a package:// or file:// URI")
+    p.add_argument("model", metavar="MODEL", help="a URDF, SDFormat or MJCF file, a package:// or file:// URI, or a "
+                   "scenario file (.yaml: its model block, e.g. a bus with arms)")
+    p.add_argument("--strict", action="store_true",
+                   help="parse the file as written (Drake's strict parser, no pre-pass; model.strict)")
     p.add_argument("--package", action="append", metavar="NAME=FOLDER",
                    help="map package NAME to FOLDER for package:// URIs (repeatable)")
     p.add_argument("--json", action="store_true", help="print the report as JSON (for scripts)")

@@ -387,6 +387,18 @@ def load_raw(name_or_path: str | Path, _seen=()) -> dict:
     return raw
 
 
+def model_config(path: str | Path) -> ModelConfig:
+    """The model block of a scenario file (its paths relative to the file), typed and checked
+    for unknown keys, without the rest of the scenario (``ffsm check-model SCENARIO``)."""
+    raw = load_raw(Path(path) if Path(path).is_file() else path)
+    model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
+    check_raw("model.", model, ModelConfig)
+    try:
+        return yaml_load_typed(schema=ModelConfig, data=yaml_dump(model))
+    except Exception as err:
+        raise ParameterError("model", str(err).splitlines()[0]) from None
+
+
 def load_scenario(name_or_path: str | Path = "healthy-proposed", overrides: dict[str, Any] | None = None) -> Scenario:
     """Loads and validates a scenario.
 

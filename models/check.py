@@ -57,14 +57,21 @@ def random_state(robot: RobotModel, rng, *, rates: bool = True) -> np.ndarray:
 
 
 def describe(robot: RobotModel) -> dict:
+    source = robot.source
     return {
         "url": robot.url, "base": robot.base, "n": robot.n, "added_actuators": robot.added_actuators,
+        **({"bus": source.bus.name, "arms": [{"url": a.url, "xyz": list(a.xyz), "rpy": list(a.rpy),
+                                              "prefix": a.prefix} for a in source.arms]} if robot.composed else {}),
+        "strict": bool(source.strict) if source is not None else True,
+        "lock": dict(source.lock) if source is not None else {},
         "joints": [{"name": j.name, "type": j.type, "axis": list(j.axis), "parent": j.parent, "child": j.child,
-                    "actuator": j.actuator, "units": j.units} for j in robot.joints],
+                    "actuator": j.actuator, "units": j.units, "damping": j.damping,
+                    "reflected_inertia": j.reflected_inertia} for j in robot.joints],
         "bodies": [{"name": b.name, "mass": b.mass, "com": list(b.com), "inertia": [list(r) for r in b.inertia],
                     "principal_moments": sorted(np.linalg.eigvalsh(np.array(b.inertia)).tolist()),
                     "welded": b.welded} for b in robot.bodies],
         "end_of_arms": list(robot.leaves), "state_layout": robot.state_layout(),
+        "model_report": robot.report,
     }
 
 
@@ -84,48 +91,121 @@ def check_spd(plant, robot, rng, samples: int) -> dict:
                               "about its own joint axis?)"})}
 
 
-def _pinocchio_model(robot: RobotModel):
-    path = model_file(robot.url, robot.packages)
-    if path is None or not path.is_file():
-        return None, "the model is no file Pinocchio can read"
+def _pin_file(path, free_flyer: bool):
+    import pinocchio as pin
     suffix = path.suffix.lower()
-    if suffix == ".sdf":
+    if suffix == ".urdf":
+        return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer()) if free_flyer else \
+            pin.buildModelFromUrdf(str(path))
+    if suffix in (".xml", ".mjcf"):
+        return pin.buildModelFromMJCF(str(path))
+    return None
+
+
+def _pin_prefixed(model, prefix: str):
+    """A Pinocchio model with ``prefix`` before its joint and frame names (two copies coexist)."""
+    for i in range(1, model.njoints):
+        model.names[i] = prefix + model.names[i]
+    for k in range(len(model.frames)):
+        f = model.frames[k]
+        f.name = prefix + f.name
+        model.frames[k] = f
+    return model
+
+
+def _pin_composed(robot: RobotModel, plant):
+    """The composed spacecraft built in Pinocchio from the same files: the bus on a free
+    flyer, each arm read by Pinocchio's own parser and appended at its mount."""
+    import pinocchio as pin
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    source = robot.source
+    bus = source.bus
+    model = pin.Model()
+    root = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "bus_root")
+    M = bus.spatial_inertia()
+    model.appendBodyToJoint(root, pin.Inertia(M.get_mass(), np.zeros(3), M.CalcRotationalInertia().CopyToFullMatrix3()),
+                            pin.SE3.Identity())
+    frame = model.addBodyFrame(bus.name, root, pin.SE3.Identity(), 0)
+    for arm in source.arms:
+        path = model_file(arm.url, source.packages)
+        arm_model = _pin_file(path, False) if path is not None and path.is_file() else None
+        if arm_model is None:
+            return None, f"Pinocchio reads URDF and MJCF arms, not {arm.url}"
+        mount = next(plant.get_joint(i) for i in plant.GetJointIndices()
+                     if plant.get_joint(i).name() == f"{arm.prefix}mount" and plant.get_joint(i).num_velocities() == 0)
+        arm_root = mount.child_body().name()
+        data = arm_model.createData()
+        pin.framesForwardKinematics(arm_model, data, pin.neutral(arm_model))
+        if not arm_model.existFrame(arm_root):
+            return None, f"Pinocchio has no frame {arm_root!r} in {arm.url}"
+        oMr = data.oMf[arm_model.getFrameId(arm_root)]
+        X = RigidTransform(RollPitchYaw(*arm.rpy), np.asarray(arm.xyz, float))
+        aMb = pin.SE3(X.rotation().matrix(), X.translation()) * oMr.inverse()
+        arm_model = _pin_prefixed(arm_model, arm.prefix)
+        model = pin.appendModel(model, arm_model, frame, aMb)
+        for j in range(1, arm_model.njoints):   # appendModel leaves the armature out
+            a, b = arm_model.joints[j], model.joints[model.getJointId(arm_model.names[j])]
+            model.armature[b.idx_v:b.idx_v + b.nv] = arm_model.armature[a.idx_v:a.idx_v + a.nv]
+    return model, None
+
+
+def _pinocchio_model(robot: RobotModel, plant=None):
+    path = model_file(robot.url, robot.packages) if not robot.composed else None
+    if not robot.composed and (path is None or not path.is_file()):
+        return None, "the model is no file Pinocchio can read"
+    if path is not None and path.suffix.lower() == ".sdf":
         return None, "Pinocchio from pip reads URDF and MJCF, not SDFormat"
     try:
         import pinocchio as pin
     except ImportError:
         return None, f"Pinocchio is not installed: {INSTALL_PIN}"
-    if suffix == ".urdf":
-        model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
-    elif suffix in (".xml", ".mjcf"):
-        model = pin.buildModelFromMJCF(str(path))
+    if robot.composed:
+        model, why = _pin_composed(robot, plant)
+        if model is None:
+            return None, why
     else:
-        return None, f"Pinocchio reads .urdf and MJCF .xml files, not {suffix}"
+        model = _pin_file(path, True)
+        if model is None:
+            return None, f"Pinocchio reads .urdf and MJCF .xml files, not {path.suffix.lower()}"
+    lock = dict(robot.source.lock) if robot.source is not None else {}
+    if lock:
+        missing = [name for name in lock if not model.existJointName(name)]
+        if missing:
+            return None, f"Pinocchio has no joint {missing[0]!r}"
+        q_ref = pin.neutral(model)
+        for name, value in lock.items():
+            j = model.joints[model.getJointId(name)]
+            q_ref[j.idx_q:j.idx_q + j.nq] = value if j.nq == 1 else (math.cos(value), math.sin(value))
+        model = pin.buildReducedModel(model, [model.getJointId(name) for name in lock], q_ref)
     model.gravity.linear = np.zeros(3)
     return model, None
 
 
 def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True) -> dict:
     """H* (and, unless ``accelerations`` is False, e.g. for a singular H*, the joint
-    accelerations) against Pinocchio's."""
+    accelerations) against Pinocchio's, Pinocchio reading the files itself: the armature
+    (rotor inertia) and the joint damping it reads are in its mass matrix and forces."""
     from pydrake.common.eigen_geometry import Quaternion
     from pydrake.math import RotationMatrix
 
-    model, why = _pinocchio_model(robot)
+    model, why = _pinocchio_model(robot, plant)
     if model is None:
         return {"status": "skipped", "why": why}
     import pinocchio as pin
     data = model.createData()
-    if model.nq != robot.nq or model.nv != robot.nv:
-        return {"status": "fail", "why": f"Pinocchio reads nq = {model.nq}, nv = {model.nv}; Drake {robot.nq}, "
-                f"{robot.nv}"}
     order = []   # Pinocchio's velocity index of each of Drake's joints, by name
     for name in robot.joint_names:
         if not model.existJointName(name):
             return {"status": "fail", "why": f"Pinocchio has no joint {name!r}"}
         order.append(model.joints[model.getJointId(name)].idx_v)
+    if model.nv != robot.nv:
+        return {"status": "fail", "why": f"Pinocchio reads nv = {model.nv}; Drake {robot.nv}"}
     order = np.array(order)
-    qorder = np.array([model.joints[model.getJointId(name)].idx_q for name in robot.joint_names])
+    qslots = [(model.joints[model.getJointId(name)].idx_q, model.joints[model.getJointId(name)].nq)
+              for name in robot.joint_names]   # a continuous joint is (cos, sin) in Pinocchio
+    armature = np.asarray(model.armature)[order]
+    damping = np.asarray(model.damping)
     ctx = plant.CreateDefaultContext()
     worst_H, worst_a = 0.0, 0.0
     for _ in range(samples):
@@ -137,7 +217,8 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
         nq = robot.nq
         qp = np.zeros(model.nq)
         qp[:3], qp[3:6], qp[6] = x[4:7], x[1:4], x[0]
-        qp[qorder] = x[7:nq]
+        for (iq, k), value in zip(qslots, x[7:nq]):
+            qp[iq:iq + k] = value if k == 1 else (math.cos(value), math.sin(value))
         vp = np.zeros(model.nv)
         vp[:3], vp[3:6] = R.T @ x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]   # base velocity in its own frame
         vp[order] = x[nq + 6:]
@@ -147,14 +228,15 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
         Hp = M[np.ix_(order, order)] - Mbm.T @ np.linalg.solve(Mb, Mbm)
         u = np.zeros(model.nv)
         u[order] = tau
-        a = pin.aba(model, data, qp, vp, u)[order]
+        a = pin.aba(model, data, qp, vp, u - damping * vp)[order]   # viscous damping: a force -D v
         worst_H = max(worst_H, float(np.abs(H - Hp).max() / np.abs(Hp).max()))
         if accelerations:
             qdd = np.linalg.solve(H, tau - c)
             worst_a = max(worst_a, float(np.abs(qdd - a).max() / max(np.abs(a).max(), 1e-12)))
     ok = worst_H < PIN_RTOL and (worst_a < PIN_RTOL if accelerations else True)
     return {"status": "pass" if ok else "fail", "samples": samples, "max_rel_diff_H_star": worst_H,
-            "max_rel_diff_joint_accelerations": worst_a if accelerations else None, "tolerance": PIN_RTOL}
+            "max_rel_diff_joint_accelerations": worst_a if accelerations else None, "tolerance": PIN_RTOL,
+            "armature": armature.tolist(), "damping": damping[order].tolist()}
 
 
 def _momenta(plant, ctx, bodies):
@@ -204,7 +286,7 @@ def check_momentum(plant, robot, rng) -> dict:
             "angular_drift_rel": rel_L, "linear_drift_rel": rel_P, "tolerance": MOMENTUM_RTOL}
 
 
-def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> dict:
+def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, source=None) -> dict:
     """The report of the module docstring (what ``ffsm check-model`` prints).
 
     Parameters
@@ -213,6 +295,9 @@ def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> di
         The model file.
     packages : mapping, optional
         Package name → folder.
+    source : ModelSource, optional
+        What to build instead of ``url`` (a composed spacecraft, locked joints, strict parsing:
+        ``ffsm.models.robot.model_source``).
     samples : int
         Random configurations and states per check.
     seed : int
@@ -229,7 +314,7 @@ def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> di
     ParameterError
         ``model.url``: a model that breaks the rules of ``ffsm.models.robot``.
     """
-    plant, robot = build_plant(url, packages)
+    plant, robot = build_plant(url, packages, source=source)
     rng = np.random.default_rng(seed)
     checks = {}
     for name, fn in (("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
@@ -247,20 +332,37 @@ def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> di
     return {"status": status, "model": describe(robot), "checks": checks}
 
 
+def format_model_report(model_report: dict, *, strict: bool = False) -> list[str]:
+    """The pre-pass's report (``ffsm.models.parse``) as lines: one heading per kind."""
+    if strict:
+        return ["  parsed strictly (model.strict): the file as written, nothing dropped"]
+    L = []
+    for title, part in (("dropped (no effect on this plant's dynamics)", "dropped"), ("modelled", "modelled")):
+        items = model_report.get(part) or {}
+        if items:
+            L.append(f"  {title}:")
+            L.extend(f"    {heading}: {'; '.join(entries)}" for heading, entries in items.items())
+    return L
+
+
 def format_report(report: dict) -> str:
     """The report as the lines ``ffsm check-model`` prints."""
     m = report["model"]
-    L = [f"model {m['url']}: base {m['base']}, n = {m['n']} joints"
+    what = f"model {m['url']}" if "arms" not in m else \
+        f"spacecraft: bus {m['bus']}, arms " + ", ".join(f"{a['url']} (prefix {a['prefix']!r})" for a in m["arms"])
+    L = [f"{what}: base {m['base']}, n = {m['n']} joints"
          + (" (no actuators declared: one added per joint, in joint order)" if m["added_actuators"] else "")]
     for j in m["joints"]:
+        extra = "".join(f", {k} {j[k]:g}" for k in ("damping", "reflected_inertia") if j.get(k))
         L.append(f"  joint {j['name']}: {j['type']} about {j['axis']} ({j['units']}), {j['parent']} -> {j['child']}, "
-                 f"actuator {j['actuator']}")
+                 f"actuator {j['actuator']}{extra}")
     for b in m["bodies"]:
         pm = ", ".join(f"{v:.4g}" for v in b["principal_moments"])
         L.append(f"  body {b['name']}: {b['mass']:.6g} kg, centre of mass {[round(v, 6) for v in b['com']]} m, "
                  f"principal moments {pm} kg m^2" + (" (welded)" if b["welded"] else ""))
     L.append(f"  masses > 0 (welded bodies may be massless) and inertias valid (triangle inequality): pass")
     L.append(f"  state: {m['state_layout']}")
+    L.extend(format_model_report(m.get("model_report") or {}, strict=m.get("strict", False)))
     c = report["checks"]
     s = c["H_star_spd"]
     if "samples" not in s:
@@ -276,9 +378,11 @@ def format_report(report: dict) -> str:
     else:
         acc = p["max_rel_diff_joint_accelerations"]
         acc = "not compared (H* singular)" if acc is None else f"{acc:.2g}"
+        physics = [f"{k} {v}" for k, v in (("armature", p.get("armature")), ("damping", p.get("damping")))
+                   if v and any(v)]
         L.append(f"H*, c* against Pinocchio at {p['samples']} random states: {p['status']} (largest relative "
                  f"difference: H* {p['max_rel_diff_H_star']:.2g}, joint accelerations {acc}; tolerance "
-                 f"{p['tolerance']:g})")
+                 f"{p['tolerance']:g})" + (f"; with Pinocchio's {', '.join(physics)}" if physics else ""))
     q = c["momentum"]
     if "why" in q:
         L.append(f"momentum under random joint torques: {q['status']} ({q['why']})")

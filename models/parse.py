@@ -183,11 +183,13 @@ class _Cleaner:
                     r.refused.append(f"joint {name!r} mimics {leader!r}: the continuous plant cannot couple joints; "
                                      f"hold it still with model.lock: {{{name}: <position>}}")
         for tr in root.iter("transmission"):
-            details = []
+            details = []   # what Drake would warn about or ignore and a reader might take as modelled
             for el in list(tr.iter()):
                 for sub in list(el):
-                    if sub.tag in ("hardwareInterface", "mechanicalReduction"):
-                        details.append(f"{sub.tag} {(sub.text or '').strip()}")
+                    text = (sub.text or "").strip()
+                    if sub.tag == "mechanicalReduction" and _num(text, 1.0) != 1.0 or \
+                            sub.tag == "hardwareInterface" and "Effort" not in text:
+                        details.append(f"{sub.tag} {text}")
                         el.remove(sub)
             if details:
                 r.drop("transmission hardware details", f"{prefix}{tr.get('name', '')}: {', '.join(details)}")

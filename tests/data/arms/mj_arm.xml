@@ -29,7 +29,7 @@
         <joint name="shoulder" range="-2.9 2.9"/>
         <inertial pos="0 0.01 0.15" mass="3" fullinertia="0.03 0.028 0.006 0.001 0 0.002"/>
         <geom class="visual" type="box" size="0.03 0.03 0.15" pos="0 0 0.15"/>
-        <body name="link2" pos="0 0 0.3" quat="0.7071068 0.7071068 0 0">
+        <body name="link2" pos="0 0 0.3" euler="1.5707963267948966 0 0">
           <joint name="elbow" range="-2.5 2.5"/>
           <inertial pos="0.12 0 0" mass="2" diaginertia="0.003 0.012 0.012"/>
           <geom class="visual" type="box" size="0.125 0.025 0.025" pos="0.12 0 0"/>
