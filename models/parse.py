@@ -81,7 +81,7 @@ class ModelReport:
         """One ParameterError naming every refused element, when there is any."""
         if self.refused:
             k = len(self.refused)
-            raise ParameterError(field, f"{k} element{'s' if k > 1 else ''} that change the dynamics cannot be "
+            raise ParameterError(field, f"{k} element{'s' if k > 1 else ''} that change{'' if k > 1 else 's'} the dynamics cannot be "
                                  f"modelled: " + "; ".join(self.refused), url)
 
 

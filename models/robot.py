@@ -309,6 +309,14 @@ def _prefixes(plant, instances, prefix: str) -> dict:
     return out
 
 
+def _no_couplings(plant, field: str, url: str) -> None:
+    """Drake's coupler constraints (a mimic joint, an equality) need a discrete plant: refused."""
+    if plant.num_constraints():
+        raise ParameterError(field, f"couples joints ({plant.num_constraints()} constraint(s): a mimic joint or an "
+                             "equality): ffsm's continuous plant cannot; hold the coupled joints still with "
+                             "model.lock (and leave model.strict off, so that the pre-pass drops their coupling)", url)
+
+
 def add_robot(plant: MultibodyPlant, source: ModelSource, *, drake_strict: bool = True) \
         -> tuple[list, dict, ModelReport]:
     """The robot of ``source`` parsed (and composed, and its locked joints welded) into
@@ -335,11 +343,13 @@ def add_robot(plant: MultibodyPlant, source: ModelSource, *, drake_strict: bool 
                                   scope=f"arm{k}", locked=locked,
                                   prefix=arm.prefix, report=report if lenient else None)
             prefixes.update(_prefixes(plant, instances, arm.prefix))
+            _no_couplings(plant, field, arm.url)
             mount_arm(plant, instances, bus_body, arm, f"model.arms[{k}]", report)
     else:
         instances = add_model(plant, source.url, source.packages, strict=drake_strict, locked=locked,
                               report=report if lenient else None)
         prefixes.update(_prefixes(plant, instances, ""))
+        _no_couplings(plant, FIELD, source.url)
     if source.lock:
         joints = {prefixes[plant.get_joint(i).model_instance()] + plant.get_joint(i).name(): plant.get_joint(i)
                   for i in plant.GetJointIndices() if plant.get_joint(i).model_instance() in prefixes
