@@ -48,7 +48,7 @@ class EndEffector:
 @dc.dataclass
 class BusConfig:
     """The spacecraft's bus (ffsm.models.compose): a rigid body at the root of the robot."""
-    name: str = "bus"
+    name: str = "bus"                   # the bus body's name (the robot's base)
     mass: float = 0.0                   # kg
     # about its centre of mass, in its frame: 3 principal moments or [ixx, iyy, izz, ixy, ixz, iyz]
     # (kg m^2); empty: a box of `size` with uniform density
@@ -87,20 +87,24 @@ class ModelConfig:
     strict: bool = False
     # joints held still: the robot's joint name -> its position (rad, m), welded there
     lock: dict[str, float] = dc.field(default_factory=dict)
-    # a spacecraft composed by ffsm instead of one free-floating file: a bus and arms on it
-    bus: Optional[BusConfig] = None
+    # the bus of a spacecraft composed by ffsm (with model.arms, instead of model.url)
+    bus: BusConfig = dc.field(default_factory=BusConfig)
+    # fixed-base arm files mounted on the bus (none: the robot is model.url)
     arms: list[ArmConfig] = dc.field(default_factory=list)
 
     def source(self) -> ModelSource:
         """What the robot is built from (``ffsm.models.robot.ModelSource``)."""
-        composed = bool(self.arms) or self.bus is not None
+        composed = bool(self.arms)
+        if not composed and self.bus != BusConfig():
+            raise ParameterError("model.bus", "is the bus of a spacecraft composed by ffsm: give model.arms too (or "
+                                 "leave model.bus out for model.url's robot)")
         if composed and self.url not in ("", MODEL_URL):
             raise ParameterError("model.url", "is for a robot that is free-floating already; with model.bus and "
                                  "model.arms leave it out", self.url)
         if not composed and (not isinstance(self.url, str) or not self.url):
             raise ParameterError("model.url", "must name a model file or a package:// or file:// URI", self.url)
-        bus = None if self.bus is None else BusSpec(self.bus.name, self.bus.mass, tuple(self.bus.inertia),
-                                                    tuple(self.bus.size), tuple(self.bus.visual_size))
+        bus = BusSpec(self.bus.name, self.bus.mass, tuple(self.bus.inertia), tuple(self.bus.size),
+                      tuple(self.bus.visual_size)) if composed else None
         arms = [ArmSpec(a.url, tuple(a.mount.xyz), tuple(a.mount.rpy), a.prefix) for a in self.arms]
         return model_source("" if composed else self.url, self.packages, strict=self.strict, lock=self.lock,
                             bus=bus, arms=arms)

@@ -255,3 +255,15 @@ def test_a_scenario_of_two_stock_arms_on_a_bus_runs_reports_and_replays(tmp_path
     assert "/drake/visualizer/bus/bus/bus/bus_box" in objects   # the bus's visual box
     for k in (0, 1):   # each arm's visual geometry, under its model instance's scope
         assert f"/drake/visualizer/arm{k}/ros_arm/link1/arm{k}/ros_arm/Box" in objects
+
+
+def test_the_papers_arm_composed_from_a_bus_and_a_fixed_base_file_is_the_papers_robot():
+    from ffsm.models.plant import MODEL_URL
+    config = model_config(ARMS / "paper-arm-on-bus.yaml")
+    names = [f"J{i}" for i in range(1, 8)]
+    for (M, C, H, c, a, _, _), (M0, C0, H0, c0, a0, _, _) in zip(
+            _dynamics(dict(bus=config.source().bus, arms=config.source().arms), names), _dynamics(MODEL_URL, names)):
+        assert_allclose(M, M0, rtol=0, atol=1e-12 * np.abs(M0).max())
+        assert_allclose(H, H0, rtol=0, atol=1e-12 * np.abs(H0).max())
+        assert_allclose(c, c0, rtol=0, atol=1e-12 * max(np.abs(c0).max(), 1.0))
+        assert_allclose(a, a0, rtol=0, atol=1e-12 * max(np.abs(a0).max(), 1.0))
