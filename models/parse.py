@@ -96,6 +96,11 @@ def _nums(text) -> list[float]:
     return [_num(v) for v in (text or "").split()]
 
 
+def _units(prismatic: bool) -> tuple[str, str]:
+    """The units of a joint's damping and armature."""
+    return ("N s/m", "kg") if prismatic else ("N m s/rad", "kg m^2")
+
+
 def _absolute(ref: str, folder: Path) -> str:
     """A relative file reference made absolute (URIs and absolute paths unchanged)."""
     if not ref or "://" in ref or os.path.isabs(ref):
@@ -172,7 +177,8 @@ class _Cleaner:
                         r.drop("zero joint friction", name)
                     del dyn.attrib["friction"]
                 if _num(dyn.get("damping")) != 0.0:
-                    r.model("joint damping", f"{name}: {_num(dyn.get('damping')):g} N m s/rad (or N s/m)")
+                    r.model("joint damping", f"{name}: {_num(dyn.get('damping')):g} "
+                            + _units(joint.get("type") == "prismatic")[0])
             mimic = joint.find("mimic")
             if mimic is not None:
                 leader = prefix + mimic.get("joint", "")
@@ -222,7 +228,8 @@ class _Cleaner:
                         r.drop("zero joint friction", name)
                     dyn.remove(el)
                 if _num(dyn.findtext("damping")) != 0.0:
-                    r.model("joint damping", f"{name}: {_num(dyn.findtext('damping')):g} N m s/rad (or N s/m)")
+                    r.model("joint damping", f"{name}: {_num(dyn.findtext('damping')):g} "
+                            + _units(joint.get("type") == "prismatic")[0])
         for inc in root.iter("include"):
             uri = inc.find("uri")
             if uri is None or not uri.text:
@@ -311,11 +318,12 @@ class _Cleaner:
                 if _num(a.get("stiffness")) != 0.0:
                     r.refused.append(f"joint {name!r} has a spring (stiffness {_num(a.get('stiffness')):g}), not "
                                      "modelled by ffsm")
+                slide = a.get("type") == "slide"
                 if _num(a.get("damping")) != 0.0:
-                    r.model("joint damping", f"{name}: {_num(a.get('damping')):g} N m s/rad (or N s/m)")
+                    r.model("joint damping", f"{name}: {_num(a.get('damping')):g} {_units(slide)[0]}")
                 if _num(a.get("armature")) != 0.0:
-                    r.model("armature (reflected rotor inertia)", f"{name}: {_num(a.get('armature')):g} kg m^2 "
-                            "(or kg)")
+                    r.model("armature (reflected rotor inertia)", f"{name}: {_num(a.get('armature')):g} "
+                            f"{_units(slide)[1]}")
         for el in root.iter():
             if el.tag == "joint":
                 el.attrib.pop("frictionloss", None)

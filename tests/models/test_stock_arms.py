@@ -51,7 +51,7 @@ def test_a_ros_urdf_on_a_bus_loads_with_what_it_dropped_under_one_heading_per_ki
         "left_finger_right_joint (mimics left_finger_left_joint)",
         "right_finger_right_joint (mimics right_finger_left_joint)"]
     assert dropped["welds to the world (replaced by the mount)"] == ["left_world_joint", "right_world_joint"]
-    assert modelled["joint damping"][0] == "left_shoulder: 0.5 N m s/rad (or N s/m)"
+    assert modelled["joint damping"][0] == "left_shoulder: 0.5 N m s/rad"
     assert len(modelled["locked joints"]) == 4 and robot.report["refused"] == []
     assert [j.damping for j in robot.joints] == [0.5, 0.3, 0.0, 0.5, 0.3, 0.0]
     assert robot.leaves == ("left_finger_left", "left_finger_right", "right_finger_left", "right_finger_right")
@@ -217,7 +217,7 @@ def test_check_model_reads_a_scenario_file_and_reports_under_headings(tmp_path, 
     assert main(["check-model", str(tmp_path / "sc.yaml"), "--samples", "2"]) == 0
     out = capsys.readouterr().out
     assert "  dropped (no effect on this plant's dynamics):\n" in out and "    lights: top\n" in out
-    assert "    armature (reflected rotor inertia): shoulder: 0.1 kg m^2 (or kg); " in out
+    assert "    armature (reflected rotor inertia): shoulder: 0.1 kg m^2; " in out
     assert "joint shoulder: revolute about [0.0, 0.0, 1.0] (rad), link0 -> link1, actuator shoulder_servo, damping 1, " \
            "reflected_inertia 0.1" in out
     assert "with Pinocchio's armature [0.1, 0.1, 0.02], damping [1.0, 1.0, 0.2]" in out
