@@ -40,8 +40,8 @@ def test_tutorials_execute(tmp_path):
         assert len(code) >= 3 and all(c.get("execution_count") for c in code), p.stem
 
 
-def test_the_three_tutorials_exist():
-    assert [p.stem for p in NOTEBOOKS] == ["first-run", "own-controller", "own-robot"]
+def test_the_tutorials_exist():
+    assert [p.stem for p in NOTEBOOKS] == ["first-run", "own-controller", "own-robot", "stock-arm"]
 
 
 def test_a_cell_that_raises_fails(tmp_path):
