@@ -122,7 +122,7 @@ class _Cleaner:
         return self.workdir / f"{self.count}_{path.name}"
 
     # ------------------------------------------------------------------ files
-    def clean(self, path: Path, prefix: str = "") -> Path:
+    def clean(self, path: Path, prefix: str = "", included: bool = False) -> Path:
         try:   # comments kept, so that the copy's line numbers are the file's where nothing was removed
             tree = ET.parse(path, ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
         except (ET.ParseError, OSError):
@@ -133,6 +133,8 @@ class _Cleaner:
             return path
         before = (len(self.report.dropped), sum(map(len, self.report.dropped.values())),
                   sum(map(len, self.report.modelled.values())))
+        if included and root.tag == "robot":   # the including model welds it: its own weld to the world goes
+            self.unweld_urdf(root, prefix)
         handler(root, path.parent, prefix, path)
         out = self.out_path(path)
         out.write_text(_head(path, root.tag) + ET.tostring(root, encoding="unicode") + "\n", encoding="utf-8")
@@ -142,6 +144,22 @@ class _Cleaner:
         return out
 
     # ------------------------------------------------------------------ URDF
+    def unweld_urdf(self, root, prefix: str) -> None:
+        """A URDF included by an SDFormat model: its ``world`` link and the welds to it removed
+        (Drake cannot scope them inside the including model, which places the arm itself)."""
+        for joint in list(root.findall("joint")):
+            parent = joint.find("parent")
+            if parent is not None and parent.get("link") == "world":
+                if joint.get("type") != "fixed":
+                    self.report.refused.append(f"joint {prefix + joint.get('name', '')!r} ({joint.get('type')}) "
+                                               "joins the arm to the world: an included arm is fixed-base")
+                    continue
+                self.report.drop("welds to the world (replaced by the mount)", prefix + joint.get("name", ""))
+                root.remove(joint)
+        for link in list(root.findall("link")):
+            if link.get("name") == "world":
+                root.remove(link)
+
     def urdf(self, root, folder: Path, prefix: str, path: Path) -> None:
         r = self.report
         for child in list(root):
@@ -240,7 +258,7 @@ class _Cleaner:
             if local is None or not local.is_file():
                 continue
             name = inc.findtext("name") or ""
-            uri.text = str(self.clean(local, prefix + (name + "::" if name else "")))
+            uri.text = str(self.clean(local, prefix + (name + "::" if name else ""), included=True))
 
     # ------------------------------------------------------------------ MJCF
     def mjcf(self, root, folder: Path, prefix: str, path: Path) -> None:

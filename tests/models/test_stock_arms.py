@@ -267,3 +267,32 @@ def test_the_papers_arm_composed_from_a_bus_and_a_fixed_base_file_is_the_papers_
         assert_allclose(H, H0, rtol=0, atol=1e-12 * np.abs(H0).max())
         assert_allclose(c, c0, rtol=0, atol=1e-12 * max(np.abs(c0).max(), 1.0))
         assert_allclose(a, a0, rtol=0, atol=1e-12 * max(np.abs(a0).max(), 1.0))
+
+
+def test_an_sdformat_include_of_a_ros_urdf_is_cleaned_too(tmp_path):
+    sdf = (ARMS / "bus_two_arms.sdf").read_text().replace("<uri>small_arm.urdf</uri>", f"<uri>{ROS}</uri>")
+    (tmp_path / "bus.sdf").write_text(sdf)
+    lock = {f"{s}::finger_{f}_joint": 0.0 for s in ("left", "right") for f in ("left", "right")}
+    robot = load_robot(str(tmp_path / "bus.sdf"), lock=lock)
+    assert robot.joint_names == [f"{s}::{j}" for s in ("left", "right") for j in ("shoulder", "elbow", "wrist")]
+    dropped = robot.report["dropped"]
+    assert dropped["welds to the world (replaced by the mount)"] == ["left::world_joint", "right::world_joint"]
+    assert dropped["safety controllers"] == ["left::shoulder", "left::elbow", "right::shoulder", "right::elbow"]
+    with pytest.raises(ParameterError, match="^model.url: 2 elements that change the dynamics cannot be modelled: "
+                       "joint 'left::finger_right_joint' mimics .*; joint 'right::finger_right_joint' mimics"):
+        load_robot(str(tmp_path / "bus.sdf"))
+
+
+def test_an_mjcf_equality_is_refused_unless_its_joints_are_locked(tmp_path):
+    text = Path(MJ).read_text().replace("<keyframe>", '<equality><joint name="couple" joint1="elbow" '
+                                        'joint2="wrist"/></equality>\n  <keyframe>')
+    shutil.copytree(ARMS / "meshes", tmp_path / "meshes")
+    (tmp_path / "coupled.xml").write_text(text)
+    arms = [ArmSpec(str(tmp_path / "coupled.xml"))]
+    with pytest.raises(ParameterError, match=r"<equality> joint couple couples elbow, wrist: the continuous plant "
+                       r"cannot couple joints; hold them still with model.lock: \{elbow: <position>, wrist: "):
+        load_robot(bus=CUBE, arms=arms)
+    robot = load_robot(bus=CUBE, arms=arms, lock={"elbow": 0.5, "wrist": 0.0})
+    assert robot.joint_names == ["shoulder"]
+    assert robot.report["dropped"]["equality constraints (their joints held by model.lock)"] == [
+        "joint couple (elbow, wrist)"]
