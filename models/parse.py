@@ -81,8 +81,8 @@ class ModelReport:
         """One ParameterError naming every refused element, when there is any."""
         if self.refused:
             k = len(self.refused)
-            raise ParameterError(field, f"{k} element{'s' if k > 1 else ''} that change{'' if k > 1 else 's'} the dynamics cannot be "
-                                 f"modelled: " + "; ".join(self.refused), url)
+            what = f"{k} elements that change" if k > 1 else "1 element that changes"
+            raise ParameterError(field, f"{what} the dynamics cannot be modelled: " + "; ".join(self.refused), url)
 
 
 def _num(text, default=0.0) -> float:
@@ -273,19 +273,23 @@ class _Cleaner:
                     del compiler.attrib[key]
             compiler.attrib.pop("texturedir", None)
         for child in list(root):
-            if child.tag in MJCF_DROP:
-                attrs = ", ".join(f"{k} {v}" for k, v in child.attrib.items()) or f"<{child.tag}>"
-                heading = MJCF_DROP[child.tag]
-                entries = [f"{k.get('name', k.tag)}" for k in child] if child.tag in ("keyframe", "sensor") else \
-                    [attrs if child.tag == "option" else f"<{child.tag}>"]
-                for e in entries:
-                    r.drop(heading, prefix + e if child.tag in ("keyframe", "sensor") else e)
-                root.remove(child)
+            if child.tag not in MJCF_DROP:
+                continue
+            if child.tag in ("keyframe", "sensor"):
+                entries = [prefix + (k.get("name") or k.tag) for k in child if isinstance(k.tag, str)]
+            elif child.tag == "option":
+                entries = [", ".join(f"{k} {v}" for k, v in child.attrib.items()) or "<option>"]
+            else:
+                entries = [f"<{child.tag}>"]
+            for entry in entries:
+                r.drop(MJCF_DROP[child.tag], entry)
+            root.remove(child)
         for parent in list(root.iter()):
             for child in list(parent):
                 kind = {"light": "lights", "camera": "cameras", "site": "sites"}.get(child.tag)
                 if kind is not None and parent.tag != "default":   # defaults: _strip_default
-                    r.drop(kind, prefix + (child.get("name") or f"unnamed {child.tag} in {parent.get('name', parent.tag)}"))
+                    where = parent.get("name", parent.tag)
+                    r.drop(kind, prefix + (child.get("name") or f"unnamed {child.tag} in {where}"))
                     parent.remove(child)
         for attach in root.iter("attach"):
             r.refused.append(f"<attach model={attach.get('model')!r}>: Drake's MJCF parser does not read it (the "

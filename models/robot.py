@@ -1,10 +1,15 @@
 """Any free-floating manipulator from its model file: parse it, check it, describe it.
 
 A model is a URDF, SDFormat or MJCF file, named by ``model.url``: a ``package://`` or
-``file://`` URI, or a file path. Drake's ``Parser`` reads it strictly (a warning is an
-error: Drake's lenient parser would replace, e.g., an inertia that violates the triangle
-inequality with a warning), with the package ``ffsm_models`` (this folder), the packages of
-``model.packages`` (name → folder) and a ``package.xml`` beside the model file.
+``file://`` URI, or a file path; or a bus with fixed-base arm files mounted on it
+(``model.bus``, ``model.arms``: ``ffsm.models.compose``); in either, ``model.lock`` welds
+joints at a position. A :class:`ModelSource` says which. Each file goes through the pre-pass
+of ``ffsm.models.parse`` (unless ``model.strict``), then Drake's ``Parser`` reads it strictly
+(a warning is an error: Drake's lenient parser would replace, e.g., an inertia that violates
+the triangle inequality with a warning), with the package ``ffsm_models`` (this folder), the
+packages of ``model.packages`` (name → folder) and a ``package.xml`` beside the model file.
+Every model instance a file adds (an SDFormat ``<include>``) is part of the robot; the
+robot's names carry an arm's ``prefix`` and SDFormat's scope (``left::shoulder``).
 
 The rules, checked on the finalized plant whatever the format (each failure is a one-line
 :class:`~ffsm.systems.params.ParameterError` naming ``model.url``):
@@ -39,7 +44,7 @@ import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
-from ffsm.models.compose import ArmSpec, BusSpec, add_bus, lock_joints, mount_arm
+from ffsm.models.compose import BusSpec, add_bus, lock_joints, mount_arm
 from ffsm.models.errors import ParameterError
 from ffsm.models.parse import ModelReport, clean_file, original_names
 

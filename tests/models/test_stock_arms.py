@@ -218,8 +218,8 @@ def test_check_model_reads_a_scenario_file_and_reports_under_headings(tmp_path, 
     out = capsys.readouterr().out
     assert "  dropped (no effect on this plant's dynamics):\n" in out and "    lights: top\n" in out
     assert "    armature (reflected rotor inertia): shoulder: 0.1 kg m^2; " in out
-    assert "joint shoulder: revolute about [0.0, 0.0, 1.0] (rad), link0 -> link1, actuator shoulder_servo, damping 1, " \
-           "reflected_inertia 0.1" in out
+    assert "joint shoulder: revolute about [0.0, 0.0, 1.0] (rad), link0 -> link1, actuator shoulder_servo, " \
+           "damping 1, reflected_inertia 0.1" in out
     assert "with Pinocchio's armature [0.1, 0.1, 0.02], damping [1.0, 1.0, 0.2]" in out
     assert main(["check-model", str(tmp_path / "sc.yaml"), "--json", "--samples", "2"]) == 0
     report = json.loads(capsys.readouterr().out)
