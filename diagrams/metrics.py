@@ -28,7 +28,7 @@ SAMPLE_1MS = 1e-3
 #: values: ``name``, ``name_j1`` … ``name_j<n>`` or ``name_max``), and the keys of the
 #: ``simulator`` and ``invariants`` blocks (``simulator.steps``). The other keys (RUN_KEYS:
 #: scenario, controller, versions, failure, schema_version, the model's joints and their units,
-#: and u_max, the scenario's limits) describe the run and are no summary column. Tested against
+#: its pre-pass's report, and u_max, the scenario's limits) describe the run and are no summary column. Tested against
 #: a run's file.
 SCALAR_METRICS = ("horizon_s", "t_end_s", "samples", "bound_held", "first_violation_t", "time_outside_s",
                   "max_abs_z_any_step", "excursions_any_step", "first_excursion_start_t", "first_excursion_end_t",
@@ -46,7 +46,7 @@ NESTED_METRICS = {
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
                    "base_position_drift_m")}
 RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
-            "joint_units")
+            "joint_units", "model_report")
 
 
 def is_metric_name(name: str) -> bool:
