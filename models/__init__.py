@@ -1,5 +1,6 @@
 """Free-floating manipulators: any model file checked and described (``robot``), plant
-builders and the paper's 7-DOF arm (``plant``), reduced dynamics H*, c* (``dynamics``), the
+builders and the paper's 7-DOF arm (``plant``), the pre-pass over a model file (``parse``), a
+bus with stock arms (``compose``), reduced dynamics H*, c* (``dynamics``), the
 model check of ``ffsm check-model`` (``check``)."""
 
 from ffsm.models.plant import (  # noqa: F401
@@ -7,7 +8,8 @@ from ffsm.models.plant import (  # noqa: F401
     add_manipulator, initial_state, make_plant, make_nominal_plant,
     package_map_dir, set_mass_scale, state_layout,
 )
-from ffsm.models.robot import RobotModel, build_plant, load_robot  # noqa: F401
+from ffsm.models.robot import ModelSource, RobotModel, add_robot, build_plant, load_robot, model_source  # noqa: F401
+from ffsm.models.compose import ArmSpec, BusSpec  # noqa: F401
 from ffsm.models.dynamics import (  # noqa: F401
     ReducedDynamics, reduced_dynamics, system_momentum,
 )

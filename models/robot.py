@@ -389,14 +389,14 @@ def _build(source: ModelSource, gravity, *, drake_strict: bool):
     plant.RemoveAllJointActuatorEffortLimits()
     added = declared == 0 or "actuators added by ffsm" in report.modelled
     return plant, describe(plant, instances, url, source.packages, added_actuators=added, prefixes=prefixes,
-                           source=source, report=report)
+                           source=source, report=report, field=field)
 
 
 def describe(plant, instances, url, packages, added_actuators: bool, prefixes=None, source=None,
-             report: ModelReport | None = None) -> RobotModel:
+             report: ModelReport | None = None, field: str = FIELD) -> RobotModel:
     """Checks the finalised plant against the rules (module docstring); its RobotModel. Every
-    model instance of ``instances`` is part of the robot, its names prefixed by ``prefixes``."""
-    FIELD = "model.arms" if source is not None and source.arms else globals()["FIELD"]
+    model instance of ``instances`` is part of the robot, its names prefixed by ``prefixes``;
+    a broken rule is a ParameterError naming ``field``."""
     prefixes = prefixes or {i: "" for i in instances}
 
     def name(element) -> str:
@@ -404,41 +404,41 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
 
     floating = sorted(plant.GetFloatingBaseBodies())
     if not floating:
-        raise ParameterError(FIELD, "has no floating base body: its root is welded or joined to the world (ffsm "
+        raise ParameterError(field, "has no floating base body: its root is welded or joined to the world (ffsm "
                              "simulates a free-floating system; in MJCF give the base a <freejoint>; or mount a "
                              "fixed-base arm on a bus with model.bus and model.arms)", url)
     if len(floating) > 1:
         names = ", ".join(name(plant.get_body(b)) for b in floating)
-        raise ParameterError(FIELD, f"has {len(floating)} floating bodies ({names}): one base, every other body "
+        raise ParameterError(field, f"has {len(floating)} floating bodies ({names}): one base, every other body "
                              "joined to it", url)
     base = plant.get_body(floating[0])
     base_joint = next(plant.get_joint(i) for i in plant.GetJointIndices()
                       if plant.get_joint(i).child_body().index() == base.index())
     if base_joint.type_name() != "quaternion_floating" or base_joint.position_start() != 0 \
             or base_joint.velocity_start() != 0:
-        raise ParameterError(FIELD, f"the base {name(base)!r} must be a quaternion floating body whose state "
+        raise ParameterError(field, f"the base {name(base)!r} must be a quaternion floating body whose state "
                              f"comes first (got a {base_joint.type_name()} joint)", url)
     joints = sorted((plant.get_joint(i) for i in plant.GetJointIndices() if _movable(plant.get_joint(i))),
                     key=lambda j: j.velocity_start())
     if not joints:
-        raise ParameterError(FIELD, "has no movable joint (n >= 1 revolute or prismatic joints needed)", url)
+        raise ParameterError(field, "has no movable joint (n >= 1 revolute or prismatic joints needed)", url)
     n = len(joints)
     if plant.num_positions() != 7 + n or plant.num_velocities() != 6 + n or \
             [j.velocity_start() for j in joints] != list(range(6, 6 + n)):
-        raise ParameterError(FIELD, "its state is not [base (7 + 6), one entry per joint]", url)
+        raise ParameterError(field, "its state is not [base (7 + 6), one entry per joint]", url)
     B = plant.MakeActuationMatrix()[6:, :]
     actuators = [plant.get_joint_actuator(a) for a in plant.GetJointActuatorIndices()]
     actuator_of = []
     for k, j in enumerate(joints):
         cols = np.flatnonzero(B[k] != 0.0)
         if len(cols) == 0:
-            raise ParameterError(FIELD, f"joint {name(j)!r} has no actuator (declare one for every movable joint, "
+            raise ParameterError(field, f"joint {name(j)!r} has no actuator (declare one for every movable joint, "
                                  "or none and ffsm adds them; or hold it still with model.lock)", url)
         if len(cols) > 1 or B[k, cols[0]] != 1.0:
-            raise ParameterError(FIELD, f"joint {name(j)!r} must be driven by exactly one actuator", url)
+            raise ParameterError(field, f"joint {name(j)!r} must be driven by exactly one actuator", url)
         actuator_of.append(int(cols[0]))
     if len(actuators) != n or len(set(actuator_of)) != n:
-        raise ParameterError(FIELD, f"has {len(actuators)} actuators for {n} joints: one actuator per movable joint",
+        raise ParameterError(field, f"has {len(actuators)} actuators for {n} joints: one actuator per movable joint",
                              url)
     bodies, children = [], {}
     mobilizer = {plant.get_joint(i).child_body().index(): plant.get_joint(i) for i in plant.GetJointIndices()}
@@ -452,11 +452,11 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
             com = M.get_com()
             central = M.Shift(com).CalcRotationalInertia()
             if not math.isfinite(mass) or mass < 0 or (mass <= 0 and not welded):
-                raise ParameterError(FIELD, f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded "
+                raise ParameterError(field, f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded "
                                      "body may be massless)", url)
             if mass > 0 and not central.CouldBePhysicallyValid():
                 moments = np.linalg.eigvalsh(central.CopyToFullMatrix3())
-                raise ParameterError(FIELD, f"body {name(body)!r} has an inertia that violates the triangle "
+                raise ParameterError(field, f"body {name(body)!r} has an inertia that violates the triangle "
                                      f"inequality (principal moments {', '.join(f'{m:.4g}' for m in moments)} kg m^2)",
                                      url)
             bodies.append(BodyInfo(name(body), mass, tuple(map(float, com)),
@@ -467,7 +467,7 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
     for what, names in (("body", [b.name for b in bodies]), ("joint", [name(j) for j in joints])):
         twice = sorted({x for x in names if names.count(x) > 1})
         if twice:
-            raise ParameterError(FIELD, f"two of its {what} names are {twice[0]!r}: give each arm its own prefix "
+            raise ParameterError(field, f"two of its {what} names are {twice[0]!r}: give each arm its own prefix "
                                  "(model.arms[i].prefix)", url)
     bodies.sort(key=lambda b: b.name != name(base))
     info = [JointInfo(name(j), j.type_name(), tuple(map(float, j.revolute_axis() if j.type_name() == "revolute"
