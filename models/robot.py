@@ -270,6 +270,14 @@ def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = Tr
     return top + [i for i in map(type(top[0]), range(first, plant.num_model_instances())) if i not in top]
 
 
+def raise_problems(field: str, problems: list, url) -> None:
+    """Every broken rule of a model in one ParameterError (when there is any)."""
+    if len(problems) == 1:
+        raise ParameterError(field, problems[0], url)
+    if problems:
+        raise ParameterError(field, f"{len(problems)} problems: " + "; ".join(problems), url)
+
+
 def _movable(joint) -> bool:
     return joint.num_velocities() > 0 and not joint.is_ephemeral()
 
@@ -369,17 +377,21 @@ def _build(source: ModelSource, gravity, *, drake_strict: bool):
     url = source.url
     instances, prefixes, report = add_robot(plant, source, drake_strict=drake_strict)
     joints = [plant.get_joint(i) for i in plant.GetJointIndices()]
+
+    def name(element) -> str:
+        return prefixes.get(element.model_instance(), "") + element.name()
+    problems = []
     for j in joints:
         if j.parent_body().index() == plant.world_body().index() and j.num_velocities() < 6:
-            raise ParameterError(field, f"joint {j.name()!r} ({j.type_name()}) joins {j.child_body().name()!r} to "
-                                 "the world: a free-floating model has no joint to the world (its base is the one "
-                                 "body without a parent; mount a fixed-base arm on a bus with model.bus and "
-                                 "model.arms)", url)
+            problems.append(f"joint {name(j)!r} ({j.type_name()}) joins {name(j.child_body())!r} to the world: a "
+                            "free-floating model has no joint to the world (its base is the one body without a "
+                            "parent; mount a fixed-base arm on a bus with model.bus and model.arms)")
     movable = [j for j in joints if 0 < j.num_velocities() < 6]
     for j in movable:
         if j.type_name() not in JOINT_TYPES:
-            raise ParameterError(field, f"joint {j.name()!r} is a {j.type_name()} joint: only revolute and prismatic "
-                                 "joints (one degree of freedom) and welds are allowed", url)
+            problems.append(f"joint {name(j)!r} is a {j.type_name()} joint: only revolute and prismatic joints (one "
+                            "degree of freedom) and welds are allowed")
+    raise_problems(field, problems, url)
     declared = plant.num_actuators()
     if declared == 0:
         for j in movable:
@@ -428,15 +440,17 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
         raise ParameterError(field, "its state is not [base (7 + 6), one entry per joint]", url)
     B = plant.MakeActuationMatrix()[6:, :]
     actuators = [plant.get_joint_actuator(a) for a in plant.GetJointActuatorIndices()]
-    actuator_of = []
+    actuator_of, problems = [], []
     for k, j in enumerate(joints):
         cols = np.flatnonzero(B[k] != 0.0)
         if len(cols) == 0:
-            raise ParameterError(field, f"joint {name(j)!r} has no actuator (declare one for every movable joint, "
-                                 "or none and ffsm adds them; or hold it still with model.lock)", url)
-        if len(cols) > 1 or B[k, cols[0]] != 1.0:
-            raise ParameterError(field, f"joint {name(j)!r} must be driven by exactly one actuator", url)
-        actuator_of.append(int(cols[0]))
+            problems.append(f"joint {name(j)!r} has no actuator (declare one for every movable joint, or none and "
+                            "ffsm adds them; or hold it still with model.lock)")
+        elif len(cols) > 1 or B[k, cols[0]] != 1.0:
+            problems.append(f"joint {name(j)!r} must be driven by exactly one actuator")
+        else:
+            actuator_of.append(int(cols[0]))
+    raise_problems(field, problems, url)
     if len(actuators) != n or len(set(actuator_of)) != n:
         raise ParameterError(field, f"has {len(actuators)} actuators for {n} joints: one actuator per movable joint",
                              url)
@@ -452,18 +466,18 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
             com = M.get_com()
             central = M.Shift(com).CalcRotationalInertia()
             if not math.isfinite(mass) or mass < 0 or (mass <= 0 and not welded):
-                raise ParameterError(field, f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded "
-                                     "body may be massless)", url)
-            if mass > 0 and not central.CouldBePhysicallyValid():
+                problems.append(f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded body may be "
+                                "massless)")
+            elif mass > 0 and not central.CouldBePhysicallyValid():
                 moments = np.linalg.eigvalsh(central.CopyToFullMatrix3())
-                raise ParameterError(field, f"body {name(body)!r} has an inertia that violates the triangle "
-                                     f"inequality (principal moments {', '.join(f'{m:.4g}' for m in moments)} kg m^2)",
-                                     url)
+                problems.append(f"body {name(body)!r} has an inertia that violates the triangle inequality "
+                                f"(principal moments {', '.join(f'{m:.4g}' for m in moments)} kg m^2)")
             bodies.append(BodyInfo(name(body), mass, tuple(map(float, com)),
                                    tuple(map(tuple, central.CopyToFullMatrix3().tolist())), welded,
                                    plant.GetModelInstanceName(body.model_instance()), body.name()))
             if joint is not None and joint.parent_body().index() != plant.world_body().index():
                 children.setdefault(name(joint.parent_body()), []).append(name(body))
+    raise_problems(field, problems, url)
     for what, names in (("body", [b.name for b in bodies]), ("joint", [name(j) for j in joints])):
         twice = sorted({x for x in names if names.count(x) > 1})
         if twice:

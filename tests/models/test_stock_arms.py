@@ -296,3 +296,13 @@ def test_an_mjcf_equality_is_refused_unless_its_joints_are_locked(tmp_path):
     assert robot.joint_names == ["shoulder"]
     assert robot.report["dropped"]["equality constraints (their joints held by model.lock)"] == [
         "joint couple (elbow, wrist)"]
+
+
+def test_every_broken_rule_of_a_model_in_one_message(tmp_path):
+    text = (Path(SMALL).read_text().replace('<mass value="3"/>', '<mass value="0"/>')
+            .replace('<mass value="2"/>', '<mass value="0"/>'))
+    (tmp_path / "two_massless.urdf").write_text(text)
+    with pytest.raises(ParameterError) as err:
+        load_robot(bus=CUBE, arms=[ArmSpec(str(tmp_path / "two_massless.urdf"), prefix="a_")])
+    assert str(err.value).startswith("model.arms: 2 problems: body 'a_upper' has no positive mass (0 kg; only a "
+                                     "welded body may be massless); body 'a_fore' has no positive mass")
