@@ -299,8 +299,10 @@ def test_an_mjcf_equality_is_refused_unless_its_joints_are_locked(tmp_path):
 
 
 def test_every_broken_rule_of_a_model_in_one_message(tmp_path):
-    text = (Path(SMALL).read_text().replace('<mass value="3"/>', '<mass value="0"/>')
-            .replace('<mass value="2"/>', '<mass value="0"/>'))
+    import re
+    massless = '<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>'
+    text = re.sub(r'(<link name="(upper|fore)">\s*)<inertial>.*?</inertial>', lambda m: m.group(1) + massless,
+                  Path(SMALL).read_text(), flags=re.S)
     (tmp_path / "two_massless.urdf").write_text(text)
     with pytest.raises(ParameterError) as err:
         load_robot(bus=CUBE, arms=[ArmSpec(str(tmp_path / "two_massless.urdf"), prefix="a_")])
