@@ -87,7 +87,7 @@ def test_an_mjcf_arm_loads_with_its_servos_as_torque_actuators_and_its_armature(
     dropped, modelled = robot.report["dropped"], robot.report["modelled"]
     assert dropped["MJCF simulator options"] == ["integrator implicitfast, timestep 0.002"]
     assert dropped["lights"] == ["top"] and dropped["cameras"] == ["overview"] and dropped["sites"] == ["tool"]
-    assert dropped["keyframes"] == ["home"] and dropped["meshes Drake's MJCF parser cannot read"] == ["link0.stl"]
+    assert dropped["keyframes"] == ["home"] and modelled["STL meshes read as OBJ"] == ["link0.stl"]
     assert dropped["welds to the world (replaced by the mount)"] == ["world_welds_to_link0"]
     servos = modelled["servo actuators as torque actuators"]
     assert servos[0].startswith("shoulder_servo (general): a torque actuator on shoulder, gear 1; its servo "
@@ -308,3 +308,17 @@ def test_every_broken_rule_of_a_model_in_one_message(tmp_path):
         load_robot(bus=CUBE, arms=[ArmSpec(str(tmp_path / "two_massless.urdf"), prefix="a_")])
     assert str(err.value).startswith("model.arms: 2 problems: body 'a_upper' has no positive mass (0 kg; only a "
                                      "welded body may be massless); body 'a_fore' has no positive mass")
+
+
+def test_an_stl_mesh_is_read_as_obj_and_gives_its_body_the_inertia_of_its_volume(tmp_path):
+    (tmp_path / "blob.xml").write_text(
+        f'<mujoco model="blob"><asset><mesh name="tetra" file="{ARMS / "meshes" / "link0.stl"}"/></asset>'
+        '<worldbody><body name="root"><inertial pos="0 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>'
+        '<body name="blob"><joint name="j" axis="0 0 1"/><geom type="mesh" mesh="tetra" density="1000"/>'
+        '</body></body></worldbody></mujoco>')
+    robot = load_robot(bus=CUBE, arms=[ArmSpec(str(tmp_path / "blob.xml"))])
+    assert robot.report["modelled"]["STL meshes read as OBJ"] == ["link0.stl"]
+    blob = next(b for b in robot.bodies if b.name == "blob")
+    # a tetrahedron with legs a = 0.1 m: volume a^3/6, centroid a/4 on each axis (by hand)
+    assert blob.mass == pytest.approx(1000 * 0.1 ** 3 / 6, rel=1e-6)
+    assert_allclose(blob.com, [0.025, 0.025, 0.025], rtol=1e-6)
