@@ -74,6 +74,7 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     controller = builder.AddSystem(construct(kind, scenario.controller_params(kind), nominal=nominal,
                                              sample_period=scenario.controller.sample_period,
                                              compute_delay=scenario.controller.compute_delay))
+    controller.joint_names = list(robot.joint_names)   # the robot's names: an arm's prefix, SDFormat's scope
     traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory, n=n))
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound, n))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max, n=n))

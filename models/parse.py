@@ -37,6 +37,7 @@ DROPPED = ("collision geometry", "safety controllers", "calibrations", "zero joi
            "sites", "keyframes", "sensors", "contact settings", "meshes Drake's MJCF parser cannot read",
            "world geometry", "textures", "mimic joints (held by model.lock)",
            "equality constraints (their joints held by model.lock)", "tendons (their joints held by model.lock)",
+           "actuators of held joints",
            "welds to the world (replaced by the mount)", "other elements")
 #: the headings of modelled elements
 MODELLED = ("joint damping", "armature (reflected rotor inertia)", "servo actuators as torque actuators",
@@ -354,6 +355,7 @@ class _Cleaner:
             if el.tag == "joint":
                 el.attrib.pop("frictionloss", None)
         # equality constraints and tendons: dropped when every joint they couple is locked
+        held_tendons = set()
         for tag in ("equality", "tendon"):
             block = root.find(tag)
             if block is None:
@@ -363,6 +365,8 @@ class _Cleaner:
                     [prefix + j.get("joint") for j in el.findall("joint") if j.get("joint")]
                 label = f"{el.tag} {el.get('name') or '(unnamed)'}"
                 if names and all(n in self.locked for n in names):
+                    if tag == "tendon" and el.get("name"):
+                        held_tendons.add(el.get("name"))
                     r.drop(f"{'equality constraints' if tag == 'equality' else 'tendons'} (their joints held by "
                            "model.lock)", f"{prefix}{label} ({', '.join(names)})")
                 else:
@@ -378,6 +382,10 @@ class _Cleaner:
         if block is not None:
             for act in list(block):
                 label = prefix + (act.get("name") or f"unnamed {act.tag}")
+                if act.get("tendon") in held_tendons:   # a gripper's tendon, its joints locked
+                    r.drop("actuators of held joints", f"{label} (on tendon {act.get('tendon')})")
+                    block.remove(act)
+                    continue
                 if act.tag in MJCF_REFUSED_ACTUATORS or not act.get("joint"):
                     target = next((k for k in ("tendon", "site", "body", "jointinparent") if act.get(k)), None)
                     r.refused.append(f"actuator {label!r} ({act.tag}" + (f" on {target} {act.get(target)!r}" if target

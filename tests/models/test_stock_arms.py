@@ -241,7 +241,10 @@ def test_a_scenario_of_two_stock_arms_on_a_bus_runs_reports_and_replays(tmp_path
         "controller: {proposed: {K1: 1.5, K2: 1.0, Gamma4: 2.0}}\n"
         "trajectory: {offset: [0.2, 0.5, 0.0, -0.2, 0.5, 0.0], amplitude: [[0.1, 0, 0], [0.1, 0, 0], [0.1, 0, 0], "
         "[0.1, 0, 0], [0.1, 0, 0], [0.1, 0, 0]]}\nhorizon: 0.05\n")
-    r = simulate(load_scenario(tmp_path / "dual.yaml"), tmp_path / "run", plots=False, replay=True)
+    scenario = load_scenario(tmp_path / "dual.yaml")
+    r = simulate(scenario, tmp_path / "run", plots=False, replay=True)
+    from ffsm.diagrams import build_diagram
+    assert build_diagram(scenario)[1].controller.joint_names == scenario.robot().joint_names   # prefixed
     assert r.ok and r.logs["x"].shape == (51, 13 + 2 * 6)
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert metrics["joints"][:3] == ["left_shoulder", "left_elbow", "left_wrist"]
@@ -322,3 +325,23 @@ def test_an_stl_mesh_is_read_as_obj_and_gives_its_body_the_inertia_of_its_volume
     # a tetrahedron with legs a = 0.1 m: volume a^3/6, centroid a/4 on each axis (by hand)
     assert blob.mass == pytest.approx(1000 * 0.1 ** 3 / 6, rel=1e-6)
     assert_allclose(blob.com, [0.025, 0.025, 0.025], rtol=1e-6)
+
+
+def test_a_menagerie_style_gripper_tendon_is_dropped_with_its_actuator_when_its_fingers_are_locked(tmp_path):
+    fingers = "".join(f'<body name="{f}" pos="0.1 0 0"><joint name="{f}_joint" type="slide" axis="0 1 0"/>'
+                      '<inertial pos="0 0 0" mass="0.1" diaginertia="1e-5 1e-5 1e-5"/></body>' for f in ("fl", "fr"))
+    text = Path(MJ).read_text().replace('<site name="tool" pos="0.1 0 0"/>', fingers)
+    text = text.replace("<actuator>", '<tendon><fixed name="split"><joint joint="fl_joint" coef="0.5"/>'
+                        '<joint joint="fr_joint" coef="0.5"/></fixed></tendon>\n  <equality><joint joint1="fl_joint" '
+                        'joint2="fr_joint"/></equality>\n  <actuator>\n    <general name="grip" tendon="split"/>')
+    shutil.copytree(ARMS / "meshes", tmp_path / "meshes")
+    (tmp_path / "gripper.xml").write_text(text)
+    arms = [ArmSpec(str(tmp_path / "gripper.xml"))]
+    with pytest.raises(ParameterError, match="^model.arms\\[0\\].url: 3 elements that change the dynamics cannot be "
+                       "modelled: <equality> joint .* couples fl_joint, fr_joint: .*; <tendon> fixed split couples "
+                       "fl_joint, fr_joint: .*; actuator 'grip' \\(general on tendon 'split'\\): ffsm drives joints"):
+        load_robot(bus=CUBE, arms=arms)
+    robot = load_robot(bus=CUBE, arms=arms, lock={"fl_joint": 0.0, "fr_joint": 0.0})
+    assert robot.joint_names == ["shoulder", "elbow", "wrist"]
+    assert robot.report["dropped"]["actuators of held joints"] == ["grip (on tendon split)"]
+    assert robot.report["dropped"]["tendons (their joints held by model.lock)"] == ["fixed split (fl_joint, fr_joint)"]
