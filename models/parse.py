@@ -65,6 +65,9 @@ class ModelReport:
     def model(self, heading: str, entry: str) -> None:
         self.modelled.setdefault(heading, []).append(entry)
 
+    def entries(self) -> int:
+        return sum(map(len, self.dropped.values())) + sum(map(len, self.modelled.values())) + len(self.refused)
+
     def merge(self, other: "ModelReport") -> None:
         for k, v in other.dropped.items():
             self.dropped.setdefault(k, []).extend(v)
@@ -132,16 +135,13 @@ class _Cleaner:
         handler = {"robot": self.urdf, "sdf": self.sdf, "mujoco": self.mjcf}.get(root.tag)
         if handler is None:
             return path
-        before = (len(self.report.dropped), sum(map(len, self.report.dropped.values())),
-                  sum(map(len, self.report.modelled.values())))
+        before = self.report.entries()
         if included and root.tag == "robot":   # the including model welds it: its own weld to the world goes
             self.unweld_urdf(root, prefix)
         handler(root, path.parent, prefix, path)
         out = self.out_path(path)
         out.write_text(_head(path, root.tag) + ET.tostring(root, encoding="unicode") + "\n", encoding="utf-8")
-        changed = before != (len(self.report.dropped), sum(map(len, self.report.dropped.values())),
-                             sum(map(len, self.report.modelled.values())))
-        self.origin[str(out)] = (str(path), changed)
+        self.origin[str(out)] = (str(path), self.report.entries() != before)
         return out
 
     # ------------------------------------------------------------------ URDF
