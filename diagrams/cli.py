@@ -70,17 +70,35 @@ def cmd_run(args) -> int:
         result = simulate(scenario, out, progress=progress, plots=not args.no_plots, replay=args.replay)
     finally:
         progress.done()
-    m = result.metrics
-    verdict = (f"bound held: {m['bound_held']}, max |z| = {max(m['max_abs_z'] or [0]):.4g}" if m["samples"]
-               else "nothing logged (no bound verdict)")
-    print(f"{scenario.name}: t_end = {m['t_end_s']:.4g} s, wall {m['wall_time_s']:.1f} s "
-          f"({m['realtime_factor'] or 0:.2f}x real time), {verdict}; wrote {result.out}")
+    print(summary_line(result))
     if result.failure is not None:
         f = result.failure
         print(f"{scenario.name}: simulation failed at t = {f['t']:.6g} s: {f['cause']} "
               f"(partial log kept in {result.out})", file=sys.stderr)
         return EXIT_INTERRUPTED if f.get("interrupted") else EXIT_FAILED
     return EXIT_OK
+
+
+def summary_line(result) -> str:
+    """``ffsm run``'s one line: how far the run got, its bound verdict (over the partial log of a
+    run that failed, when it logged more than its first sample; none otherwise), the replay's
+    fate when one was asked for, and where it wrote."""
+    m, f = result.metrics, result.failure
+    name = result.scenario.name
+    t0 = float(result.scenario.simulator_config.start_time)
+    verdict = f"bound held: {m['bound_held']}, max |z| = {max(m['max_abs_z'] or [0]):.4g}"
+    if f is not None:
+        head = f"{name}: FAILED at t = {f['t']:.6g} s ({f['cause']})"
+        verdict = (f"over the partial log {t0:g}-{m['t_end_s']:.4g} s: {verdict}"
+                   if m["samples"] > 1 and m["t_end_s"] > t0 else "no bound verdict (nothing simulated)")
+    else:
+        head = f"{name}: t_end = {m['t_end_s']:.4g} s"
+        if not m["samples"]:
+            verdict = "nothing logged (no bound verdict)"
+    replay = getattr(result, "replay_error", None)
+    replay = f"; no replay.html: {replay}" if replay else ""
+    return (f"{head}, wall {m['wall_time_s']:.1f} s ({m['realtime_factor'] or 0:.2f}x real time), {verdict}"
+            f"{replay}; wrote {result.out}")
 
 
 def cmd_replay(args) -> int:

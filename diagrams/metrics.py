@@ -12,6 +12,12 @@ Error indices (Section 4.2.2, Tables 4-6), per joint i, on the log grid t_j (per
   scale the paper's tables appear to use (docs/paper/reading.md, 8: it fits IAE and ITAE, it cannot
   fit EC, which exceeds what the torque limits allow).
 
+Joint limits (the model file's, ``ffsm.models.limits``; the continuous plant does not enforce
+them): ``position_limits`` and ``velocity_limits`` give each joint's [lower, upper] (null: no
+limit on that side); ``time_outside_position_limits_s`` and ``time_outside_velocity_limits_s``
+count, per joint, the log samples whose q_i (q̇_i) lies outside them, times the log period
+(as ``time_outside_s`` counts the bound's).
+
 Settling time (``settling_time_s``): the last log time at which |e1i| exceeds its final
 band, the band being 2 % of max_t |e1i| (or ρ∞ if larger); 0 if it never leaves it.
 """
@@ -33,7 +39,8 @@ SAMPLE_1MS = 1e-3
 SCALAR_METRICS = ("horizon_s", "t_end_s", "samples", "bound_held", "first_violation_t", "time_outside_s",
                   "max_abs_z_any_step", "excursions_any_step", "first_excursion_start_t", "first_excursion_end_t",
                   "first_excursion_max_abs_z", "max_abs_z_before_first_excursion", "max_abs_z_after_first_excursion", "partial", "wall_time_s", "realtime_factor")
-PER_JOINT_METRICS = ("time_outside_per_joint_s", "max_abs_z", "max_abs_z_after_1s", "max_excess_rad",
+PER_JOINT_METRICS = ("time_outside_per_joint_s", "time_outside_position_limits_s", "time_outside_velocity_limits_s",
+                     "max_abs_z", "max_abs_z_after_1s", "max_excess_rad",
                      "peak_abs_u_c", "peak_abs_u_c_any_step", "peak_abs_u", "saturated_fraction",
                      "settling_time_s", "final_abs_e1", "IAE", "ITAE", "EC", "IAE_paper", "ITAE_paper", "EC_paper",
                      "IAE_sum1ms", "ITAE_sum1ms", "EC_sum1ms")
@@ -46,7 +53,7 @@ NESTED_METRICS = {
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
                    "base_position_drift_m")}
 RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
-            "joint_units")
+            "joint_units", "position_limits", "velocity_limits")
 
 
 def is_metric_name(name: str) -> bool:
@@ -90,6 +97,19 @@ def settling_times(t, e1, rho_inf) -> np.ndarray:
         idx = np.flatnonzero(a > band)
         out[i] = float(t[idx[-1]]) if idx.size else 0.0
     return out
+
+
+def limit_arrays(robot) -> tuple[np.ndarray, np.ndarray]:
+    """(position limits, velocity limits) of the model's joints, n×2 each ([lower, upper], ±inf: none)."""
+    return (np.array([j.position_limits for j in robot.joints], float).reshape(-1, 2),
+            np.array([j.velocity_limits for j in robot.joints], float).reshape(-1, 2))
+
+
+def time_outside_limits(signal: np.ndarray, limits: np.ndarray, dt: float) -> np.ndarray:
+    """Per joint: the log samples of ``signal`` (N×n) outside [lower, upper] (``limits``, n×2),
+    times the log period ``dt`` (s)."""
+    outside = (signal < limits[:, 0]) | (signal > limits[:, 1])
+    return np.sum(outside, axis=0) * dt
 
 
 def base_attitude_change(x: np.ndarray) -> np.ndarray:
@@ -149,6 +169,8 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
     n = e1.shape[1]
     sat_frac = np.mean(np.abs(logs["delta_c"]) > 0.0, axis=0) if len(t) else np.zeros(n)
     u_max = scenario.actuators.u_max
+    pos_limits, vel_limits = limit_arrays(robot)
+    x = logs["x"]
     from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
     m = {
         "schema_version": METRICS_SCHEMA_VERSION,
@@ -158,6 +180,8 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
         "model": scenario.model.url,
         "joints": robot.joint_names,
         "joint_units": robot.units,
+        "position_limits": pos_limits,
+        "velocity_limits": vel_limits,
         "horizon_s": scenario.horizon,
         "t_end_s": float(t[-1]) if len(t) else 0.0,
         "samples": int(len(t)),
@@ -166,6 +190,8 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
         "first_violation_t": min(firsts) if firsts else None,
         "time_outside_s": float(outside.sum() * dt),
         "time_outside_per_joint_s": (np.sum(abs_z >= 1.0, axis=0) * dt),
+        "time_outside_position_limits_s": time_outside_limits(x[:, robot.joint_q], pos_limits, dt),
+        "time_outside_velocity_limits_s": time_outside_limits(x[:, robot.joint_v_in_x], vel_limits, dt),
         "max_abs_z": abs_z.max(axis=0) if len(t) else np.zeros(n),
         "max_abs_z_any_step": watch.max_abs_z,
         # the bound's excursions over accepted steps (simulate._Watch): how many; the first one's

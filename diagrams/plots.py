@@ -1,5 +1,5 @@
-"""Plots of one run (matplotlib, PNG): errors with ±ρ(t), velocity errors, torques with
-limits, controller states, base drift. One row per joint, labelled with the joint's name and
+"""Plots of one run (matplotlib, PNG): errors with ±ρ(t), joint positions and rates with the
+model file's limits, velocity errors, torques with limits, controller states, base drift. One row per joint, labelled with the joint's name and
 its units (rad or m).
 
 The figures are matplotlib ``Figure`` objects drawn straight to PNG, without pyplot: no
@@ -96,6 +96,48 @@ def _position_errors(scenario, logs):
     return fig
 
 
+def _limit_lines(ax, y, limits) -> None:
+    """The finite ``limits`` (lower, upper) of one joint as red dotted lines; a limit far outside
+    the signal ``y`` (more than its own span away) is written in the corner instead, so that
+    the signal stays readable."""
+    lo, hi = float(np.min(y)), float(np.max(y))
+    span = max(hi - lo, 1e-3 * max(abs(lo), abs(hi), 1.0))
+    off = []
+    for v in limits:
+        if not np.isfinite(v):
+            continue
+        if lo - span <= v <= hi + span:
+            ax.axhline(v, color="r", ls=":", lw=0.8)
+        else:
+            off.append(f"{v:.4g}")
+    if off:
+        ax.text(0.99, 0.03, "limit " + ", ".join(off) + " (off scale)", transform=ax.transAxes, ha="right",
+                va="bottom", fontsize=6, color="r")
+
+
+def _joint_motion(scenario, logs):
+    """q_i with q_d,i and the file's position limits; q̇_i with its velocity limits (dotted)."""
+    t, robot = logs["t"], scenario.robot()
+    n, names, units = robot.n, robot.joint_names, robot.units
+    q, v = logs["x"][:, robot.joint_q], logs["x"][:, robot.joint_v_in_x]
+    fig, axes = subplots(n, 2, figsize=(11, _height(n)), sharex=True, squeeze=False)
+    for i, j in enumerate(robot.joints):
+        ax = axes[i, 0]
+        ax.plot(t, logs["qd"][:, i], color="0.6", lw=0.7)
+        ax.plot(t, q[:, i], color=joint_color(i), lw=0.9)
+        _limit_lines(ax, q[:, i], j.position_limits)
+        ax.set_ylabel(f"q {names[i]} ({units[i]})")
+        ax = axes[i, 1]
+        ax.plot(t, v[:, i], color=joint_color(i), lw=0.9)
+        _limit_lines(ax, v[:, i], j.velocity_limits)
+        ax.set_ylabel(f"q̇ {names[i]} ({units[i]}/s)")
+    axes[0, 0].set_title("joint positions (q_d grey; the file's limits dotted)")
+    axes[0, 1].set_title("joint rates (the file's limits dotted)")
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[-1, 1].set_xlabel("t (s)")
+    return fig
+
+
 def _velocity_errors(scenario, logs):
     t, robot = logs["t"], scenario.robot()
     fig, ax = subplots(figsize=(9, 4))
@@ -161,7 +203,8 @@ def _base_drift(scenario, logs):
 
 #: each figure of a run and the function that draws it, in the order ``plot_run`` draws them
 #: (file ``<name>.png``)
-_DRAW = {"position_errors": _position_errors, "velocity_errors": _velocity_errors, "torques": _torques,
+_DRAW = {"position_errors": _position_errors, "joint_motion": _joint_motion, "velocity_errors": _velocity_errors,
+         "torques": _torques,
          "controller_states": _controller_states, "base_drift": _base_drift}
 #: the names of a run's figures (``plot_run``'s ``figures``)
 FIGURES = tuple(_DRAW)

@@ -11,7 +11,8 @@ is drawn as a triad; each end effector's path (``model.end_effectors``; the pape
 point 0.6 m along B7's z; any other model: the origin of each body without a child, the end of
 each arm), over every log sample, as a line; the camera frames every body over the run. The
 model is the run's own (``model.url`` with its ``model.packages``): its visual geometry,
-meshes included.
+meshes included. A URDF or SDFormat model whose collision meshes Drake's SceneGraph cannot take
+(STL: no convex hull) is drawn from its visual geometry only (``ffsm.models.visual``).
 
 The floating base drifts by millimetres and milliradians. ``base_scale`` k magnifies the
 base's displacement and rotation about its initial pose (p0 + k (p − p0), and the rotation
@@ -30,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ffsm.diagrams.files import UMASK, check_writable
+from ffsm.diagrams.per_joint import is_paper_arm
 from ffsm.diagrams.scenario import EndEffector, ModelConfig, load_raw
 from ffsm.models.plant import MODEL_URL, PAPER_END_EFFECTOR
 from ffsm.models.robot import load_robot
@@ -78,7 +80,7 @@ def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
     point on B7 for its model, else the origin of every body without a child."""
     if model.end_effectors:
         return [(e.body, tuple(e.point)) for e in model.end_effectors]
-    if model.url == MODEL_URL:
+    if is_paper_arm(robot):
         return [PAPER_END_EFFECTOR]
     return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -124,20 +126,19 @@ def _frames(t: np.ndarray, q: np.ndarray, fps: float) -> tuple[np.ndarray, np.nd
 
 
 def _diagram(model: ModelConfig, meshcat):
-    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
-    from pydrake.multibody.plant import MultibodyPlant
-    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
     from pydrake.systems.rendering import MultibodyPositionToGeometryPose
     from pydrake.visualization import AddFrameTriadIllustration
 
-    from ffsm.models.robot import add_model
+    from ffsm.models.visual import CONVEX_HULL_ERROR
 
-    builder = DiagramBuilder()
-    scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
-    plant = MultibodyPlant(0.0)
-    plant.RegisterAsSourceForSceneGraph(scene_graph)
-    instances = add_model(plant, model.url, tuple(dict(model.packages).items()))
-    plant.Finalize()
+    packages = tuple(dict(model.packages).items())
+    try:
+        builder, scene_graph, plant, instances = _scene(model.url, packages, visual_only=False)
+    except ParameterError as err:   # collision meshes SceneGraph cannot take (STL): draw without them
+        if CONVEX_HULL_ERROR not in str(err):
+            raise
+        builder, scene_graph, plant, instances = _scene(model.url, packages, visual_only=True)
     # long enough to reach out of the base body, whose centre starts at the World origin
     AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6,
                               radius=0.012)
@@ -147,6 +148,25 @@ def _diagram(model: ModelConfig, meshcat):
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
     bodies = [plant.get_body(b) for inst in instances for b in plant.GetBodyIndices(inst)]
     return builder.Build(), plant, bodies
+
+
+def _scene(url: str, packages, *, visual_only: bool):
+    """(builder, scene graph, finalised plant, model instances) of the model's geometry: the
+    file as it is, or (``visual_only``) without its collision geometry (``ffsm.models.visual``)."""
+    from pydrake.geometry import SceneGraph
+    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.systems.framework import DiagramBuilder
+
+    from ffsm.models.robot import add_model
+    from ffsm.models.visual import add_visual_model
+
+    builder = DiagramBuilder()
+    scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
+    plant = MultibodyPlant(0.0)
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    instances = (add_visual_model if visual_only else add_model)(plant, url, packages)
+    plant.Finalize()
+    return builder, scene_graph, plant, instances
 
 
 def body_points(plant, bodies, q: np.ndarray, point=(0.0, 0.0, 0.0)) -> np.ndarray:

@@ -11,6 +11,7 @@ LeafSystems). Every failure is a ``ParameterError`` (a ``ValueError``).
 
 import copy
 import dataclasses as dc
+import math
 import re
 import typing
 from pathlib import Path
@@ -133,7 +134,7 @@ class Scenario:
         if self.model.end_effectors:
             return [(e.body, tuple(e.point)) for e in self.model.end_effectors]
         robot = self.robot()
-        if self.model.url == MODEL_URL:
+        if per_joint.is_paper_arm(robot):
             return [PAPER_END_EFFECTOR]
         return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -398,26 +399,60 @@ def _resolve_paths(raw: dict, folder: Path) -> None:
         raw["model"] = model
 
 
-def _joints_of(raw: dict) -> int | None:
-    """n of the raw scenario's model, when its model block is well formed (else the schema
-    check that follows says what is wrong)."""
+def _robot_of(raw: dict) -> RobotModel | None:
+    """The raw scenario's model, when its model block is well formed (else the schema check
+    that follows says what is wrong)."""
     model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
     url, packages = model.get("url", MODEL_URL), model.get("packages") or {}
     if not isinstance(url, str) or not isinstance(packages, dict) or \
             not all(isinstance(v, str) for v in packages.values()):
         return None
-    return load_robot(url, packages).n
+    return load_robot(url, packages)
+
+
+def _joints_of(raw: dict) -> int | None:
+    """n of the raw scenario's model (None: see ``_robot_of``)."""
+    robot = _robot_of(raw)
+    return None if robot is None else robot.n
+
+
+def model_effort_limits(robot: RobotModel, field: str = "actuators.u_max") -> list[float]:
+    """``actuators.u_max: model``: the model file's effort limit of each joint (joint order);
+    ParameterError naming the joints that have none."""
+    none = [j.name for j in robot.joints if not (math.isfinite(j.effort_limit) and j.effort_limit > 0)]
+    if none:
+        raise ParameterError(field, "model: takes the file's effort limits, but joint" + ("s " if len(none) > 1 else " ")
+                             + ", ".join(repr(j) for j in none) + " of the model " + ("have" if len(none) > 1 else "has")
+                             + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
+                             "as numbers (N·m, N; one per joint, or one for every joint)")
+    return [float(j.effort_limit) for j in robot.joints]
+
+
+def _initial_q_source(raw: dict, start_on_trajectory: bool, t0) -> str | None:
+    """Where ``initial.q`` comes from when the scenario does not give it (None: it does)."""
+    if isinstance(raw.get("initial"), dict) and "q" in raw["initial"]:
+        return None
+    if start_on_trajectory:
+        return (f"initial.q is not in the scenario: it defaults to q_d at the start time t = {float(t0):g} s (this "
+                "robot is not the paper's arm)")
+    return ("initial.q is not in the scenario: it defaults to Section 4's q(0) = [0, pi/3, 0, pi/4, pi/4, 0, pi/6] "
+            "rad of the paper's arm; give initial.q")
 
 
 def scenario_from_dict(raw: dict) -> Scenario:
     """A validated Scenario from a raw mapping (a loaded file with its overrides): relative
-    paths made absolute (relative to this directory), per-joint fields made one entry per
-    joint of the model (``ffsm.diagrams.per_joint``), the schema checked, the typed load."""
+    paths made absolute (relative to this directory), ``actuators.u_max: model`` read from the
+    model file, per-joint fields made one entry per joint of the model with the defaults of
+    its robot (``ffsm.diagrams.per_joint``), the schema checked, the typed load."""
     raw = copy.deepcopy(dict(raw))
     _resolve_paths(raw, Path.cwd())   # from --set or a sweep: relative to this directory
     controller = raw.get("controller")
     kind_name = controller.get("kind", "proposed") if isinstance(controller, dict) else "proposed"
-    n = _joints_of(raw)
+    robot = _robot_of(raw)
+    n = None if robot is None else robot.n
+    actuators = raw.get("actuators")
+    if robot is not None and isinstance(actuators, dict) and actuators.get("u_max") == "model":
+        raw["actuators"] = {**actuators, "u_max": model_effort_limits(robot)}
     start_on_trajectory = False
     if n is not None and isinstance(kind_name, str):
         kind = resolve_kind(kind_name)
@@ -425,7 +460,8 @@ def scenario_from_dict(raw: dict) -> Scenario:
             controller["params"] = {}
         if kind.shipped or isinstance(controller.get("params"), dict):
             start_on_trajectory = per_joint.prepare(raw, Scenario, n, kind.name if kind.shipped else "params",
-                                                    None if kind.shipped else kind.params_type)
+                                                    None if kind.shipped else kind.params_type,
+                                                    paper=per_joint.is_paper_arm(robot), model=robot.url)
         if not kind.shipped and controller.get("params") == {}:
             controller["params"] = None
     params = None
@@ -439,11 +475,18 @@ def scenario_from_dict(raw: dict) -> Scenario:
     except Exception as err:  # the walk above should have caught it; keep one line anyway
         raise ParameterError("scenario", str(err).splitlines()[0]) from None
     scenario.controller.params = params
-    if start_on_trajectory:   # a model of n != 7 joints without initial.q: at rest on its trajectory
+    t0 = scenario.simulator_config.start_time
+    if start_on_trajectory:   # a robot other than the paper's arm without initial.q: at rest on its trajectory
         scenario.trajectory.validate("trajectory.", n=n)
-        q0 = scenario.trajectory.evaluate(float(scenario.simulator_config.start_time), n)[0]
+        q0 = scenario.trajectory.evaluate(float(t0), n)[0]
         scenario.initial.q = [float(v) for v in q0]
-    return scenario.validate()
+    try:
+        return scenario.validate()
+    except ParameterError as err:
+        source = _initial_q_source(raw, start_on_trajectory, t0) if err.field == "initial.q" else None
+        if source is None:
+            raise
+        raise ParameterError("initial.q", f"{str(err)[len('initial.q: '):]}; {source}") from None
 
 
 def tighter(overrides: dict, accuracy: float) -> dict:

@@ -12,7 +12,6 @@ import json
 import os
 import shutil
 import signal
-import sys
 import tempfile
 import threading
 import time
@@ -43,6 +42,7 @@ class RunResult:
     metrics: dict
     failure: Optional[dict]   # None, or {"cause": ..., "t": ..., "last_state": [...]}
     out: Optional[Path] = None
+    replay_error: Optional[str] = None   # why replay.html was not written, when it was asked for
 
     @property
     def ok(self) -> bool:
@@ -167,7 +167,8 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     handle_sigint : bool
         Ctrl-C ends the run as interrupted, its log kept.
     replay : bool
-        Also write ``replay.html`` (with ``out``).
+        Also write ``replay.html`` (with ``out``); when it cannot be written the run stays, and
+        ``RunResult.replay_error`` says why (``ffsm run`` prints it in its summary line).
 
     Returns
     -------
@@ -271,9 +272,8 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
         if replay and len(result.logs["t"]):
             try:
                 write_replay(result, tmp / "replay.html")
-            except Exception as err:  # e.g. no free port for Meshcat: the run itself stays
-                print(f"ffsm: warning: no replay.html ({type(err).__name__}: {' '.join(str(err).split())[:200]})",
-                      file=sys.stderr)
+            except Exception as err:  # e.g. no free port for Meshcat: the run itself stays, and says why
+                result.replay_error = f"{type(err).__name__}: {' '.join(str(err).split())}"
         if out.exists():
             aside = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
             os.replace(out, aside / out.name)

@@ -3,7 +3,8 @@ physics and a second dynamics engine before it is simulated.
 
 ``check_model(url)`` returns a report (a dict, what ``--json`` prints):
 
-* ``model``: the base, the joints (name, type, axis, parent → child, actuator, units), the
+* ``model``: the base, the joints (name, type, axis, parent → child, actuator, units, and the
+  file's ``position_limits``, ``velocity_limits``, ``effort_limit``: null where none), the
   bodies (mass, centre of mass, central inertia; the rules of ``ffsm.models.robot``), n and
   the state layout, and whether ffsm added the actuators;
 * ``checks``: one entry each, ``status`` pass / fail / skipped with its numbers:
@@ -60,12 +61,35 @@ def describe(robot: RobotModel) -> dict:
     return {
         "url": robot.url, "base": robot.base, "n": robot.n, "added_actuators": robot.added_actuators,
         "joints": [{"name": j.name, "type": j.type, "axis": list(j.axis), "parent": j.parent, "child": j.child,
-                    "actuator": j.actuator, "units": j.units} for j in robot.joints],
+                    "actuator": j.actuator, "units": j.units, **limits(j)} for j in robot.joints],
         "bodies": [{"name": b.name, "mass": b.mass, "com": list(b.com), "inertia": [list(r) for r in b.inertia],
                     "principal_moments": sorted(np.linalg.eigvalsh(np.array(b.inertia)).tolist()),
                     "welded": b.welded} for b in robot.bodies],
         "end_of_arms": list(robot.leaves), "state_layout": robot.state_layout(),
     }
+
+
+def limits(joint) -> dict:
+    """A joint's limits from the file (``ffsm.models.limits``), null where there is none
+    (JSON has no inf): position and velocity [lower, upper], effort (N·m, N)."""
+    def finite(v):
+        return float(v) if math.isfinite(v) else None
+    return {"position_limits": [finite(v) for v in joint.position_limits],
+            "velocity_limits": [finite(v) for v in joint.velocity_limits],
+            "effort_limit": finite(joint.effort_limit)}
+
+
+def _limits_text(j: dict) -> str:
+    """'position [-1, 1] rad, velocity [-3, 3] rad/s, effort 12 N·m', 'none' for an absent one."""
+    def pair(p):
+        if p[0] is None and p[1] is None:
+            return "none"
+        return "[" + ", ".join("-inf" if v is None and k == 0 else "inf" if v is None else f"{v:.6g}"
+                               for k, v in enumerate(p)) + "]"
+    rate = f"{j['units']}/s"
+    effort = "none" if j["effort_limit"] is None else f"{j['effort_limit']:.6g} {'N·m' if j['units'] == 'rad' else 'N'}"
+    return (f"position {pair(j['position_limits'])} {j['units']}, velocity {pair(j['velocity_limits'])} {rate}, "
+            f"effort {effort}")
 
 
 def check_spd(plant, robot, rng, samples: int) -> dict:
@@ -254,7 +278,7 @@ def format_report(report: dict) -> str:
          + (" (no actuators declared: one added per joint, in joint order)" if m["added_actuators"] else "")]
     for j in m["joints"]:
         L.append(f"  joint {j['name']}: {j['type']} about {j['axis']} ({j['units']}), {j['parent']} -> {j['child']}, "
-                 f"actuator {j['actuator']}")
+                 f"actuator {j['actuator']}; limits: {_limits_text(j)}")
     for b in m["bodies"]:
         pm = ", ".join(f"{v:.4g}" for v in b["principal_moments"])
         L.append(f"  body {b['name']}: {b['mass']:.6g} kg, centre of mass {[round(v, 6) for v in b['com']]} m, "

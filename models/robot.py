@@ -39,6 +39,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
 from ffsm.models.errors import ParameterError
+from ffsm.models.limits import joint_limits, urdf_effort_limits
 
 PACKAGE_NAME = "ffsm_models"
 MODEL_DIR = Path(__file__).resolve().parent
@@ -57,6 +58,10 @@ class JointInfo:
     child: str
     actuator: str             # the actuator that drives it
     units: str                # rad (revolute) or m (prismatic): its position, error and bound
+    # the file's limits (ffsm.models.limits; ±inf: none): position (rad, m), velocity (rad/s, m/s), effort (N·m, N)
+    position_limits: tuple = (-math.inf, math.inf)
+    velocity_limits: tuple = (-math.inf, math.inf)
+    effort_limit: float = math.inf
 
 
 @dc.dataclass(frozen=True)
@@ -250,15 +255,17 @@ def _build(url, packages, gravity, *, strict: bool):
                                  "joints (one degree of freedom) and welds are allowed", url)
     declared = plant.num_actuators()
     if declared == 0:
+        efforts = urdf_effort_limits(model_file(url, packages))   # the file's, which Drake keeps on actuators only
         for j in movable:
-            plant.AddJointActuator(f"{j.name()}_actuator", j)
+            plant.AddJointActuator(f"{j.name()}_actuator", j, efforts.get(j.name(), math.inf))
     plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, float))
     plant.Finalize()
-    plant.RemoveAllJointActuatorEffortLimits()
-    return plant, describe(plant, instances, url, packages, added_actuators=declared == 0)
+    efforts = [plant.get_joint_actuator(a).effort_limit() for a in plant.GetJointActuatorIndices()]
+    plant.RemoveAllJointActuatorEffortLimits()   # read first: RobotModel keeps them (actuators.u_max: model)
+    return plant, describe(plant, instances, url, packages, added_actuators=declared == 0, efforts=efforts)
 
 
-def describe(plant, instances, url, packages, added_actuators: bool) -> RobotModel:
+def describe(plant, instances, url, packages, added_actuators: bool, efforts=None) -> RobotModel:
     """Checks the finalised plant against the rules (module docstring); its RobotModel."""
     floating = sorted(plant.GetFloatingBaseBodies())
     if not floating:
@@ -323,7 +330,8 @@ def describe(plant, instances, url, packages, added_actuators: bool) -> RobotMod
     bodies.sort(key=lambda b: b.name != base.name())
     info = [JointInfo(j.name(), j.type_name(), tuple(map(float, j.revolute_axis() if j.type_name() == "revolute"
                                                      else j.translation_axis())),
-                      j.parent_body().name(), j.child_body().name(), actuators[a].name(), JOINT_TYPES[j.type_name()])
+                      j.parent_body().name(), j.child_body().name(), actuators[a].name(), JOINT_TYPES[j.type_name()],
+                      *joint_limits(j, efforts[a] if efforts is not None else math.inf))
             for j, a in zip(joints, actuator_of)]
     leaves = tuple(b.name for b in bodies if b.name not in children and b.name != base.name())
     path = model_file(url, packages)
