@@ -81,15 +81,14 @@ def limits(joint) -> dict:
 
 def _limits_text(j: dict) -> str:
     """'position [-1, 1] rad, velocity [-3, 3] rad/s, effort 12 N·m', 'none' for an absent one."""
-    def pair(p):
+    def pair(p, units):
         if p[0] is None and p[1] is None:
             return "none"
         return "[" + ", ".join("-inf" if v is None and k == 0 else "inf" if v is None else f"{v:.6g}"
-                               for k, v in enumerate(p)) + "]"
-    rate = f"{j['units']}/s"
+                               for k, v in enumerate(p)) + f"] {units}"
     effort = "none" if j["effort_limit"] is None else f"{j['effort_limit']:.6g} {'N·m' if j['units'] == 'rad' else 'N'}"
-    return (f"position {pair(j['position_limits'])} {j['units']}, velocity {pair(j['velocity_limits'])} {rate}, "
-            f"effort {effort}")
+    return (f"position {pair(j['position_limits'], j['units'])}, velocity "
+            f"{pair(j['velocity_limits'], j['units'] + '/s')}, effort {effort}")
 
 
 def check_spd(plant, robot, rng, samples: int) -> dict:

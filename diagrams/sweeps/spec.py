@@ -2,7 +2,8 @@
 
 A spec is YAML with these keys (every one optional but at least one case results)::
 
-    scenario: saturated-proposed           # the base when a variant names none
+    scenario: saturated-proposed           # the base when a variant names none: a shipped
+                                           # scenario's name, or a YAML path relative to the spec file
     description: "..."
     overrides: {horizon: 5.0}               # dotted keys applied to every case, as --set
     variants:                               # named cases of their own
@@ -46,7 +47,7 @@ import numpy as np
 from ffsm.diagrams.metrics import PER_JOINT_METRICS, SCALAR_METRICS, is_metric_name
 from ffsm.models.plant import MODEL_URL
 from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _plain, apply_overrides,
-                                    key_path, load_raw, resolve, scenario_from_dict)
+                                    key_path, load_raw, resolve, scenario_from_dict, shipped_scenarios)
 from ffsm.diagrams.sweeps.analysis import ANALYSES
 from ffsm.diagrams.yamlio import yaml_dump, yaml_load
 from ffsm.systems.params import ParameterError
@@ -111,12 +112,14 @@ def load_spec(name_or_path) -> SweepSpec:
         raw = yaml_load(filename=str(path))
     except Exception as err:
         raise ParameterError("spec", f"{path} is not valid YAML: {str(err).splitlines()[0]}") from None
-    spec = spec_from_dict(raw)
+    spec = spec_from_dict(raw, folder=path.parent)
     spec.source = str(path)
     return spec
 
 
-def spec_from_dict(raw) -> SweepSpec:
+def spec_from_dict(raw, folder=None) -> SweepSpec:
+    """A checked spec from a mapping; its ``scenario:`` paths are relative to ``folder`` (the spec
+    file's folder, as ``load_spec`` gives it; None: the working directory)."""
     if not isinstance(raw, dict):
         raise ParameterError("spec", "must be a mapping with keys " + ", ".join(SPEC_KEYS))
     for key in raw:
@@ -124,7 +127,7 @@ def spec_from_dict(raw) -> SweepSpec:
             raise ParameterError(str(key), "unknown key; allowed: " + ", ".join(SPEC_KEYS))
     spec = SweepSpec()
     if "scenario" in raw:
-        spec.scenario = _scenario_name("scenario", raw["scenario"])
+        spec.scenario = _scenario_name("scenario", raw["scenario"], folder)
     spec.description = raw.get("description") or ""
     spec.overrides = _mapping("overrides", raw.get("overrides"))
     for key in spec.overrides:
@@ -135,7 +138,7 @@ def spec_from_dict(raw) -> SweepSpec:
             raise ParameterError(f"variants.{name}", "variant names must be letters, digits, '-' or '_'")
         body = dict(_mapping(f"variants.{name}", body))
         if "scenario" in body:
-            body["scenario"] = _scenario_name(f"variants.{name}.scenario", body["scenario"])
+            body["scenario"] = _scenario_name(f"variants.{name}.scenario", body["scenario"], folder)
         for key in body:
             if key != "scenario":
                 _check_key(f"variants.{name}.{key}", key)
@@ -174,13 +177,24 @@ def _mapping(field, value) -> dict:
     return dict(value)
 
 
-def _scenario_name(field, value) -> str:
+def _scenario_name(field, value, folder=None) -> str:
+    """A shipped scenario's name, or a YAML path made absolute: relative to ``folder`` (the spec
+    file's), as a scenario's ``model.url`` is relative to its file."""
     if not isinstance(value, str):
         raise ParameterError(field, "must be a shipped scenario name or a YAML path", value)
+    if value in shipped_scenarios():
+        return str(resolve(value))
+    path = Path(value)
+    if folder is not None and not path.is_absolute():
+        path = Path(folder) / path
     try:
-        return str(resolve(value)) if not value.endswith((".yaml", ".yml")) else str(resolve(value).resolve())
+        return str(resolve(path).resolve())
     except ParameterError as err:
-        raise ParameterError(field, str(err).split(": ", 1)[1]) from None
+        hint = ""
+        if folder is not None and not Path(value).is_absolute() and Path(value).is_file():
+            hint = (f"; a path is relative to the spec file's folder {Path(folder).resolve()} (the working "
+                    f"directory has {value}: write the path from the spec file)")
+        raise ParameterError(field, str(err).split(": ", 1)[1] + hint) from None
 
 
 def _check_key(field, key) -> None:

@@ -70,7 +70,8 @@ def test_short_run_writes_every_file(tmp_path, name):
     assert r.ok, r.failure
     files = {p.name for p in out.iterdir()}
     assert {"log.npz", "scenario.yaml", "metrics.json"} <= files
-    pngs = {"position_errors.png", "velocity_errors.png", "torques.png", "controller_states.png", "base_drift.png"}
+    pngs = {"position_errors.png", "joint_motion.png", "velocity_errors.png", "torques.png", "controller_states.png",
+            "base_drift.png"}
     assert (pngs <= files) if plots else not (files & pngs)
     log = np.load(out / "log.npz")
     n = len(log["t"])
@@ -171,4 +172,4 @@ def test_plots_import_matplotlib_only_to_draw_and_keep_the_users_backend(tmp_pat
     assert p.returncode == 0, p.stderr[-3000:]
     lines = p.stdout.splitlines()
     assert "matplotlib after --no-plots: False" in lines
-    assert "backend: svg pyplot: False pngs: 5 sweep pngs: True" in lines, p.stdout
+    assert "backend: svg pyplot: False pngs: 6 sweep pngs: True" in lines, p.stdout

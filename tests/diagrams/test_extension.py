@@ -206,7 +206,7 @@ def test_run_failing_at_t0_gives_no_bound_verdict(user_path, tmp_path, capsys):
     assert main(["run", "saturated-ftsmc", "--horizon", "0.01", "--no-plots", "--out", str(tmp_path / "r"),
                  "--set", "controller.kind=user_controller:WrongCommand"]) == 3
     out, err = capsys.readouterr()
-    assert "nothing logged (no bound verdict)" in out and "bound held" not in out
+    assert "FAILED at t = 0 s" in out and "no bound verdict" in out and "bound held" not in out
     assert "simulation failed at t = 0 s" in err and "must return u_c of 7 numbers" in err
 
 
@@ -261,5 +261,5 @@ def test_state_plot_shows_every_kinds_logged_states(user_path, tmp_path):
     assert plot_run(scen, r.logs, tmp_path, figures=["controller_states"]) == [tmp_path / "controller_states.png"]
     assert (tmp_path / "controller_states.png").stat().st_size > 10_000 and len(list(tmp_path.iterdir())) == 1
     assert plot_run(load_scenario("saturated-ftsmc"), r.logs, tmp_path / "none", figures=["controller_states"]) == []
-    with pytest.raises(ValueError, match="figures: unknown states; allowed: position_errors, velocity_errors"):
+    with pytest.raises(ValueError, match="figures: unknown states; allowed: position_errors, joint_motion, velocity_errors"):
         plot_run(scen, r.logs, tmp_path, figures=["states"])

@@ -203,15 +203,18 @@ def test_a_missing_per_joint_field_is_exit_2_naming_it(missing, field, tmp_path,
     (tmp_path / "s.yaml").write_text(text)
     assert main(["run", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and f"{field}: must be given for a model of 2 joints" in err
+    head, *snippet = err.splitlines()
+    assert head.startswith(f"ffsm: error: {field}: must be given: the model package://ffsm_models/planar_two_link.urdf "
+                           "(2 joints) is not the paper's arm") and len(snippet) == len(field.split(".")) - 1 + 1
+    assert snippet[-1].strip().startswith(f"{key}: [") and "Traceback" not in err
     assert not (tmp_path / "out").exists()
-    # the baselines' gains likewise, for the kind that runs
-    with pytest.raises(ParameterError, match="^controller.ftsmc.alpha1: must be given for a model of 2 joints"):
+    # the baselines' gains likewise, for the kind that runs, both at once
+    with pytest.raises(ParameterError, match="^controller.ftsmc.alpha1, controller.ftsmc.beta1: must be given"):
         planar({"controller.kind": "ftsmc"})
 
 
 def test_enabling_the_disturbance_without_amplitudes_is_bad_input():
-    with pytest.raises(ParameterError, match="^disturbance.amplitude: must be given for a model of 2 joints"):
+    with pytest.raises(ParameterError, match="^disturbance.amplitude, disturbance.frequency: must be given"):
         planar({"disturbance.enabled": True})
 
 

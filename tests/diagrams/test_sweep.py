@@ -495,7 +495,7 @@ def test_metric_names_are_those_of_a_runs_metrics_file(tmp_path):
                  handle_sigint=False).metrics   # samples after 1 s: max_abs_z_after_1s
     assert set(m) == set(SCALAR_METRICS) | set(PER_JOINT_METRICS) | set(NESTED_METRICS) | set(RUN_KEYS)
     assert {k for k, v in m.items() if isinstance(v, list) and len(v) == 7} == \
-        set(PER_JOINT_METRICS) | {"u_max", "joints", "joint_units"}
+        set(PER_JOINT_METRICS) | {"u_max", "joints", "joint_units", "position_limits", "velocity_limits"}
     assert all(list(m[b]) == list(keys) for b, keys in NESTED_METRICS.items())
     for name in ("IAE", "IAE_j7", "IAE_max", "EC_sum1ms_j1", "t_end_s", "simulator.steps", "invariants.com_drift_m"):
         assert is_metric_name(name), name

@@ -214,7 +214,9 @@ def test_check_model_json_and_sdformat_skips_pinocchio(tmp_path, capsys):
     assert report["checks"]["pinocchio"] == {"status": "skipped",
                                              "why": "Pinocchio from pip reads URDF and MJCF, not SDFormat"}
     assert report["model"]["joints"][0] == {"name": "j1", "type": "revolute", "axis": [0.0, 0.0, 1.0],
-                                            "parent": "base", "child": "l1", "actuator": "j1", "units": "rad"}
+                                            "parent": "base", "child": "l1", "actuator": "j1", "units": "rad",
+                                            "position_limits": [None, None], "velocity_limits": [None, None],
+                                            "effort_limit": None}   # an SDFormat joint without <limit>
 
 
 def test_check_model_says_how_to_install_pinocchio_when_it_is_missing(monkeypatch):
