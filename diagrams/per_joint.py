@@ -218,7 +218,7 @@ def missing_fields_error(missing, forms: dict, raw: dict, n: int, schema, kind_p
                          *, paper: bool = False) -> ParameterError:
     """One ParameterError naming every field of ``missing`` (dotted keys): the first line says
     why they are needed, the lines after it are a YAML snippet to add to the scenario, each
-    line with what its entries are and how it may be written short."""
+    field under a comment line that says what its entries are and how it may be written short."""
     who = "the paper's arm" if paper else "not the paper's arm (whose defaults they are)"
     where = f" {model}" if model else ""
     head = (f"must be given: the model{where} ({n} joint{'s' if n != 1 else ''}) is {who}; add to the scenario, "
@@ -230,15 +230,15 @@ def missing_fields_error(missing, forms: dict, raw: dict, n: int, schema, kind_p
         while common < min(len(path), len(opened)) and path[common] == opened[common]:
             common += 1
         for depth in range(common, len(path)):
-            lines.append(("  " * (depth + 1) + f"{path[depth]}:", None))
+            lines.append("  " * (depth + 1) + f"{path[depth]}:")
         opened = path
         form = forms.get(key, "vector")
         value = _sample(key, form, raw, n, schema, kind_params)
-        text = "  " * (len(path) + 1) + f"{last}: {_flow(value)}"
-        what = _WHAT.get(key, "per joint")
-        lines.append((text, f"# {what}: {_hint(form, n)}"))
-    width = max(len(text) for text, _ in lines if _ is not None)
-    lines = [text if note is None else f"{text.ljust(width)}   {note}" for text, note in lines]
+        indent = "  " * (len(path) + 1)
+        what = _WHAT.get(key, "a gain per joint (here the paper's joint-1 value)" if key.startswith("controller.")
+                         else "per joint")
+        lines.append(f"{indent}# {what}: {_hint(form, n)}")
+        lines.append(f"{indent}{last}: {_flow(value)}")
     return ParameterError(", ".join(missing), head + "\n" + "\n".join(lines))
 
 

@@ -95,6 +95,12 @@ def _value(v) -> str:
     return str(v)
 
 
+#: what a per-joint field's short form is, by its form (``ffsm.diagrams.per_joint.expand``)
+SHORT_FORM = {"vector": "per joint (one number for every joint)",
+              "rows": "one row per joint (one row for every joint; one number is no row)",
+              "columns": "per joint in each position (one number for every joint)"}
+
+
 def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
     """(dotted key, type, default, meaning) of every leaf field under ``obj`` (default: a
     default Scenario), in declaration order; a dataclass field is expanded, and the meaning
@@ -124,7 +130,7 @@ def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
             out.extend(rows(item(), key + "[]."))   # the fields of each entry
             continue
         if f.metadata.get("per_joint"):
-            meaning = (meaning + "; " if meaning else "") + "per joint (one number for every joint)"
+            meaning = (meaning + "; " if meaning else "") + SHORT_FORM[f.metadata["per_joint"]]
         out.append((key, _type_name(hints.get(f.name, type(value))), _value(value), meaning))
     return out
 
@@ -135,8 +141,9 @@ def markdown() -> str:
          "Every field of a scenario, with its default (the paper's) and meaning, generated from the dataclasses "
          "(`python -m ffsm.diagrams.scenario_fields`; a test keeps this page equal to that output). A scenario "
          "file sets any subset; `--set KEY=VALUE` overrides one by its dotted key. A per-joint field is a list of "
-         "n numbers (or n rows) for a model of n joints, or one number for every joint; the paper's 7-joint "
-         "defaults apply to 7-joint models only (*Your own robot*).", ""]
+         "n numbers (or n rows) for a model of n joints, or one number (one row) for every joint; the paper's "
+         "defaults apply to the paper's arm only (*Your own robot*). `actuators.u_max` may also be `model`: the "
+         "model file's effort limits.", ""]
     block = None
     every = rows()
     every = [r for r in every if "." not in r[0]] + [r for r in every if "." in r[0]]   # top level first

@@ -373,9 +373,11 @@ class DisturbanceParams:
 @dc.dataclass
 class ActuatorParams:
     """Actuator limits u_max of eq. (8) (N·m, or N on a prismatic joint), one per joint or one
-    number for every joint; ``None`` (YAML ``null``) = healthy, no saturation. Section 4.2:
+    number for every joint; ``None`` (YAML ``null``) = healthy, no saturation; in a scenario,
+    ``model`` takes the model file's effort limits (``ffsm.models.limits``). Section 4.2:
     [60, 50, 35, 25, 25, 20, 30]."""
-    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)   # N·m (N); null: healthy
+    # N·m (N); null: healthy; `model`: the model file's effort limits (read when the scenario loads)
+    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)
 
     def validate(self, prefix: str = "actuators.", n: int | None = None) -> "ActuatorParams":
         if self.u_max is not None:

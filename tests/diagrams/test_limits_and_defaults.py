@@ -96,7 +96,9 @@ def test_the_missing_fields_message_names_them_all_and_its_snippet_loads(tmp_pat
     assert head.startswith("disturbance.amplitude, disturbance.frequency, controller.proposed.K1, "
                            "controller.proposed.K2, controller.proposed.Gamma4, trajectory.offset, trajectory.amplitude: "
                            "must be given: the model")
-    lines = {ln.split(":")[0].strip(): ln for ln in snippet}
+    # each field's line under a comment saying what it holds and how it may be written short
+    lines = {ln.split(":")[0].strip(): snippet[i - 1] for i, ln in enumerate(snippet) if not ln.strip().startswith("#")}
+    assert all(lines[k].strip().startswith("# ") for k in ("offset", "amplitude", "frequency", "K1"))
     # the one-number hint where one number is accepted (a vector), the one-row hint for n x K fields
     for key in ("offset", "K1", "K2", "Gamma4"):
         assert "a list of 8, or one number for every joint" in lines[key]
