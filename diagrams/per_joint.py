@@ -38,7 +38,7 @@ from ffsm.systems.params import ParameterError, dataclass_fields, per_joint_fiel
 
 PAPER_N = 7
 PAPER_FILE = MODEL_DIR / "space_manipulator.urdf"
-#: per-joint fields a model of another n may leave out, and the value they then take (the
+#: per-joint fields a robot other than the paper's arm may leave out, and the value they then take (the
 #: module docstring argues each; initial.q, the trajectory's start, is resolved after loading)
 OTHER_MODEL_DEFAULTS = {"initial.v": 0.0, "controller.proposed.Omega_init": 0.0}
 REQUIRED_UNLESS = {"trajectory.offset": ("trajectory.kind", "exponential"),

@@ -410,19 +410,14 @@ def _robot_of(raw: dict) -> RobotModel | None:
     return load_robot(url, packages)
 
 
-def _joints_of(raw: dict) -> int | None:
-    """n of the raw scenario's model (None: see ``_robot_of``)."""
-    robot = _robot_of(raw)
-    return None if robot is None else robot.n
-
-
 def model_effort_limits(robot: RobotModel, field: str = "actuators.u_max") -> list[float]:
     """``actuators.u_max: model``: the model file's effort limit of each joint (joint order);
     ParameterError naming the joints that have none."""
     none = [j.name for j in robot.joints if not (math.isfinite(j.effort_limit) and j.effort_limit > 0)]
     if none:
-        raise ParameterError(field, "model: takes the file's effort limits, but joint" + ("s " if len(none) > 1 else " ")
-                             + ", ".join(repr(j) for j in none) + " of the model " + ("have" if len(none) > 1 else "has")
+        many = len(none) > 1
+        raise ParameterError(field, "model: takes the file's effort limits, but joint" + ("s " if many else " ")
+                             + ", ".join(repr(j) for j in none) + " of the model " + ("have" if many else "has")
                              + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
                              "as numbers (N·m, N; one per joint, or one for every joint)")
     return [float(j.effort_limit) for j in robot.joints]

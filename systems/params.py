@@ -98,7 +98,7 @@ def matrix(name: str, value, rows: int, cols: int, *, rule: str = "finite") -> n
 
 #: metadata of a dataclass field with one entry per joint: a list of n numbers, or of n rows
 #: (``"rows"``), where one number (one row) stands for every joint. The scenario expands the
-#: one-number form to n entries and refuses the paper's 7-joint defaults for a model of another n.
+#: one-number form to n entries and refuses the paper's defaults for a robot other than the paper's arm.
 PER_JOINT = {"per_joint": "vector"}
 PER_JOINT_ROWS = {"per_joint": "rows"}
 

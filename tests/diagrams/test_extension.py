@@ -261,5 +261,6 @@ def test_state_plot_shows_every_kinds_logged_states(user_path, tmp_path):
     assert plot_run(scen, r.logs, tmp_path, figures=["controller_states"]) == [tmp_path / "controller_states.png"]
     assert (tmp_path / "controller_states.png").stat().st_size > 10_000 and len(list(tmp_path.iterdir())) == 1
     assert plot_run(load_scenario("saturated-ftsmc"), r.logs, tmp_path / "none", figures=["controller_states"]) == []
-    with pytest.raises(ValueError, match="figures: unknown states; allowed: position_errors, joint_motion, velocity_errors"):
+    with pytest.raises(ValueError, match="figures: unknown states; allowed: position_errors, joint_motion, "
+                                         "velocity_errors"):
         plot_run(scen, r.logs, tmp_path, figures=["states"])

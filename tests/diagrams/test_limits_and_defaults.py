@@ -94,8 +94,8 @@ def test_the_missing_fields_message_names_them_all_and_its_snippet_loads(tmp_pat
     text = str(info.value)
     head, *snippet = text.splitlines()
     assert head.startswith("disturbance.amplitude, disturbance.frequency, controller.proposed.K1, "
-                           "controller.proposed.K2, controller.proposed.Gamma4, trajectory.offset, trajectory.amplitude: "
-                           "must be given: the model")
+                           "controller.proposed.K2, controller.proposed.Gamma4, trajectory.offset, "
+                           "trajectory.amplitude: must be given: the model")
     # each field's line under a comment saying what it holds and how it may be written short
     lines = {ln.split(":")[0].strip(): snippet[i - 1] for i, ln in enumerate(snippet) if not ln.strip().startswith("#")}
     assert all(lines[k].strip().startswith("# ") for k in ("offset", "amplitude", "frequency", "K1"))
@@ -107,7 +107,8 @@ def test_the_missing_fields_message_names_them_all_and_its_snippet_loads(tmp_pat
     assert "\n".join(snippet).count("amplitude:") == 2        # the disturbance's and the trajectory's
     # the snippet is YAML that, added to the scenario, makes it load
     body = yaml_load(data="\n".join(snippet))
-    assert body["trajectory"]["amplitude"] == [[0.0, 0.0, 0.0]] * 8 and body["controller"]["proposed"]["K1"] == [1.5] * 8
+    assert body["trajectory"]["amplitude"] == [[0.0, 0.0, 0.0]] * 8
+    assert body["controller"]["proposed"]["K1"] == [1.5] * 8
     raw = load_raw(scenario)
     for block, fields in body.items():
         for key, value in fields.items():

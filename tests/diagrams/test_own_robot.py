@@ -205,7 +205,8 @@ def test_a_missing_per_joint_field_is_exit_2_naming_it(missing, field, tmp_path,
     err = capsys.readouterr().err
     head, *snippet = err.splitlines()
     assert head.startswith(f"ffsm: error: {field}: must be given: the model package://ffsm_models/planar_two_link.urdf "
-                           "(2 joints) is not the paper's arm") and len(snippet) == len(field.split(".")) + 1   # the blocks, a comment, the field
+                           "(2 joints) is not the paper's arm")
+    assert len(snippet) == len(field.split(".")) + 1   # the blocks, a comment, the field
     assert snippet[-1].strip().startswith(f"{key}: [") and "Traceback" not in err
     assert not (tmp_path / "out").exists()
     # the baselines' gains likewise, for the kind that runs, both at once
