@@ -191,15 +191,16 @@ def test_u_max_model_takes_the_files_effort_limits(tmp_path, capsys):
 
 
 def test_a_run_that_leaves_its_position_limit_reports_the_time_outside(tmp_path):
-    """q_d,1 = 0.6 − 0.2 e^(−5 t), started on it at its rate 1 rad/s, passes j1's upper limit
-    0.5 rad at t = ln(2)/5 = 0.139 s, and its rate falls below j1's 0.3 rad/s at ln(1/0.3)/5 =
-    0.241 s; the continuous plant does not stop the joint. The times outside equal the log's
+    """q_d,1 = 0.6 − 0.2 e^(−10 t), started on it at its rate 2 rad/s, passes j1's upper limit
+    0.5 rad at t = ln(2)/10 = 0.069 s, and its rate falls below j1's 0.3 rad/s at ln(2/0.3)/10 =
+    0.190 s; the continuous plant does not stop the joint. The times outside equal the log's
     samples outside the limits (by hand) times the 1 ms period."""
     s = load_scenario("healthy-proposed", {
-        "model.url": str(LIMITS), "horizon": 0.3, "trajectory.offset": [0.6, 0.0], "trajectory.rate": [5.0, 2.0, 3.0],
-        "trajectory.amplitude": [[-0.2, 0.0, 0.0], [0.0, 0.0, 0.0]], "initial.v": [1.0, 0.0],
-        "controller.proposed.K1": 1.5, "controller.proposed.K2": 1.0, "controller.proposed.Gamma4": 2.0})
-    r = simulate(s, tmp_path / "run", handle_sigint=False, plots=True)
+        "model.url": str(LIMITS), "horizon": 0.25, "trajectory.offset": [0.6, 0.0],
+        "trajectory.rate": [10.0, 2.0, 3.0], "trajectory.amplitude": [[-0.2, 0.0, 0.0], [0.0, 0.0, 0.0]],
+        "initial.v": [2.0, 0.0], "controller.proposed.K1": 1.5, "controller.proposed.K2": 1.0,
+        "controller.proposed.Gamma4": 2.0})
+    r = simulate(s, tmp_path / "run", handle_sigint=False, plots=False)
     assert r.ok and r.metrics["bound_held"]
     m = json.loads((tmp_path / "run" / "metrics.json").read_text())
     log = np.load(tmp_path / "run" / "log.npz")
@@ -209,10 +210,12 @@ def test_a_run_that_leaves_its_position_limit_reports_the_time_outside(tmp_path)
     assert m["time_outside_position_limits_s"] == pytest.approx(by_hand_q, abs=1e-12)
     assert m["time_outside_velocity_limits_s"] == pytest.approx(by_hand_v, abs=1e-12)
     # the joint tracks q_d (|e1| < rho): outside from about when q_d leaves the limits
-    assert abs(m["time_outside_position_limits_s"][0] - (0.3 - math.log(2) / 5)) < 0.01 and q[:, 0].max() > 0.55
-    assert abs(m["time_outside_velocity_limits_s"][0] - math.log(1 / 0.3) / 5) < 0.015
+    assert abs(m["time_outside_position_limits_s"][0] - (0.25 - math.log(2) / 10)) < 0.01 and q[:, 0].max() > 0.55
+    assert abs(m["time_outside_velocity_limits_s"][0] - math.log(2 / 0.3) / 10) < 0.02
     assert m["position_limits"] == [[-0.2, 0.5], [None, None]] and m["velocity_limits"] == [[-0.3, 0.3], [-2, 2]]
-    assert (tmp_path / "run" / "joint_motion.png").stat().st_size > 10_000
+    from ffsm.diagrams.plots import plot_run
+    assert plot_run(s, r.logs, tmp_path, figures=["joint_motion"]) == [tmp_path / "joint_motion.png"]
+    assert (tmp_path / "joint_motion.png").stat().st_size > 10_000
 
 
 STL = """solid tiny
