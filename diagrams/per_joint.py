@@ -27,6 +27,9 @@ included), gets these rules for a per-joint field that the scenario does not giv
   ``actuators.u_max`` null (healthy, as every model's default); the proposed controller's
   ``Omega_init`` = 0 (the paper's Ω(0) = 0); the bound's ρ0, ρ∞, l0 keep their one-number
   defaults 0.15, 5e-6, 2.5 for every joint (rad, or m on a prismatic joint; 1/s).
+
+The gains that are one number for the whole law (γ1…γ5, η, b1…b4, the exponents) are no
+per-joint fields: they keep Table 2's (Table 3's) values for every robot.
 """
 
 import dataclasses as dc
