@@ -446,8 +446,12 @@ def scenario_from_dict(raw: dict) -> Scenario:
     robot = _robot_of(raw)
     n = None if robot is None else robot.n
     actuators = raw.get("actuators")
-    if robot is not None and isinstance(actuators, dict) and actuators.get("u_max") == "model":
-        raw["actuators"] = {**actuators, "u_max": model_effort_limits(robot)}
+    if isinstance(actuators, dict) and isinstance(actuators.get("u_max"), str):
+        if actuators["u_max"] != "model":
+            raise ParameterError("actuators.u_max", "must be numbers (N·m, N; one per joint, or one for every "
+                                 "joint), null (healthy) or model (the model file's effort limits)", actuators["u_max"])
+        if robot is not None:
+            raw["actuators"] = {**actuators, "u_max": model_effort_limits(robot)}
     start_on_trajectory = False
     if n is not None and isinstance(kind_name, str):
         kind = resolve_kind(kind_name)

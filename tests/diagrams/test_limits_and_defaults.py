@@ -179,6 +179,8 @@ def test_u_max_model_takes_the_files_effort_limits(tmp_path, capsys):
     assert s.actuators.u_max == [12.0, 7.0]
     assert "- 12.0" in s.to_yaml() or "[12.0, 7.0]" in s.to_yaml()   # the rerun holds the numbers
     assert load_scenario("planar-proposed", {"actuators.u_max": "model"}).actuators.u_max == [1000.0, 1000.0]
+    with pytest.raises(ParameterError, match=r"^actuators.u_max: must be numbers .* or model \(the model file's"):
+        load_scenario("planar-proposed", {"actuators.u_max": "Model"})
     # a joint without an effort limit: exit 2 naming it
     no_effort = tmp_path / "no_effort.urdf"
     no_effort.write_text(LIMITS.read_text().replace('<limit effort="7" velocity="2"/>', ''))
