@@ -112,7 +112,7 @@ def _limit_lines(ax, y, limits) -> None:
             off.append(f"{v:.4g}")
     if off:
         ax.text(0.99, 0.03, "limit " + ", ".join(off) + " (off scale)", transform=ax.transAxes, ha="right",
-                va="bottom", fontsize=6, color="r")
+                va="bottom", fontsize=6, color="r", bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1})
 
 
 def _joint_motion(scenario, logs):
