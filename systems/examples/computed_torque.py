@@ -18,7 +18,7 @@ from ffsm.systems.params import PER_JOINT, joint_vector, n_joints
 
 @dc.dataclass
 class ComputedTorqueParams:
-    # per joint (one number for every joint); the defaults, 7 entries, fit a 7-joint model
+    # per joint (one number for every joint); the defaults, 7 entries, are for the paper's arm
     Kp: list[float] = dc.field(default_factory=lambda: [100.0] * 7, metadata=PER_JOINT)  # 1/s², ω² with ω = 10 rad/s
     Kd: list[float] = dc.field(default_factory=lambda: [20.0] * 7, metadata=PER_JOINT)   # 1/s, 2ζω with ζ = 1
 
