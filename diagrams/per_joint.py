@@ -18,7 +18,8 @@ included), gets these rules for a per-joint field that the scenario does not giv
   ``amplitude`` (exponential kind), and the gains of the controller that runs (the proposed
   controller's ``K1``, ``K2``, ``Gamma4``; FTSMC's ``alpha1``, ``beta1``; ANFTSMC's ``Ka``,
   ``Kb``; a user kind's per-joint fields whose default has more than one entry); the
-  disturbance's ``amplitude`` and ``frequency`` when it is enabled. Every missing field is
+  disturbance's ``amplitude`` and ``frequency`` when it is enabled or one of them is given
+  (the disturbance is off when neither is given). Every missing field is
   named in one message, with a YAML snippet to write (:func:`missing_fields_error`);
 * **defaulted**, each default argued: ``initial.q`` = q_d at the start time (the arm starts at
   rest on its trajectory: |e1(0)| = 0 < ρ(0), the PPC premise, whatever ρ0); ``initial.v`` = 0
@@ -148,15 +149,15 @@ def prepare(raw: dict, schema, n: int, kind: str, kind_params=None, *, paper: bo
     other = not (n == PAPER_N if paper is None else paper)
     start_on_trajectory = other and _get(raw, "initial.q") is _MISSING
     missing = []
-    if other and _get(raw, "disturbance.amplitude") is _MISSING:
-        if _get(raw, "disturbance.enabled") is True:
-            missing.append("disturbance.amplitude")
-            if _get(raw, "disturbance.frequency") is _MISSING:
-                missing.append("disturbance.frequency")
-        else:
+    if other:   # the disturbance: off unless given; given or enabled, both its per-joint fields are needed
+        absent = [k for k in ("disturbance.amplitude", "disturbance.frequency") if _get(raw, k) is _MISSING]
+        enabled = _get(raw, "disturbance.enabled")
+        if len(absent) == 2 and enabled is not True:
             _set(raw, "disturbance.enabled", False)
             _set(raw, "disturbance.amplitude", [[0.0]])
             _set(raw, "disturbance.frequency", [[0.0]])
+        elif enabled is not False:
+            missing.extend(absent)
     for key, form in per.items():
         value = _get(raw, key)
         if value is _MISSING and (key == "initial.q" and start_on_trajectory
@@ -222,7 +223,8 @@ def missing_fields_error(missing, forms: dict, raw: dict, n: int, schema, kind_p
     """One ParameterError naming every field of ``missing`` (dotted keys): the first line says
     why they are needed, the lines after it are a YAML snippet to add to the scenario, each
     field under a comment line that says what its entries are and how it may be written short."""
-    who = "the paper's arm" if paper else "not the paper's arm (whose defaults they are)"
+    who = (f"the paper's arm, but their defaults do not have {n} entries" if paper
+           else "not the paper's arm (whose defaults they are)")
     where = f" {model}" if model else ""
     head = (f"must be given: the model{where} ({n} joint{'s' if n != 1 else ''}) is {who}; add to the scenario, "
             "e.g. (the values only show the shape):")

@@ -67,6 +67,9 @@ def test_a_7_joint_robot_that_is_not_the_papers_arm_gets_the_n_joint_rules_and_r
     assert s.end_effectors() == [("B7", (0.0, 0.0, 0.0))]      # a body without a child, not the paper's point
     r = simulate(s, None, plots=False, handle_sigint=False)
     assert r.ok and np.all(r.logs["d"] == 0.0) and np.all(r.logs["e1"][0] == 0.0)
+    # a disturbance given in part takes none of the paper's 7 rows: the other field is named
+    err = missing_error({**given, "disturbance.amplitude": [0.01, 0.001]})
+    assert err.field == "disturbance.frequency"
 
 
 def test_a_robot_of_8_joints_gets_the_n_joint_rules(tmp_path):
