@@ -81,8 +81,9 @@ def cmd_run(args) -> int:
 
 def summary_line(result) -> str:
     """``ffsm run``'s one line: how far the run got, its bound verdict (over the partial log of a
-    run that failed, when it logged more than its first sample; none otherwise), the replay's
-    fate when one was asked for, and where it wrote."""
+    run that failed, when it logged more than its first sample; none otherwise), the time each
+    joint spent outside the model file's limits (when any did), the replay's fate when one was
+    asked for, and where it wrote."""
     m, f = result.metrics, result.failure
     name = result.scenario.name
     t0 = float(result.scenario.simulator_config.start_time)
@@ -98,7 +99,16 @@ def summary_line(result) -> str:
     replay = getattr(result, "replay_error", None)
     replay = f"; no replay.html: {replay}" if replay else ""
     return (f"{head}, wall {m['wall_time_s']:.1f} s ({m['realtime_factor'] or 0:.2f}x real time), {verdict}"
-            f"{replay}; wrote {result.out}")
+            f"{_outside_limits(m)}{replay}; wrote {result.out}")
+
+
+def _outside_limits(m: dict) -> str:
+    """'; outside the file's limits: position J1 0.183 s, velocity J1 0.203 s' (empty when none)."""
+    parts = []
+    for kind in ("position", "velocity"):
+        times = m.get(f"time_outside_{kind}_limits_s") or []
+        parts += [f"{kind} {name} {t:.3g} s" for name, t in zip(m.get("joints") or [], times) if t]
+    return "; outside the file's limits: " + ", ".join(parts) if parts else ""
 
 
 def cmd_replay(args) -> int:

@@ -218,6 +218,8 @@ def test_a_run_that_leaves_its_position_limit_reports_the_time_outside(tmp_path)
     assert abs(m["time_outside_position_limits_s"][0] - (0.25 - math.log(2) / 10)) < 0.01 and q[:, 0].max() > 0.55
     assert abs(m["time_outside_velocity_limits_s"][0] - math.log(2 / 0.3) / 10) < 0.02
     assert m["position_limits"] == [[-0.2, 0.5], [None, None]] and m["velocity_limits"] == [[-0.3, 0.3], [-2, 2]]
+    tp, tv = m["time_outside_position_limits_s"][0], m["time_outside_velocity_limits_s"][0]
+    assert f"; outside the file's limits: position j1 {tp:.3g} s, velocity j1 {tv:.3g} s; wrote " in summary_line(r)
     from ffsm.diagrams.plots import plot_run
     assert plot_run(s, r.logs, tmp_path, figures=["joint_motion"]) == [tmp_path / "joint_motion.png"]
     assert (tmp_path / "joint_motion.png").stat().st_size > 10_000
