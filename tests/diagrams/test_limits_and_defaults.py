@@ -83,6 +83,9 @@ def test_a_robot_of_8_joints_gets_the_n_joint_rules(tmp_path):
     assert s.robot().n == 8 and s.initial.q == [0.1] * 8 and s.initial.v == [0.0] * 8
     assert s.disturbance.enabled is False and s.actuators.u_max is None
     assert s.bound.rho0 == [0.15] * 8 and s.controller.proposed.Omega_init == [0.0] * 8
+    assert s.end_effectors() == [("left_l4", (0.0, 0.0, 0.0)), ("right_l4", (0.0, 0.0, 0.0))]
+    r = simulate(s, None, plots=False, handle_sigint=False)
+    assert r.ok and r.logs["e1"].shape == (11, 8) and np.all(r.logs["e1"][0] == 0.0) and np.all(r.logs["d"] == 0.0)
     # the baselines' per-joint gains likewise, all at once
     err = missing_error({"model.url": str(EIGHT), "controller.kind": "anftsmc", "trajectory.offset": 0.2,
                          "trajectory.amplitude": [[-0.1, 0.0, 0.0]]})
