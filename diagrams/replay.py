@@ -11,7 +11,8 @@ is drawn as a triad; each end effector's path (``model.end_effectors``; the pape
 point 0.6 m along B7's z; any other model: the origin of each body without a child, the end of
 each arm), over every log sample, as a line; the camera frames every body over the run. The
 model is the run's own (``model.url`` with its ``model.packages``): its visual geometry,
-meshes included.
+meshes included. A URDF or SDFormat model whose collision meshes Drake's SceneGraph cannot take
+(STL: no convex hull) is drawn from its visual geometry only (``ffsm.models.visual``).
 
 The floating base drifts by millimetres and milliradians. ``base_scale`` k magnifies the
 base's displacement and rotation about its initial pose (p0 + k (p − p0), and the rotation
@@ -21,6 +22,7 @@ and its end-effector path are those of the magnified base. The page's title stat
 
 from __future__ import annotations
 
+import dataclasses as dc
 import math
 import os
 import re
@@ -30,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from ffsm.diagrams.files import UMASK, check_writable
+from ffsm.diagrams.per_joint import is_paper_arm
 from ffsm.diagrams.yamlio import yaml_dump, yaml_load_typed
 from ffsm.diagrams.scenario import EndEffector, ModelConfig, load_raw
 from ffsm.models.plant import MODEL_URL, PAPER_END_EFFECTOR
@@ -83,7 +86,7 @@ def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
     point on B7 for its model, else the origin of every body without a child."""
     if model.end_effectors:
         return [(e.body, tuple(e.point)) for e in model.end_effectors]
-    if model.url == MODEL_URL and not robot.composed:
+    if not robot.composed and is_paper_arm(robot):
         return [PAPER_END_EFFECTOR]
     return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -141,7 +144,9 @@ def _diagram(model: ModelConfig, meshcat):
     scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
     plant = MultibodyPlant(0.0)
     plant.RegisterAsSourceForSceneGraph(scene_graph)
-    instances, prefixes, _ = add_robot(plant, model.source())
+    # the pre-pass drops collision geometry (SceneGraph's convex hulls take no STL mesh), strict or not:
+    # the replay draws visual geometry only
+    instances, prefixes, _ = add_robot(plant, dc.replace(model.source(), strict=False))
     plant.Finalize()
     # long enough to reach out of the base body, whose centre starts at the World origin
     AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6,

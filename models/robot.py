@@ -46,6 +46,7 @@ from pydrake.multibody.plant import MultibodyPlant
 
 from ffsm.models.compose import BusSpec, add_bus, lock_joints, mount_arm
 from ffsm.models.errors import ParameterError
+from ffsm.models.limits import joint_limits, urdf_effort_limits
 from ffsm.models.parse import ModelReport, clean_file, original_names
 
 PACKAGE_NAME = "ffsm_models"
@@ -69,6 +70,10 @@ class JointInfo:
     local: str = ""           # its name in the plant, inside that instance
     damping: float = 0.0      # viscous damping, N m s/rad (N s/m)
     reflected_inertia: float = 0.0   # armature: rotor inertia × gear ratio², kg m² (kg)
+    # the file's limits (ffsm.models.limits; ±inf: none): position (rad, m), velocity (rad/s, m/s), effort (N·m, N)
+    position_limits: tuple = (-math.inf, math.inf)
+    velocity_limits: tuple = (-math.inf, math.inf)
+    effort_limit: float = math.inf
 
 
 @dc.dataclass(frozen=True)
@@ -394,21 +399,27 @@ def _build(source: ModelSource, gravity, *, drake_strict: bool):
     raise_problems(field, problems, url)
     declared = plant.num_actuators()
     if declared == 0:
+        # the files' <limit effort>, which Drake keeps on declared actuators only (by the robot's names)
+        arms = [(a.prefix, a.url) for a in source.arms] if source.arms else [("", url)]
+        efforts = {prefix + joint: e for prefix, u in arms
+                   for joint, e in urdf_effort_limits(model_file(u, source.packages)).items()}
         for j in movable:
-            plant.AddJointActuator(f"{j.name()}_actuator", j)
+            plant.AddJointActuator(f"{j.name()}_actuator", j, efforts.get(name(j), math.inf))
     plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, float))
     plant.Finalize()
-    plant.RemoveAllJointActuatorEffortLimits()
+    efforts = [plant.get_joint_actuator(a).effort_limit() for a in plant.GetJointActuatorIndices()]
+    plant.RemoveAllJointActuatorEffortLimits()   # read first: RobotModel keeps them (actuators.u_max: model)
     added = declared == 0 or "actuators added by ffsm" in report.modelled
     return plant, describe(plant, instances, url, source.packages, added_actuators=added, prefixes=prefixes,
-                           source=source, report=report, field=field)
+                           source=source, report=report, field=field, efforts=efforts)
 
 
 def describe(plant, instances, url, packages, added_actuators: bool, prefixes=None, source=None,
-             report: ModelReport | None = None, field: str = FIELD) -> RobotModel:
+             report: ModelReport | None = None, field: str = FIELD, efforts=None) -> RobotModel:
     """Checks the finalised plant against the rules (module docstring); its RobotModel. Every
     model instance of ``instances`` is part of the robot, its names prefixed by ``prefixes``;
-    a broken rule is a ParameterError naming ``field``."""
+    a broken rule is a ParameterError naming ``field``; ``efforts``: each actuator's effort
+    limit (declaration order), read before the plant's were removed."""
     prefixes = prefixes or {i: "" for i in instances}
 
     def name(element) -> str:
@@ -488,7 +499,8 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
                                                         else j.translation_axis())),
                       name(j.parent_body()), name(j.child_body()), name(actuators[a]), JOINT_TYPES[j.type_name()],
                       plant.GetModelInstanceName(j.model_instance()), j.name(),
-                      float(j.default_damping_vector()[0]), float(actuators[a].default_reflected_inertia()))
+                      float(j.default_damping_vector()[0]), float(actuators[a].default_reflected_inertia()),
+                      *joint_limits(j, efforts[a] if efforts is not None else math.inf))
             for j, a in zip(joints, actuator_of)]
     leaves = tuple(b.name for b in bodies if b.name not in children and b.name != name(base))
     files = source.files() if source is not None else [model_file(url, packages)]

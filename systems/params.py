@@ -98,7 +98,7 @@ def matrix(name: str, value, rows: int, cols: int, *, rule: str = "finite") -> n
 
 #: metadata of a dataclass field with one entry per joint: a list of n numbers, or of n rows
 #: (``"rows"``), where one number (one row) stands for every joint. The scenario expands the
-#: one-number form to n entries and refuses the paper's 7-joint defaults for a model of another n.
+#: one-number form to n entries and refuses the paper's defaults for a robot other than the paper's arm.
 PER_JOINT = {"per_joint": "vector"}
 PER_JOINT_ROWS = {"per_joint": "rows"}
 
@@ -373,9 +373,11 @@ class DisturbanceParams:
 @dc.dataclass
 class ActuatorParams:
     """Actuator limits u_max of eq. (8) (N·m, or N on a prismatic joint), one per joint or one
-    number for every joint; ``None`` (YAML ``null``) = healthy, no saturation. Section 4.2:
+    number for every joint; ``None`` (YAML ``null``) = healthy, no saturation; in a scenario,
+    ``model`` takes the model file's effort limits (``ffsm.models.limits``). Section 4.2:
     [60, 50, 35, 25, 25, 20, 30]."""
-    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)   # N·m (N); null: healthy
+    # N·m (N); null: healthy; `model`: the model file's effort limits (read when the scenario loads)
+    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)
 
     def validate(self, prefix: str = "actuators.", n: int | None = None) -> "ActuatorParams":
         if self.u_max is not None:
