@@ -18,6 +18,7 @@ from functools import lru_cache
 
 from pydrake.systems.analysis import SimulatorConfig
 
+from ffsm.diagrams.markdown import row, table
 from ffsm.diagrams.scenario import Scenario
 from ffsm.systems.params import PER_JOINT
 
@@ -144,10 +145,9 @@ def markdown() -> str:
         top = key.split(".")[0] if "." in key else "(top level)"
         if top != block:
             block = top
-            L += ["", f"## `{top}`" if top != "(top level)" else "## Top level", "",
-                  "| key | type | default | meaning |", "|---|---|---|---|"]
-        cell = lambda s: s.replace("|", "\\|")  # noqa: E731
-        L.append(f"| `{key}` | {cell(typ)} | `{cell(default)}` | {cell(meaning)} |")
+            L += ["", f"## `{top}`" if top != "(top level)" else "## Top level", ""]
+            L += table(["key", "type", "default", "meaning"], [])
+        L.append(row([f"`{key}`", typ, f"`{default}`", meaning]))
     return "\n".join(L).replace("\n\n\n", "\n\n") + "\n"
 
 

@@ -31,8 +31,8 @@ BEYOND = ["saturated-computed-torque"]
 #: Runs the report links a 3-D replay of (``ffsm replay``, written into the run's folder).
 REPLAYED = ["healthy-proposed", "saturated-proposed"]
 #: Measured wall time (s) of each run of the reproduction and of its tight twin
-#: (--check-accuracy), two at a time on this 2-core machine (the check run of the committed
-#: diagrams/studies/results/reproduce-check-report.md): the queue runs the slowest first, so
+#: (--check-accuracy), two at a time on a 2-core machine (``ffsm reproduce --check-accuracy``):
+#: the queue runs the slowest first, so
 #: that few workers do not end on a long run, and the progress line's time left weighs the
 #: runs by it. (The printed-s/‖s‖ FTSMC reading's tight twin stalls at 0.87 s.)
 EXPECTED_S = {

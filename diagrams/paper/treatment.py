@@ -20,14 +20,9 @@ ACCURACY_KEY = "simulator_config.accuracy"
 def load_treatment_study(folder):
     """The summary of the barrier-treatment study (``ffsm sweep barrier-margin``): its
     summary.parquet, or summary.csv (what the shipped results in docs/studies/barrier-margin
-    keep). The shipped results' old folder, diagrams/studies/results/, is refused with where
-    they are now."""
+    keep)."""
     import pandas as pd
     folder = Path(folder)
-    parts = folder.parts
-    if not folder.exists() and len(parts) >= 3 and parts[-3:-1] == ("studies", "results"):
-        raise ParameterError("--study", f"the shipped study results moved from diagrams/studies/results/ to "
-                             f"docs/studies/: use --study docs/studies/{parts[-1]}", str(folder))
     if (folder / "summary.parquet").is_file():
         df = pd.read_parquet(folder / "summary.parquet")
     elif (folder / "summary.csv").is_file():

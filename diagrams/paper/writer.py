@@ -9,6 +9,8 @@ from importlib.metadata import version
 
 import numpy as np
 
+from ffsm.diagrams.markdown import cell as _cell
+from ffsm.diagrams.markdown import table
 from ffsm.diagrams.paper.claims import _pct, bound_verdict, claims, de_claims, verdict_word, window_indices
 from ffsm.diagrams.paper.runs import ALTERNATIVES, BEYOND, COMPARED, HALF_PEAK, PAPER, TIGHT, TREATED, TREATMENT_KEY
 from ffsm.diagrams.paper.limit import FAILS, HOLDS, UNDECIDED, read
@@ -34,13 +36,10 @@ def beyond_the_paper(runs) -> list[str]:
         L += [f"`{key}` ({r['controller']}, {runs[key].status()}): bound {verdict(r)}, max |z| "
               f"{max(r['max_abs_z']):.4g}, final |e1| max {max(r['final_abs_e1']):.3g} rad; saturated-proposed: bound "
               f"{verdict(p)}, max |z| {max(p['max_abs_z']):.4g}, final |e1| max {max(p['final_abs_e1']):.3g} rad. "
-              f"Window 0-{T:.4g} s, 1 ms sums:", "",
-              "| joint | IAE proposed | IAE " + key + " | ITAE proposed | ITAE " + key + " | EC proposed | EC " + key
-              + " |", "|---|---|---|---|---|---|---|"]
-        for i in range(7):
-            cells = [f"{idx[k][m + '_sum1ms'][i]:.4g}" for m in ("IAE", "ITAE", "EC")
-                     for k in ("saturated-proposed", key)]
-            L.append(f"| {i + 1} | " + " | ".join(cells) + " |")
+              f"Window 0-{T:.4g} s, 1 ms sums:", ""]
+        L += table(["joint"] + [f"{m} {k}" for m in ("IAE", "ITAE", "EC") for k in ("proposed", key)],
+                   [[i + 1] + [f"{idx[k][m + '_sum1ms'][i]:.4g}" for m in ("IAE", "ITAE", "EC")
+                               for k in ("saturated-proposed", key)] for i in range(7)])
         L.append("")
     return L
 
@@ -55,9 +54,8 @@ def alternative_readings(runs) -> list[str]:
     L = ["## FTSMC readings: which verdicts depend on them", ""]
     for key, (scen, over) in ALTERNATIVES.items():
         L.append(f"- `{key}`: {scen} with " + ", ".join(f"`{k} = {v}`" for k, v in over.items()))
-    L += ["", "| FTSMC run | IAE (1 ms sums) | ITAE (1 ms sums) | EC (1 ms sums) | (d) | (e) |",
-          "|---|---|---|---|---|---|"]
-    verdicts = {}
+    L.append("")
+    verdicts, rows = {}, []
     for label, k in variants:
         keys = [base[0], k, base[2]]
         idx, T = window_indices(runs, keys)
@@ -66,10 +64,10 @@ def alternative_readings(runs) -> list[str]:
         (_, vd, ed), (_, ve, ee) = de_claims(*(idx[x] for x in keys))
         verdicts[k] = (vd, ve)
         F = idx[k]
-        L.append(f"| {label} (0-{T:.4g} s) | {np.round(F['IAE_sum1ms'], 1).tolist()} | "
-                 f"{np.round(F['ITAE_sum1ms'], 1).tolist()} | "
-                 f"{np.round(F['EC_sum1ms'], 0).tolist()} | {verdict_word(vd)}: {_cell(ed)} | "
-                 f"{verdict_word(ve)}: {_cell(ee)} |")
+        rows.append([f"{label} (0-{T:.4g} s)", np.round(F["IAE_sum1ms"], 1).tolist(),
+                     np.round(F["ITAE_sum1ms"], 1).tolist(), np.round(F["EC_sum1ms"], 0).tolist(),
+                     f"{verdict_word(vd)}: {ed}", f"{verdict_word(ve)}: {ee}"])
+    L += table(["FTSMC run", "IAE (1 ms sums)", "ITAE (1 ms sums)", "EC (1 ms sums)", "(d)", "(e)"], rows)
     L.append("")
     for i, claim in enumerate(("(d)", "(e)")):
         vs = {v[i] for v in verdicts.values()}
@@ -94,9 +92,9 @@ def _pair_cell(values, digits=3) -> str:
 
 
 def _points_table(points, measure: str, with_log: bool) -> list[str]:
-    head = f"| margin | status | {measure} over steps (accuracy A / A/10) |"
-    head += f" {measure} on the 1 ms log (A / A/10) |" if with_log else ""
-    L = [head + " reading |", "|---" * (4 if with_log else 3) + "|"]
+    header = ["margin", "status", f"{measure} over steps (accuracy A / A/10)"] + \
+        ([f"{measure} on the 1 ms log (A / A/10)"] if with_log else []) + ["reading"]
+    rows = []
     for p in points:
         if all(p.complete):
             r = read(p)
@@ -106,10 +104,9 @@ def _points_table(points, measure: str, with_log: bool) -> list[str]:
             status = "complete"
         else:
             reading, status = "—", p.note
-        row = f"| {p.treatment:g} | {_cell(status)} | {_pair_cell(p.steps)} |"
-        row += f" {_pair_cell(p.log)} |" if with_log else ""
-        L.append(row + f" {reading} |")
-    return L
+        rows.append([f"{p.treatment:g}", status, _pair_cell(p.steps)] + ([_pair_cell(p.log)] if with_log else [])
+                    + [reading])
+    return table(header, rows)
 
 
 def _margin_of(runs) -> str:
@@ -145,14 +142,12 @@ def treatment_section(df, runs, figure=None) -> list[str]:
          "(docs/paper/reading.md, 5; `ffsm.diagrams.paper.limit`): the claim's excess (max |z| − 1, "
          "or max peak |u_c|/u_max − 1) at every margin of the study (`ffsm sweep barrier-margin`), each at the "
          "scenario's accuracy A and at A/10; a value counts where both accuracies show it and it exceeds their "
-         "difference, only margins at which both runs complete count, and three are needed.", "",
-         "| claim | run | in the limit | why |", "|---|---|---|---|"]
-    for d in decided:
-        v = d["verdict"]
-        L.append(f"| {_cell(d['claim'])} | {d['variant']} | {limit_word(v.outcome)} | {_cell(v.reason)} |")
+         "difference, only margins at which both runs complete count, and three are needed.", ""]
+    L += table(["claim", "run", "in the limit", "why"],
+               [[d["claim"], d["variant"], limit_word(d["verdict"].outcome), d["verdict"].reason] for d in decided])
     L.append("")
     for d in decided:
-        measure = "max \\|u_c,i\\|/u_max,i − 1" if d["claim"].startswith("(f)") else "max \\|z\\| − 1"
+        measure = "max |u_c,i|/u_max,i − 1" if d["claim"].startswith("(f)") else "max |z| − 1"
         L += [f"### {d['claim']}: {d['variant']} against the margin", ""]
         L += _points_table(d["points"], measure, with_log=True)
         L += ["", f"In the limit: {limit_word(d['verdict'].outcome)} — {d['verdict'].reason}.", ""]
@@ -162,14 +157,13 @@ def treatment_section(df, runs, figure=None) -> list[str]:
           "A run's first crossing (the excursion over the bound, a run of accepted steps with some |z_i| ≥ 1, that "
           "starts within 10 ms of the first crossing at the loosest margin; where the run does not cross there, "
           "how close it came: max |z| − 1 before its first excursion) and every crossing after it, each decided by "
-          "the same rule as a failure of (a):", "",
-          "| run | crossing | in the limit | why |", "|---|---|---|---|"]
+          "the same rule as a failure of (a):", ""]
     events = event_claims(df)
-    for e in events:
-        L.append(f"| {e['variant']} | {e['event']} | {limit_word(e['verdict'].outcome)} | {_cell(e['verdict'].reason)} |")
+    L += table(["run", "crossing", "in the limit", "why"],
+               [[e["variant"], e["event"], limit_word(e["verdict"].outcome), e["verdict"].reason] for e in events])
     L.append("")
     for e in events:
-        L += [f"#### {e['variant']}: {e['event']}", ""] + _points_table(e["points"], "max \\|z\\| − 1", False) + [""]
+        L += [f"#### {e['variant']}: {e['event']}", ""] + _points_table(e["points"], "max |z| − 1", False) + [""]
     spread = index_spread(df)
     L += ["### Tables 4-6 and claims (d), (e) across the margins", ""]
     at = sorted({r.margin for r in runs.values() if getattr(r, "margin", None) is not None})
@@ -185,18 +179,14 @@ def treatment_section(df, runs, figure=None) -> list[str]:
     L += ["### The treated law at each margin", "",
           "The verdict of each claim on the treated law at one margin (the scenario's accuracy; — : the run deciding "
           "the claim did not reach its horizon there). For (a), (c) and (f) these are not verdicts on the paper's law: "
-          "the table above decides those.", "",
-          "| claim | " + " | ".join(f"margin {m:g}" for m in margins) + " | across the margins |",
-          "|---|" + "---|" * len(margins) + "---|"]
+          "the table above decides those.", ""]
     limit = {d["claim"]: d["verdict"].outcome for d in decided}
-    for claim, verdicts, word in treatment_claims(df, runs):
-        final = f"in the limit: {limit_word(limit[claim])}" if claim in limit else word
-        L.append(f"| {_cell(claim)} | " + " | ".join(margin_word(verdicts[m]) for m in margins) + f" | {final} |")
-    L += ["", "### The study", "",
-          "| run | margin | accuracy | status | reaches (s) | first crossing (s) | max \\|z\\| log / steps | first "
-          "excursion / after it | max excess (rad) | time outside (s) | IAE / ITAE / EC (1 ms sums, max over joints) | "
-          "saturated (max) | peak \\|u_c\\| steps / \\|u\\| (max, N·m) | steps | wall (s) |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    rows = [[claim] + [margin_word(verdicts[m]) for m in margins]
+            + [f"in the limit: {limit_word(limit[claim])}" if claim in limit else word]
+            for claim, verdicts, word in treatment_claims(df, runs)]
+    L += table(["claim"] + [f"margin {m:g}" for m in margins] + ["across the margins"], rows)
+    L += ["", "### The study", ""]
+    rows = []
     for variant in TREATED:
         sub = df[df["variant"] == variant]
         order = [TREATMENT_KEY] + ([ACCURACY_KEY] if ACCURACY_KEY in sub.columns else [])
@@ -204,23 +194,23 @@ def treatment_section(df, runs, figure=None) -> list[str]:
             def g(k, d=3):
                 v = r.get(k)
                 return "—" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{v:.{d}g}"
-            status = r["status"] if r["status"] == "ok" else f"{r['status']}: {str(r.get('cause'))[:60]}"
-            L.append(f"| {variant} | {r[TREATMENT_KEY]:g} | {g(ACCURACY_KEY)} | {_cell(status)} | {g('t_end_s', 4)} | "
-                     f"{g('first_violation_t', 4)} | {g('max_abs_z_max')} / {g('max_abs_z_any_step')} | "
-                     f"{g('first_excursion_max_abs_z', 6)} / {g('max_abs_z_after_first_excursion')} | "
-                     f"{g('max_excess_rad_max')} | {g('time_outside_s')} | "
-                     f"{g('IAE_sum1ms_max')} / {g('ITAE_sum1ms_max')} / {g('EC_sum1ms_max')} | "
-                     f"{g('saturated_fraction_max', 2)} | {g('peak_abs_u_c_any_step_max')} / {g('peak_abs_u_max')} | "
-                     f"{g('simulator.steps', 6)} | {g('wall_time_s')} |")
+            status = r["status"] if r["status"] == "ok" else f"{r['status']}: {r.get('cause')}"   # in full
+            rows.append([variant, f"{r[TREATMENT_KEY]:g}", g(ACCURACY_KEY), status, g("t_end_s", 4),
+                         g("first_violation_t", 4), f"{g('max_abs_z_max')} / {g('max_abs_z_any_step')}",
+                         f"{g('first_excursion_max_abs_z', 6)} / {g('max_abs_z_after_first_excursion')}",
+                         g("max_excess_rad_max"), g("time_outside_s"),
+                         f"{g('IAE_sum1ms_max')} / {g('ITAE_sum1ms_max')} / {g('EC_sum1ms_max')}",
+                         g("saturated_fraction_max", 2), f"{g('peak_abs_u_c_any_step_max')} / {g('peak_abs_u_max')}",
+                         g("simulator.steps", 6), g("wall_time_s")])
+    L += table(["run", "margin", "accuracy", "status", "reaches (s)", "first crossing (s)", "max |z| log / steps",
+                "first excursion / after it", "max excess (rad)", "time outside (s)",
+                "IAE / ITAE / EC (1 ms sums, max over joints)", "saturated (max)",
+                "peak |u_c| steps / |u| (max, N·m)", "steps", "wall (s)"], rows)
     L.append("")
     return L
 
 
 # ------------------------------------------------------------------------ markdown
-
-def _cell(text: str) -> str:
-    return text.replace("|", "\\|")
-
 
 def _fmt(v, digits=4):
     return "—" if v is None else f"{v:.{digits}g}"
@@ -241,15 +231,16 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
     add("")
     add("## Runs")
     add("")
-    add("| run | status | wall (s) | steps | bound held | first crossing (s) | max \\|z\\| (1 ms log) | max \\|z\\| (any step) |")
-    add("|---|---|---|---|---|---|---|---|")
+    rows = []
     for key, r in runs.items():
         m = r.metrics
         if m is None:
-            add(f"| {key} | {r.status()} | {r.done.wall_s:.1f} | — | — | — | — | — |")
+            rows.append([key, r.status(), f"{r.done.wall_s:.1f}"] + ["—"] * 5)
             continue
-        add(f"| {key} | {r.status()} | {m['wall_time_s']:.1f} | {m['simulator']['steps']} | {m['bound_held']} | "
-            f"{_fmt(m['first_violation_t'])} | {_fmt(max(m['max_abs_z']), 7)} | {_fmt(m['max_abs_z_any_step'], 7)} |")
+        rows.append([key, r.status(), f"{m['wall_time_s']:.1f}", m["simulator"]["steps"], m["bound_held"],
+                     _fmt(m["first_violation_t"]), _fmt(max(m["max_abs_z"]), 7), _fmt(m["max_abs_z_any_step"], 7)])
+    L.extend(table(["run", "status", "wall (s)", "steps", "bound held", "first crossing (s)", "max |z| (1 ms log)",
+                    "max |z| (any step)"], rows))
     add("")
     if check_accuracy:
         add(f"`{TIGHT}` runs repeat a scenario at 10× tighter integrator accuracy. A claim about the bound is decided "
@@ -266,20 +257,16 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
         add(f"Each verdict is on the law as simulated, at barrier_margin {margin} (the treatment of the barrier). "
             "`--study` adds the verdicts on the paper's law, decided as the margin goes to 0.")
         add("")
-        add("| claim | verdict | evidence |")
-        add("|---|---|---|")
-        for claim, v, evidence in claims(runs):
-            add(f"| {_cell(claim)} | {verdict_word(v)} | {_cell(evidence)} |")
+        L.extend(table(["claim", "verdict", "evidence"],
+                       [[claim, verdict_word(v), evidence] for claim, v, evidence in claims(runs)]))
     else:
         limit = limit_column(treatment)
         add(f"*Verdict* is on the law as simulated, at barrier_margin {margin} (the treatment of the barrier). For "
             "(a), (c) and (f) the verdict on the paper's law is the one *in the limit* of the treatment, decided by "
             "the decision rule from the barrier-margin study (*Claims in the limit of the barrier treatment*).")
         add("")
-        add("| claim | verdict | in the limit of the treatment | evidence |")
-        add("|---|---|---|---|")
-        for claim, v, evidence in claims(runs):
-            add(f"| {_cell(claim)} | {verdict_word(v)} | {limit(claim)} | {_cell(evidence)} |")
+        L.extend(table(["claim", "verdict", "in the limit of the treatment", "evidence"],
+                       [[claim, verdict_word(v), limit(claim), evidence] for claim, v, evidence in claims(runs)]))
     add("")
     add("## Saturation: do the paper's limits bind?")
     add("")
@@ -298,14 +285,9 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
             "frozen in the "
             f"halfpeak-*.yaml files: u_max = {hp.metrics['u_max']} N·m. Every half-peak run at accuracy 1e-6.")
         add("")
-        add("| half-peak run | status | bound verdict | saturated fraction per joint |")
-        add("|---|---|---|---|")
-        for key in HALF_PEAK.values():
-            r = runs.get(key)
-            if r is None or r.metrics is None:
-                continue
-            crossed, text = bound_verdict(runs, key)
-            add(f"| {key} | {_cell(r.status())} | {_cell(text)} | {_pct(r.metrics['saturated_fraction'])} |")
+        rows = [[key, runs[key].status(), bound_verdict(runs, key)[1], _pct(runs[key].metrics["saturated_fraction"])]
+                for key in HALF_PEAK.values() if key in runs and runs[key].metrics is not None]
+        L.extend(table(["half-peak run", "status", "bound verdict", "saturated fraction per joint"], rows))
         add("")
     add("## Tables 4-6: IAE, ITAE, EC")
     add("")
@@ -324,14 +306,10 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
         for metric in ("IAE", "ITAE", "EC"):
             add(f"### {metric}")
             add("")
-            add("| joint | " + " | ".join(f"{c} paper | {c} ours (1 ms sum) | {c} ours (mean)" for c, _ in COMPARED) + " |")
-            add("|---" * (1 + 3 * len(COMPARED)) + "|")
-            for i in range(7):
-                cells = []
-                for c, k in COMPARED:
-                    cells += [f"{PAPER[metric][c][i]:.6g}", f"{idx[k][metric + '_sum1ms'][i]:.6g}",
-                              f"{idx[k][metric + '_paper'][i]:.4g}"]
-                add(f"| {i + 1} | " + " | ".join(cells) + " |")
+            header = ["joint"] + [f"{c} {what}" for c, _ in COMPARED for what in ("paper", "ours (1 ms sum)", "ours (mean)")]
+            L.extend(table(header, [[i + 1] + [x for c, k in COMPARED for x in (
+                f"{PAPER[metric][c][i]:.6g}", f"{idx[k][metric + '_sum1ms'][i]:.6g}", f"{idx[k][metric + '_paper'][i]:.4g}")]
+                for i in range(7)]))
             add("")
     alt = alternative_readings(runs)
     if alt:

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ffsm.diagrams.markdown import table as _table
+
 GRADED = ["max_abs_z_after_1s_max", "time_outside_s", "IAE_sum1ms_max", "settling_time_s_max", "final_abs_e1_max"]
 
 
@@ -25,12 +27,6 @@ def _fmt(v, d=3):
     if v is None or (isinstance(v, float) and not np.isfinite(v)):
         return "—"
     return f"{v:.{d}g}" if isinstance(v, (float, np.floating)) else str(v)
-
-
-def _table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |" for r in rows]
-    return out
 
 
 def distributions(df, spec) -> list[str]:
@@ -127,7 +123,7 @@ def rate(df, spec, folder: Path | None = None) -> list[str]:
                 ratio = float(np.max(iae / iae0)) if iae0 is not None else None
                 stable = "yes"
             else:
-                ratio, stable = None, f"no: {str(r.get('cause'))[:50]} at t = {_fmt(r.get('t_fail'))} s"
+                ratio, stable = None, f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"   # the cause in full
             rows.append([variant, rate_hz, _fmt(ratio), _fmt(r.get("max_abs_z_after_1s_max")),
                          _fmt(r.get("time_outside_s")), _fmt(r.get("final_abs_e1_max")),
                          _fmt(r.get("peak_abs_u_max")), stable])

@@ -7,6 +7,7 @@ from numpy.testing import assert_allclose
 
 from ffsm.diagrams.metrics import error_indices, settling_times
 from ffsm.diagrams import load_scenario
+from ffsm.diagrams.markdown import broken_tables
 from ffsm.diagrams.paper.writer import markdown_to_html
 
 
@@ -50,6 +51,7 @@ def test_reproduce_short_horizon_builds_whole_report(dask_client, tmp_path):
     out = tmp_path / "rep"
     assert reproduce(out, horizon=0.1, run_plots=False, client=dask_client, figures=False) == 0
     md = (out / "report.md").read_text()
+    assert broken_tables(md) == []       # every table renders (tests/docs/test_tables.py)
     for section in ("## Runs", "## Claims of Section 4", "## Tables 4-6", "### IAE", "### ITAE", "### EC",
                     "## FTSMC readings", "## Settling-time bounds", "## Reading choices", "## Figures"):
         assert section in md, section

@@ -8,6 +8,7 @@ import re
 import numpy as np
 import pandas as pd
 
+from ffsm.diagrams.markdown import broken_tables
 from ffsm.diagrams.paper.runs import TREATMENT_KEY
 from ffsm.diagrams.paper.treatment import ACCURACY_KEY
 
@@ -72,6 +73,7 @@ def test_reproduce_with_a_study_renders_every_outcome_in_its_row(tmp_path, capsy
                  "--no-run-plots", "--study", str(tmp_path / "study")])
     assert code == 0, capsys.readouterr()
     md = (out / "report.md").read_text()
+    assert broken_tables(md) == []       # the per-margin tables included
     limit = md.split("## Claims in the limit of the barrier treatment")[1]
     healthy = _row_of(limit, "| (a) proposed keeps \\|e1i\\| < ρi, healthy | healthy-proposed |")
     assert healthy[2] == "**holds in the limit**" and "absent from 1e-06" in healthy[3]

@@ -157,7 +157,3 @@ def test_treatment_study_loads_from_the_shipped_csv(tmp_path):
     assert sorted(df["simulator_config.accuracy"].unique()) == [1e-7, 1e-6]
     with pytest.raises(ParameterError, match="--study: must be the output folder"):
         load_treatment_study(tmp_path)
-    # the results' old folder says where they are now
-    with pytest.raises(ParameterError, match="moved from diagrams/studies/results/ to docs/studies/: use "
-                                             "--study docs/studies/barrier-margin"):
-        load_treatment_study(tmp_path / "diagrams" / "studies" / "results" / "barrier-margin")
