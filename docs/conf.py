@@ -1,6 +1,7 @@
 """Sphinx configuration of ffsm's documentation (``python -m sphinx -W docs docs/_build``)."""
 
 from importlib.metadata import version as _version
+from pathlib import Path
 
 project = "ffsm"
 author = "the ffsm developers"
@@ -19,9 +20,15 @@ source_suffix = {".md": "myst-nb", ".rst": "restructuredtext"}
 exclude_patterns = ["_build", "**/.ipynb_checkpoints", "performance-rule.md"]
 myst_enable_extensions = ["colon_fence", "dollarmath"]
 myst_heading_anchors = 3
-# The notebooks are executed once, by the test suite (tests/docs/test_notebooks.py);
-# the site renders their sources without running them a second time.
-nb_execution_mode = "off"
+# The tutorials' outputs come from a jupyter-cache of executed notebooks: the test suite executes
+# each tutorial once and puts it in a cache that its build of the site reads
+# (tests/docs/test_site.py); a build whose cache lacks a tutorial executes it (in a temporary
+# folder) and caches it here. A tutorial that raises fails the build.
+nb_execution_mode = "cache"
+nb_execution_cache_path = str(Path(__file__).resolve().parent / "_build" / ".jupyter_cache")
+nb_execution_in_temp = True
+nb_execution_raise_on_error = True
+nb_execution_timeout = 600
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
 napoleon_google_docstring = False

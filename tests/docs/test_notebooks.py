@@ -1,7 +1,8 @@
 """The tutorials (MyST notebooks, docs/tutorials/*.md) execute cell by cell, once, with their
-tiny horizons; a cell that raises fails. The site renders them without executing them again.
-The three run at once, each in its own kernel and folder: a kernel's start is mostly waiting
-(~1 s of its ~2.5 s), which the others' work fills."""
+tiny horizons; a cell that raises fails. The three run at once, each in its own kernel and
+folder: a kernel's start is mostly waiting (~1 s of its ~2.5 s), which the others' work fills.
+The executed notebooks go into a jupyter-cache (``cache_executed``), from which the site build
+takes their outputs without executing them again: tests/docs/test_site.py runs both."""
 
 import asyncio
 from pathlib import Path
@@ -14,7 +15,8 @@ NOTEBOOKS = sorted((B.ROOT / "docs" / "tutorials").glob("*.md"))
 def client(path: Path, cwd: Path):
     import jupytext
     import nbclient
-    return nbclient.NotebookClient(jupytext.read(path), timeout=600, kernel_name="python3",
+    # no timing in the cells' metadata: jupyter-cache hashes it, and the site's notebook has none
+    return nbclient.NotebookClient(jupytext.read(path), timeout=600, kernel_name="python3", record_timing=False,
                                    resources={"metadata": {"path": str(cwd)}}, allow_errors=False)
 
 
@@ -31,13 +33,28 @@ def execute_all(paths, folder: Path) -> dict:
     return dict(zip(clients, asyncio.run(run())))
 
 
-def test_tutorials_execute(tmp_path):
-    results = execute_all(NOTEBOOKS, tmp_path)
+def executed_tutorials(folder: Path) -> dict:
+    """Each tutorial executed once (``execute_all``): path -> its executed notebook; a tutorial
+    that raises, or a code cell left unexecuted, fails the calling test."""
+    results = execute_all(NOTEBOOKS, folder)
     failed = {p.stem: r for p, r in results.items() if isinstance(r, BaseException)}
     assert not failed, "\n\n".join(f"{stem}: {type(e).__name__}: {e}" for stem, e in failed.items())
     for p, nb in results.items():
         code = [c for c in nb.cells if c.cell_type == "code"]
         assert len(code) >= 3 and all(c.get("execution_count") for c in code), p.stem
+    return results
+
+
+def cache_executed(results: dict, cache_path: Path):
+    """The executed notebooks in a jupyter-cache at ``cache_path`` (myst-nb's
+    ``nb_execution_cache_path``): the site build with ``nb_execution_mode = "cache"`` merges
+    their outputs into the pages instead of executing the tutorials. Returns the cache."""
+    from jupyter_cache import get_cache
+    from jupyter_cache.base import CacheBundleIn
+    cache = get_cache(str(cache_path))
+    for path, nb in results.items():
+        cache.cache_notebook_bundle(CacheBundleIn(nb, str(path)), check_validity=True, overwrite=True)
+    return cache
 
 
 def test_the_three_tutorials_exist():
