@@ -130,6 +130,41 @@ def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
     return out
 
 
+#: The parameter dataclasses whose fields the API page lists (docs/reference/api.md), each with
+#: the same meanings as this page: ``field_list_rst`` from the same comments.
+PARAMETER_CLASSES = ("ffsm.systems.params.BoundParams", "ffsm.systems.params.SurfaceParams",
+                     "ffsm.systems.params.PPCParams", "ffsm.systems.params.DisturbanceParams",
+                     "ffsm.systems.params.ActuatorParams", "ffsm.systems.baselines.FTSMCParams",
+                     "ffsm.systems.baselines.ANFTSMCParams",
+                     "ffsm.systems.examples.computed_torque.ComputedTorqueParams")
+
+
+def _rst_inline(text: str) -> str:
+    """Markdown-ish text as reStructuredText inline text: `code` as literals, every other
+    character that reST reads as markup escaped."""
+    parts = text.split("`")
+    out = []
+    for i, part in enumerate(parts):
+        if i % 2:
+            out.append(f"``{part}``" if part else "")
+        else:
+            out.append("".join("\\" + ch if ch in "\\*`|_[]<>:" else ch for ch in part))
+    return "".join(out)
+
+
+def field_list_rst(cls) -> list[str]:
+    """The reST lines of a table of ``cls``'s fields (field, type, default, meaning), the rows
+    of ``rows(cls())``: what the Sphinx build appends to the class's docstring on the API page
+    (docs/conf.py)."""
+    lines = ["", ".. list-table:: Fields (the scenario's dotted keys: *Scenario fields*)",
+             "   :header-rows: 1", "   :widths: 15 15 20 50", "",
+             "   * - field", "     - type", "     - default", "     - meaning"]
+    for key, typ, default, meaning in rows(cls()):
+        lines += [f"   * - ``{key}``", f"     - {_rst_inline(typ)}", f"     - ``{default}``",
+                  f"     - {_rst_inline(meaning) or '—'}"]
+    return lines + [""]
+
+
 def markdown() -> str:
     """The page: one table per top-level block, every leaf field once."""
     L = ["# Scenario fields", "",

@@ -37,3 +37,15 @@ html_theme = "furo"
 html_title = f"ffsm {release}"
 html_static_path = []
 suppress_warnings = ["myst.header"]
+
+
+def _field_table(app, what, name, obj, options, lines):
+    """Each shipped parameter dataclass's fields with their meanings, from the comments the
+    scenario-fields page is generated from (ffsm.diagrams.scenario_fields.field_list_rst)."""
+    from ffsm.diagrams.scenario_fields import PARAMETER_CLASSES, field_list_rst
+    if what == "class" and f"{obj.__module__}.{obj.__qualname__}" in PARAMETER_CLASSES:
+        lines.extend(field_list_rst(obj))
+
+
+def setup(app):
+    app.connect("autodoc-process-docstring", _field_table)

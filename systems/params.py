@@ -304,6 +304,10 @@ class PPCParams(SurfaceParams):
     barrier_margin: float = 1e-4
 
     def validate(self, prefix: str = "controller.", n: int | None = None) -> "PPCParams":
+        """Checks every field for a model of ``n`` joints (default: the per-joint fields'
+        length) and returns ``self``; the first bad field raises ParameterError with its dotted
+        key (``prefix`` + name) and what it allows. A controller's own parameter dataclass has
+        the same method, which the scenario (``Scenario.validate``) calls with the model's n."""
         n = n_joints(n, self.K1, self.K2, self.Gamma4)
         SurfaceParams.validate(self, prefix, n)
         for name in ("eps_N", "gamma1", "gamma2", "gamma3", "gamma5", "chi", "v1",

@@ -54,3 +54,34 @@ def test_the_cli_reference_names_every_shipped_scenario():
     page = (B.ROOT / "docs" / "reference" / "cli.md").read_text().split("## Every option")[0]
     missing = [name for name in shipped_scenarios() if f"`{name}`" not in page]
     assert len(shipped_scenarios()) >= 14 and missing == [], f"docs/reference/cli.md does not name {missing}"
+
+
+def test_the_api_page_lists_every_parameter_field_with_the_pages_meaning():
+    """docs/conf.py appends ``field_list_rst`` to each shipped parameter dataclass on the API
+    page: every field once, with the meaning this page gives its dotted key."""
+    import dataclasses as dc
+    import importlib
+
+    from ffsm.diagrams.scenario_fields import PARAMETER_CLASSES, _rst_inline, field_list_rst
+    page = {key: meaning for key, _, _, meaning in rows()}
+    blocks = {"PPCParams": "controller.proposed.", "FTSMCParams": "controller.ftsmc.",
+              "ANFTSMCParams": "controller.anftsmc.", "BoundParams": "bound.", "DisturbanceParams": "disturbance.",
+              "ActuatorParams": "actuators."}
+    api = (B.ROOT / "docs" / "reference" / "api.md").read_text()
+    for dotted in PARAMETER_CLASSES:
+        module, name = dotted.rsplit(".", 1)
+        cls = getattr(importlib.import_module(module), name)
+        assert f"autoclass:: {dotted}" in api or f"autoclass:: ffsm.systems.{name}" in api, name
+        lines = field_list_rst(cls)
+        listed = [ln.split("``")[1] for ln in lines if ln.startswith("   * - ``")]
+        assert listed == [f.name for f in dc.fields(cls)], name
+        if name in blocks:
+            for f in dc.fields(cls):
+                meaning = page[blocks[name] + f.name]
+                assert meaning and f"     - {_rst_inline(meaning)}" in lines, (name, f.name)
+    assert len(dc.fields(importlib.import_module("ffsm.systems.params").PPCParams)) >= 33
+
+
+def test_rst_inline_escapes_markup_and_keeps_code():
+    from ffsm.diagrams.scenario_fields import _rst_inline
+    assert _rst_inline("max |z| of u_eq: `null` *or* 1") == "max \\|z\\| of u\\_eq\\: ``null`` \\*or\\* 1"

@@ -53,6 +53,9 @@ def test_the_site_builds_and_shows_the_tutorials_outputs(tmp_path):
     assert "check-model" in cli and "--check-accuracy" in cli        # the parser itself, rendered
     api = (out / "reference" / "api.html").read_text()
     assert "load_scenario" in api and "Parameters" in api
+    # the parameter dataclasses' fields with their meanings (docs/conf.py, field_list_rst)
+    assert "capping the barrier gain at ~0.64 Γ4/margin" in api and "μ_τ threshold of eq. (57)" in api
+    assert "Checks every field for a model of" in api          # PPCParams.validate
     assert missing_outputs(out) == []
     first = (out / "tutorials" / "first-run.html").read_text()
     assert "completed: True" in first and "steps:" in first       # the text the first cells print
