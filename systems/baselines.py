@@ -31,7 +31,7 @@ FTSMC (eqs. 56-57, after Zuo 2015), per joint i, a = q1/p1, γ = m1/n1 − p1/q1
     sin(π/2·|e2|^(a−1)/τ) removes that singularity at e2 = 0 (the product tends to
     (π/(2τ)) σ^(1−a)), which is what a non-singular design needs μ_τ for. With |σe2|^(2−a)
     (exponent 5/7 > 0) there is no singularity to remove, and μ_τ would only slow reaching.
-    "abs_2ma" is the previous code (|·| instead of the printed sig, since sig^(2−a) gives
+    "abs_2ma" is the other reading (|·| instead of the printed sig, since sig^(2−a) gives
     ṡ_i = −(σe2)_i μ_i R_i of no fixed sign). It is kept for comparison: its
     ṡ_i = −|σ_i e2i| μ_i R_i(s) vanishes whenever e2i does, so no settling-time bound free of
     the initial state follows from it. A check, not the reason for the choice: on the full

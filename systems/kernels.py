@@ -2,9 +2,9 @@
 
 Compiled by numba when ``ffsm[fast]`` is installed, else run as Python on numpy (the same
 source; ``ffsm.models.jit``); eq. (3)'s Schur complement is
-``ffsm.models.dynamics.schur_complement``. Uncompiled they compute what the laws computed before
-they were kernels, bit for bit (``tests/systems/test_law_oracle.py``); compiled they agree with
-that to rounding. The LeafSystems (``ppc_controller``, ``baselines``) call them and wrap
+``ffsm.models.dynamics.schur_complement``. Uncompiled they give the bytes of the law oracle
+(``tests/data/law-oracle.npz``: each law's outputs at 990 states that cover every branch,
+``tests/systems/test_law_oracle.py``); compiled they agree with it to rounding. The LeafSystems (``ppc_controller``, ``baselines``) call them and wrap
 what they return; nothing here knows Drake.
 
 Numbers and arrays only: no ``SimpleNamespace``, no ``np.errstate`` (an unused branch is

@@ -6,6 +6,11 @@ The walk reads every module's source with ``ast``, resolves relative imports and
 ``from pkg import name`` (to the submodule ``pkg.name`` when it is one, and through a
 package ``__init__``'s re-exports to the module that defines ``name``), and leaves out a
 module's use of an enclosing package's ``__init__`` (which every import of a submodule runs).
+An import through ``importlib.import_module`` (or ``__import__``) counts for the layers too: of
+its argument when that is a string, else of every string in the module that names a module of
+ffsm. It does not count for the circles: ``systems/registry.py`` imports the shipped kinds'
+modules by name on the first lookup of a kind, and each registers itself with it (the plug-in
+path a user's kind takes), a circle by design that no import statement closes.
 """
 
 import ast
@@ -29,9 +34,6 @@ LAYERS = [
     ("many runs", ["ffsm.diagrams.sweeps"]),
     ("the paper", ["ffsm.diagrams.paper"]),
     ("commands", ["ffsm.diagrams.bench", "ffsm.diagrams.cli", "ffsm.diagrams.__main__"]),
-    # the old import paths of moved modules (ffsm.diagrams._moved): nothing of ffsm imports them
-    ("moved names", ["ffsm.diagrams._moved", "ffsm.diagrams.sweep", "ffsm.diagrams.sweep_spec",
-                     "ffsm.diagrams.engine", "ffsm.diagrams.analysis", "ffsm.diagrams.halfpeak"]),
 ]
 MAX_LINES = 500
 
@@ -63,17 +65,23 @@ def _reexports(modules: dict[str, Path]) -> dict[str, dict[str, str]]:
     return out
 
 
-def import_graph(packages: dict) -> dict[str, set[str]]:
-    """Module -> the ffsm modules it imports (anywhere in its source)."""
+def import_graph(packages: dict, dynamic: bool = True) -> dict[str, set[str]]:
+    """Module -> the ffsm modules it imports (anywhere in its source); with ``dynamic``, also
+    those it imports through ``importlib``."""
     modules = module_files(packages)
     exports = _reexports(modules)
     graph = {}
     for name, path in modules.items():
         package = name if path.name == "__init__.py" else name.rpartition(".")[0]
         edges = set()
-        for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        tree = ast.parse(path.read_text(), filename=str(path))
+        named = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and n.value in modules}
+        for node in ast.walk(tree):
             targets = []
-            if isinstance(node, ast.Import):
+            if dynamic and isinstance(node, ast.Call) and _dynamic_import(node):
+                arg = node.args[0] if node.args else None
+                targets = [arg.value] if isinstance(arg, ast.Constant) and isinstance(arg.value, str) else sorted(named)
+            elif isinstance(node, ast.Import):
                 targets = [alias.name for alias in node.names]
             elif isinstance(node, ast.ImportFrom):
                 base = node.module or ""
@@ -98,6 +106,13 @@ def import_graph(packages: dict) -> dict[str, set[str]]:
                 edges.add(target)
         graph[name] = edges
     return graph
+
+
+def _dynamic_import(call: ast.Call) -> bool:
+    """``importlib.import_module(...)``, ``import_module(...)`` or ``__import__(...)``."""
+    f = call.func
+    return (isinstance(f, ast.Attribute) and f.attr == "import_module") or \
+        (isinstance(f, ast.Name) and f.id in ("import_module", "__import__"))
 
 
 def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
@@ -163,26 +178,20 @@ def test_no_module_imports_a_higher_layer():
 
 
 def test_no_import_circle():
-    assert cycles(import_graph(PACKAGES)) == []
+    assert cycles(import_graph(PACKAGES, dynamic=False)) == []
 
 
-def test_the_old_import_paths_are_the_moved_modules_and_nothing_of_ffsm_uses_them():
-    import importlib
-    import warnings
-
-    from ffsm.diagrams._moved import MOVED
-    graph = import_graph(PACKAGES)
-    users = {a: b & set(MOVED) for a, b in graph.items() if b & set(MOVED) and not a.startswith("ffsm.diagrams._")}
-    assert users == {}
-    for old, new in MOVED.items():
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", DeprecationWarning)
-            assert importlib.import_module(old) is importlib.import_module(new)
-    import ffsm.diagrams.sweeps.sweep as moved
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)
-        from ffsm.diagrams.sweep import sweep   # the README's path
-    assert sweep is moved.sweep
+def test_the_architecture_page_lists_these_layers():
+    """docs/architecture.md's layer table names the layers of ``LAYERS``, in order, with the
+    folders or modules each holds."""
+    page = (ROOT / "docs" / "architecture.md").read_text()
+    table = [ln for ln in page.split("| layer | where | holds |")[1].split("\n\n")[0].splitlines()[2:]]
+    cells = [[c.strip() for c in ln.strip("|").split("|")] for ln in table]
+    assert [c[0] for c in cells] == [str(i + 1) for i in range(len(LAYERS))]
+    where = {"models": "`models/`", "systems": "`systems/`", "one run": "`diagrams/*.py`",
+             "many runs": "`diagrams/sweeps/`", "the paper": "`diagrams/paper/`",
+             "commands": "`diagrams/bench.py`, `diagrams/cli.py`, `diagrams/__main__.py`"}
+    assert [(c[1]) for c in cells] == [where[name] for name, _ in LAYERS]
 
 
 def test_modules_stay_small_unless_argued():
@@ -229,6 +238,19 @@ def test_checker_would_have_caught_both_circles_of_the_flat_layout(tmp_path):
     assert graph["pkg.report"] == {"pkg.simulate"}   # `from pkg import simulate`: the submodule
 
 
+def test_checker_sees_imports_through_importlib(tmp_path):
+    """An alias module that imports its target by name, and a registry that imports modules
+    named in a dict, are edges of the graph like import statements."""
+    pkgs = _package(tmp_path, {
+        "low.py": "import importlib\n\ndef alias():\n    return importlib.import_module('pkg.high')\n",
+        "reg.py": "from importlib import import_module\nKINDS = {'a': 'pkg.low', 'b': 'not.a.module'}\n\n"
+                  "def load():\n    for m in KINDS.values():\n        import_module(m)\n",
+        "high.py": "x = 'pkg.low'   # a string, and no dynamic import: no edge\n",
+    })
+    graph = import_graph(pkgs)
+    assert graph["pkg.low"] == {"pkg.high"} and graph["pkg.reg"] == {"pkg.low"} and graph["pkg.high"] == set()
+
+
 def test_checker_reports_an_upward_import():
     graph = {"ffsm.diagrams.build": {"ffsm.diagrams.sweeps.engine"}, "ffsm.diagrams.sweeps.engine": set()}
     assert layer_violations(graph) == ["ffsm.diagrams.build (one run) imports ffsm.diagrams.sweeps.engine (many runs)"]
@@ -236,6 +258,6 @@ def test_checker_reports_an_upward_import():
 
 @pytest.mark.parametrize("module, layer", [("ffsm.models.plant", "models"), ("ffsm.diagrams", "one run"),
                                            ("ffsm.diagrams.paper.claims", "the paper"),
-                                           ("ffsm.diagrams.sweeps", "many runs"), ("ffsm.diagrams.sweep", "moved names")])
+                                           ("ffsm.diagrams.sweeps", "many runs"), ("ffsm.diagrams.cli", "commands")])
 def test_layer_of(module, layer):
     assert LAYERS[layer_of(module)][0] == layer

@@ -7,10 +7,9 @@ controller:
 actuators:
   u_max: null
 # Integrator: runge_kutta3, max step 2 ms as healthy-proposed, but accuracy 1e-5: without
-# the barrier the loop is not stiff, and `ffsm bench --check-accuracy` shows the run at 1e-5
-# agreeing with 1e-6 (max |de1|/rho 5.4e-4, same verdict, IAE/ITAE/EC to 3 digits).
-# Measured: 10,001 steps (one per 1 ms log sample), no shrinkage, over 10 s (11,747 steps
-# at accuracy 1e-6 and max step 1 ms; healthy-proposed takes 61,516).
+# the barrier the loop is not stiff, and the run at 1e-5 agrees with one at 1e-6 (`ffsm bench
+# --check-accuracy`: max |de1|/rho 5.4e-4, the same verdict, IAE/ITAE/EC to 3 digits). 10,001
+# steps over 10 s, one per 1 ms log sample, with no step shrinkage (healthy-proposed: 45,290).
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-5

@@ -9,13 +9,10 @@ actuators:
   u_max: null            # healthy: no saturation
 # Integrator: runge_kutta3 with error control, accuracy 1e-6, max step 2 ms (the 1 ms log
 # bounds the step anyway; a max step equal to the log period costs one-ulp sliver steps,
-# see diagrams/scenario.py). Measured (docs/performance.md): 45,290 steps over 10 s at
-# the default barrier_margin 1e-4; at margin 1e-6, 61,516 steps and 20,306 step
-# shrinkages: after t ~ 2 s the error rides the shrinking bound and the tan barrier makes the
-# loop stiff (eigenvalues up to ~2e4 1/s). There, accuracy 1e-5 took more steps (79k) and
-# changed EC; implicit schemes (radau3, implicit_euler) were 16-200x slower
-# on the stiff part (their Newton iterations mostly fail there, so finite-difference
-# Jacobians of the Python systems are recomputed; docs/performance.md).
+# see diagrams/scenario.py): 45,290 steps over 10 s at the default barrier_margin 1e-4. After
+# t ~ 2 s the error rides the shrinking bound and the tan barrier makes the loop stiff
+# (eigenvalues up to ~2e4 1/s); an explicit scheme with error control follows it at the
+# fewest steps (docs/performance.md compares the schemes).
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-6

@@ -1,5 +1,0 @@
-"""Moved to :mod:`ffsm.diagrams.sweeps.sweep`: this import path is that module (an alias, for one release)."""
-
-from ffsm.diagrams._moved import alias
-
-alias(__name__)
