@@ -75,6 +75,28 @@ def plot_run(scenario, logs, out: Path, figures=None) -> list[Path]:
     return files
 
 
+def crossings(logs) -> list[tuple[int, int, int]]:
+    """The crossings of the bound on the log: (joint, first, last sample index) of each run of
+    consecutive samples with |e1i| ≥ ρi, by joint, then time."""
+    outside = np.abs(logs["e1"]) >= logs["rho"]
+    out = []
+    for i in range(outside.shape[1]):
+        edges = np.diff(np.concatenate(([0], outside[:, i].astype(np.int8), [0])))
+        out += [(i, int(a), int(b) - 1) for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1))]
+    return out
+
+
+def _crossing_title(logs, names) -> str:
+    found = crossings(logs)
+    if not found:
+        return "no crossing of ±ρ on the log"
+    t, z = logs["t"], np.abs(logs["e1"]) / logs["rho"]
+    first = min(found, key=lambda c: c[1])
+    joints = ", ".join(dict.fromkeys(names[i] for i, _, _ in found))
+    return (f"bound crossed (red) on {joints}: first at t = {t[first[1]]:.4g} s, {len(found)} crossing(s), "
+            f"max |z| {z.max():.6g}")
+
+
 def _position_errors(scenario, logs):
     t, robot = logs["t"], scenario.robot()
     n, names, units = robot.n, robot.joint_names, robot.units
@@ -89,8 +111,16 @@ def _position_errors(scenario, logs):
         ax.semilogy(t, np.abs(logs["e1"][:, i]) + 1e-16, color=joint_color(i), lw=0.9)
         ax.semilogy(t, logs["rho"][:, i], "k--", lw=0.7)
         ax.set_ylabel(f"|e1 {names[i]}|")
+    marked = set()
+    for i, a, b in crossings(logs):   # each crossing's samples in red; a joint's first, a red line too
+        for ax, y in ((axes[i, 0], logs["e1"][a:b + 1, i]), (axes[i, 1], np.abs(logs["e1"][a:b + 1, i]))):
+            ax.plot(t[a:b + 1], y, "o", color="r", ms=3, zorder=5)
+            if i not in marked:
+                ax.axvline(t[a], color="r", lw=0.8, alpha=0.6)
+        marked.add(i)
     axes[0, 0].set_title("position error and ±ρ(t)")
     axes[0, 1].set_title("|position error| and ρ(t), log scale")
+    fig.suptitle(_crossing_title(logs, names), fontsize=9, color="r" if crossings(logs) else "k")
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
     return fig
@@ -123,9 +153,20 @@ def _torques(scenario, logs):
             ax.axhline(-u_max[i], color="r", ls=":", lw=0.8)
         ax.set_ylabel(f"u {names[i]} ({torque[i]})")
     axes[0].legend(fontsize=7)
-    axes[0].set_title("torques (limits dotted)")
+    axes[0].set_title(_limits_title(u_max, logs["u_c"], names))
     axes[-1].set_xlabel("t (s)")
     return fig
+
+
+def _limits_title(u_max, u_c, names) -> str:
+    """The torque figure's title: whether the limits bind on the log (some |u_c,i| > u_max,i)."""
+    if u_max is None:
+        return "torques (no limits: healthy actuators)"
+    ratio = np.abs(u_c).max(axis=0) / np.asarray(u_max, float)
+    bind = [names[i] for i in np.flatnonzero(ratio > 1)]
+    if not bind:
+        return f"torques (limits dotted): the limits never bind on the log, peak |u_c|/u_max ≤ {ratio.max():.2g}"
+    return f"torques (limits dotted): the limits bind on {', '.join(bind)}"
 
 
 def _controller_states(scenario, logs):

@@ -7,8 +7,8 @@ controller:
     compensator: false
 actuators:
   u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
-# Integrator: as saturated-proposed. Measured: 45,313 steps over 10 s at the default
-# barrier_margin 1e-4 (at margin 1e-6: stall guard at t = 4.368 s).
+# Integrator: as saturated-proposed: 45,313 steps over 10 s at the default barrier_margin
+# 1e-4 (at margin 1e-6 the stall guard ends the run at t = 4.368 s).
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-6
