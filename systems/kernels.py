@@ -4,8 +4,9 @@ Compiled by numba when ``ffsm[fast]`` is installed, else run as Python on numpy 
 source; ``ffsm.models.jit``); eq. (3)'s Schur complement is
 ``ffsm.models.dynamics.schur_complement``. Uncompiled they give the bytes of the law oracle
 (``tests/data/law-oracle.npz``: each law's outputs at 990 states that cover every branch,
-``tests/systems/test_law_oracle.py``); compiled they agree with it to rounding. The LeafSystems (``ppc_controller``, ``baselines``) call them and wrap
-what they return; nothing here knows Drake.
+``tests/systems/test_law_oracle.py``); compiled they agree with it to rounding. The
+LeafSystems (``ppc_controller``, ``baselines``) call them and wrap what they return; nothing
+here knows Drake.
 
 Numbers and arrays only: no ``SimpleNamespace``, no ``np.errstate`` (an unused branch is
 kept finite instead), the reductions, products and selections of ``ffsm.models.jit`` (its

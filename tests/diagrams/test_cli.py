@@ -197,7 +197,8 @@ def test_graph_svg_with_a_stand_in_dot_and_without_dot(tmp_path, capsys, monkeyp
 
 
 def test_committed_diagram_svg_is_the_shipped_diagram():
-    """The architecture page's figure (docs/figures/saturated-proposed.svg) is the `ffsm graph saturated-proposed` output: every system is in it."""
+    """The architecture page's figure (docs/figures/saturated-proposed.svg) is the `ffsm graph
+    saturated-proposed` output: every system is in it."""
     from pathlib import Path
     from ffsm.diagrams import build_diagram, load_scenario
     svg = (Path(__file__).resolve().parents[2] / "docs" / "figures" / "saturated-proposed.svg").read_text()
