@@ -345,3 +345,17 @@ def test_a_menagerie_style_gripper_tendon_is_dropped_with_its_actuator_when_its_
     assert robot.joint_names == ["shoulder", "elbow", "wrist"]
     assert robot.report["dropped"]["actuators of held joints"] == ["grip (on tendon split)"]
     assert robot.report["dropped"]["tendons (their joints held by model.lock)"] == ["fixed split (fl_joint, fr_joint)"]
+
+
+def test_an_ascii_stl_and_a_binary_one_give_the_same_obj(tmp_path):
+    from ffsm.models.meshes import stl_as_obj
+    import struct
+    data = (ARMS / "meshes" / "link0.stl").read_bytes()
+    tris = [struct.unpack("<12f", data[84 + 50 * k:84 + 50 * k + 48])[3:] for k in range(4)]
+    (tmp_path / "tetra.stl").write_text("solid t\n" + "".join(
+        "facet normal 0 0 0\nouter loop\n" + "".join(f"vertex {t[i]!r} {t[i + 1]!r} {t[i + 2]!r}\n" for i in (0, 3, 6))
+        + "endloop\nendfacet\n" for t in tris) + "endsolid t\n")
+    binary, ascii_ = stl_as_obj(ARMS / "meshes" / "link0.stl"), stl_as_obj(tmp_path / "tetra.stl")
+    lines = binary.read_text().splitlines()
+    assert lines == ascii_.read_text().splitlines()
+    assert sum(ln.startswith("v ") for ln in lines) == 4 and sum(ln.startswith("f ") for ln in lines) == 4
