@@ -73,8 +73,9 @@ def cmd_run(args) -> int:
     m = result.metrics
     verdict = (f"bound held: {m['bound_held']}, max |z| = {max(m['max_abs_z'] or [0]):.4g}" if m["samples"]
                else "nothing logged (no bound verdict)")
+    no_replay = f"; no replay.html: {result.replay_error}" if result.replay_error else ""
     print(f"{scenario.name}: t_end = {m['t_end_s']:.4g} s, wall {m['wall_time_s']:.1f} s "
-          f"({m['realtime_factor'] or 0:.2f}x real time), {verdict}; wrote {result.out}")
+          f"({m['realtime_factor'] or 0:.2f}x real time), {verdict}; wrote {result.out}{no_replay}")
     if result.failure is not None:
         f = result.failure
         print(f"{scenario.name}: simulation failed at t = {f['t']:.6g} s: {f['cause']} "
@@ -206,9 +207,9 @@ def cmd_check_model(args) -> int:
     rules) is the usual exit 2."""
     import json
 
-    from ffsm.models.check import check_model, format_report
-    from ffsm.systems.params import ParameterError, positive_int
-    positive_int("--samples", args.samples)
+    from ffsm.models.check import check_model, check_sampling, format_report
+    from ffsm.systems.params import ParameterError
+    check_sampling(args.samples, args.seed, ("--samples", "--seed"))
     packages = {}
     for item in args.package or []:
         name, sep, folder = item.partition("=")
@@ -290,8 +291,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--package", action="append", metavar="NAME=FOLDER",
                    help="map package NAME to FOLDER for package:// URIs (repeatable)")
     p.add_argument("--json", action="store_true", help="print the report as JSON (for scripts)")
-    p.add_argument("--samples", type=int, default=5, help="random states of the H* and Pinocchio checks (default 5)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random states and torques (default 0)")
+    p.add_argument("--samples", type=int, default=5, help="random states of the H* and Pinocchio checks, 1 to 10,000 (default 5)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random states and torques, 0 to 2**63 - 1 (default 0)")
     p.set_defaults(func=cmd_check_model)
 
     p = sub.add_parser("sweep", help="run a study: variants, grids and Monte Carlo draws on Dask")
@@ -351,6 +352,8 @@ def main(argv=None) -> int:
 
     args = make_parser().parse_args(argv)
     try:
+        from ffsm.models.jit import check_env
+        check_env()
         return args.func(args)
     except ParameterError as err:
         print(f"ffsm: error: {err}", file=sys.stderr)

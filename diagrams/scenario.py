@@ -403,8 +403,11 @@ def _joints_of(raw: dict) -> int | None:
     check that follows says what is wrong)."""
     model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
     url, packages = model.get("url", MODEL_URL), model.get("packages") or {}
-    if not isinstance(url, str) or not isinstance(packages, dict) or \
-            not all(isinstance(v, str) for v in packages.values()):
+    if not isinstance(packages, dict) or not all(isinstance(k, str) and isinstance(v, str)
+                                                 for k, v in packages.items()):
+        raise ParameterError("model.packages", "must be a mapping of package name to folder, e.g. "
+                             "{meshes: ./meshes} (--set 'model.packages={meshes: ./meshes}')", packages)
+    if not isinstance(url, str):
         return None
     return load_robot(url, packages).n
 

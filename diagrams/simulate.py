@@ -31,6 +31,7 @@ from ffsm.diagrams.files import UMASK, check_writable, json_default, save_npz  #
 from ffsm.diagrams.replay import replay as write_replay
 from ffsm.diagrams.scenario import Scenario
 from ffsm.models.dynamics import all_finite
+from ffsm.models.jit import check_env
 from ffsm.models.plant import initial_state
 
 
@@ -43,6 +44,7 @@ class RunResult:
     metrics: dict
     failure: Optional[dict]   # None, or {"cause": ..., "t": ..., "last_state": [...]}
     out: Optional[Path] = None
+    replay_error: Optional[str] = None   # why replay.html was asked for and not written (one line)
 
     @property
     def ok(self) -> bool:
@@ -175,6 +177,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         ``logs`` (name → time-major array), ``metrics`` (as ``metrics.json``), ``failure``
         (None, or when and why), ``ok``.
     """
+    check_env()   # a value of FFSM_JIT other than 0 and 1: bad input, not a silent default
     scenario.validate()
     if out is not None:
         check_writable(Path(out))
@@ -272,6 +275,7 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
             try:
                 write_replay(result, tmp / "replay.html")
             except Exception as err:  # e.g. no free port for Meshcat: the run itself stays
+                result.replay_error = " ".join(str(err).split()) or type(err).__name__
                 print(f"ffsm: warning: no replay.html ({type(err).__name__}: {' '.join(str(err).split())[:200]})",
                       file=sys.stderr)
         if out.exists():

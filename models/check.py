@@ -8,6 +8,9 @@ physics and a second dynamics engine before it is simulated.
   the state layout, and whether ffsm added the actuators;
 * ``checks``: one entry each, ``status`` pass / fail / skipped with its numbers:
 
+  - ``geometry``: the model parsed with its geometry, as the replay draws it: every mesh file
+    resolves (beside the model, or through ``packages``); a missing file or an unmapped
+    ``package://`` fails, naming it;
   - ``H_star_spd``: H*(q) of eq. (3) symmetric and positive definite at random configurations
     (smallest eigenvalue > 1e-9 × the largest);
   - ``pinocchio``: H* and the joint accelerations H*⁻¹(τ − c*) against Pinocchio's (crba,
@@ -29,7 +32,8 @@ import math
 import numpy as np
 
 from ffsm.models.dynamics import reduced_dynamics
-from ffsm.models.robot import RobotModel, build_plant, model_file
+from ffsm.models.errors import ParameterError
+from ffsm.models.robot import RobotModel, add_model, build_plant, model_file
 
 PIN_RTOL = 1e-8
 SPD_RTOL = 1e-9
@@ -37,6 +41,20 @@ MOMENTUM_T = 1.0
 MOMENTUM_ACCURACY = 1e-10
 MOMENTUM_RTOL = 1e-8
 INSTALL_PIN = "pip install 'ffsm[check]' (or: pip install pin)"
+#: the largest --samples: each sample costs ~0.3 ms for the 7-joint arm on a 2-core VM, so
+#: 10,000 take ~3 s (and a 30-joint model tens of seconds); more adds no confidence worth the wait
+MAX_SAMPLES = 10_000
+#: seeds are 0 … 2**63 − 1: numpy's generator takes any integer >= 0, and the report's JSON
+#: keeps the seed as a 64-bit integer for any reader
+MAX_SEED = 2**63 - 1
+
+
+def check_sampling(samples, seed, fields=("samples", "seed")) -> None:
+    """ParameterError unless ``samples`` is an integer in 1 … MAX_SAMPLES and ``seed`` one in
+    0 … MAX_SEED (``fields``: the names to report, the CLI's flags there)."""
+    for value, low, high, field in ((samples, 1, MAX_SAMPLES, fields[0]), (seed, 0, MAX_SEED, fields[1])):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= high:
+            raise ParameterError(field, f"must be an integer from {low} to {high:,}", value)
 
 
 def random_state(robot: RobotModel, rng, *, rates: bool = True) -> np.ndarray:
@@ -105,6 +123,20 @@ def _pinocchio_model(robot: RobotModel):
     return model, None
 
 
+def _pinocchio_q(model, joints, x: np.ndarray, nq: int) -> np.ndarray:
+    """Pinocchio's configuration of Drake's state ``x``: the free flyer (position, then the
+    quaternion as x, y, z, w) and each joint's q, a continuous (unbounded revolute) joint as
+    its (cos q, sin q)."""
+    qp = np.zeros(model.nq)
+    qp[:3], qp[3:6], qp[6] = x[4:7], x[1:4], x[0]
+    for j, qk in zip(joints, x[7:nq]):
+        if j.nq == 2:
+            qp[j.idx_q], qp[j.idx_q + 1] = math.cos(qk), math.sin(qk)
+        else:
+            qp[j.idx_q] = qk
+    return qp
+
+
 def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True) -> dict:
     """H* (and, unless ``accelerations`` is False, e.g. for a singular H*, the joint
     accelerations) against Pinocchio's."""
@@ -116,16 +148,16 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
         return {"status": "skipped", "why": why}
     import pinocchio as pin
     data = model.createData()
-    if model.nq != robot.nq or model.nv != robot.nv:
+    missing = [name for name in robot.joint_names if not model.existJointName(name)]
+    if missing:
+        return {"status": "fail", "why": f"Pinocchio has no joint {missing[0]!r}"}
+    joints = [model.joints[model.getJointId(name)] for name in robot.joint_names]
+    continuous = sum(j.nq == 2 and j.nv == 1 for j in joints)   # stored as (cos q, sin q)
+    if model.nq != robot.nq + continuous or model.nv != robot.nv:
         return {"status": "fail", "why": f"Pinocchio reads nq = {model.nq}, nv = {model.nv}; Drake {robot.nq}, "
-                f"{robot.nv}"}
-    order = []   # Pinocchio's velocity index of each of Drake's joints, by name
-    for name in robot.joint_names:
-        if not model.existJointName(name):
-            return {"status": "fail", "why": f"Pinocchio has no joint {name!r}"}
-        order.append(model.joints[model.getJointId(name)].idx_v)
-    order = np.array(order)
-    qorder = np.array([model.joints[model.getJointId(name)].idx_q for name in robot.joint_names])
+                f"{robot.nv}" + (f" ({continuous} continuous joints: 2 entries each in Pinocchio)" if continuous
+                                 else "")}
+    order = np.array([j.idx_v for j in joints])   # Pinocchio's velocity index of each of Drake's joints
     ctx = plant.CreateDefaultContext()
     worst_H, worst_a = 0.0, 0.0
     for _ in range(samples):
@@ -135,9 +167,7 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
         tau = rng.normal(scale=1.0, size=robot.n) * np.abs(np.diag(H))
         R = RotationMatrix(Quaternion(x[:4])).matrix()
         nq = robot.nq
-        qp = np.zeros(model.nq)
-        qp[:3], qp[3:6], qp[6] = x[4:7], x[1:4], x[0]
-        qp[qorder] = x[7:nq]
+        qp = _pinocchio_q(model, joints, x, nq)
         vp = np.zeros(model.nv)
         vp[:3], vp[3:6] = R.T @ x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]   # base velocity in its own frame
         vp[order] = x[nq + 6:]
@@ -204,6 +234,27 @@ def check_momentum(plant, robot, rng) -> dict:
             "angular_drift_rel": rel_L, "linear_drift_rel": rel_P, "tolerance": MOMENTUM_RTOL}
 
 
+def check_geometry(robot: RobotModel) -> dict:
+    """The model parsed with its geometry (as the replay draws it): every mesh file resolves,
+    through the model's folder and its packages (``model.packages``, ``--package``)."""
+    from pydrake.geometry import SceneGraph
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant, scene_graph = MultibodyPlant(0.0), SceneGraph()
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    try:
+        add_model(plant, robot.url, robot.packages)
+    except ParameterError as err:
+        why = str(err).split(": cannot load the model: ", 1)[-1].rsplit(" (got ", 1)[0]
+        if "unknown package" in why:
+            why += " (map it: --package NAME=FOLDER, or model.packages: {NAME: FOLDER} in a scenario)"
+        return {"status": "fail", "why": why}
+    inspector = scene_graph.model_inspector()
+    shapes = [inspector.GetShape(g) for g in inspector.GetAllGeometryIds()]
+    return {"status": "pass", "geometries": len(shapes),
+            "meshes": sum(type(s).__name__ in ("Mesh", "Convex") for s in shapes)}
+
+
 def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> dict:
     """The report of the module docstring (what ``ffsm check-model`` prints).
 
@@ -214,9 +265,9 @@ def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> di
     packages : mapping, optional
         Package name → folder.
     samples : int
-        Random configurations and states per check.
+        Random configurations and states per check (1 … ``MAX_SAMPLES``).
     seed : int
-        The random generator's seed.
+        The random generator's seed (0 … ``MAX_SEED``).
 
     Returns
     -------
@@ -227,12 +278,15 @@ def check_model(url: str, packages=(), *, samples: int = 5, seed: int = 0) -> di
     Raises
     ------
     ParameterError
-        ``model.url``: a model that breaks the rules of ``ffsm.models.robot``.
+        ``model.url``: a model that breaks the rules of ``ffsm.models.robot``; ``samples``,
+        ``seed``: out of their range.
     """
+    check_sampling(samples, seed)
     plant, robot = build_plant(url, packages)
     rng = np.random.default_rng(seed)
     checks = {}
-    for name, fn in (("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
+    for name, fn in (("geometry", lambda: check_geometry(robot)),
+                     ("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
                      ("pinocchio", lambda: check_pinocchio(plant, robot, rng, samples,
                                                            checks["H_star_spd"]["status"] == "pass")),
                      ("momentum", lambda: check_momentum(plant, robot, rng))):
@@ -262,6 +316,10 @@ def format_report(report: dict) -> str:
     L.append(f"  masses > 0 (welded bodies may be massless) and inertias valid (triangle inequality): pass")
     L.append(f"  state: {m['state_layout']}")
     c = report["checks"]
+    g = c.get("geometry")
+    if g is not None:
+        L.append(f"geometry (every mesh resolves, as the replay draws it): {g['status']} "
+                 + (f"({g['why']})" if "why" in g else f"({g['geometries']} geometries, {g['meshes']} meshes)"))
     s = c["H_star_spd"]
     if "samples" not in s:
         s = {**s, "samples": 0, "min_eigenvalue_ratio": float("nan"), "tolerance": SPD_RTOL}

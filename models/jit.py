@@ -6,7 +6,10 @@ compiled by ``numba.njit`` (``cache=True``: the machine code is kept on disk bes
 source, so only the first process of a machine compiles; ``error_model="numpy"``: 1/0 is inf
 and 0/0 NaN, as in numpy; no fastmath, so IEEE arithmetic is kept). Without numba, or with
 ``NUMBA_DISABLE_JIT=1``, or ``FFSM_JIT=0``, the same functions run as Python on numpy:
-one source, two ways to run it.
+one source, two ways to run it. ``FFSM_JIT`` takes ``0`` (numpy) or ``1`` (compiled when
+numba is installed); unset, it is ``1``. Any other value (``off``, ``no``, an empty string)
+is bad input: ``check_env`` raises it (``ffsm`` exits 2 naming the variable, ``simulate``
+refuses to run), and the kernels meanwhile run as numpy.
 
 The kernels call a few primitives whose best form differs between the two ways, so each has
 two implementations here: the NaN-propagating ``vmax``/``vmin`` and NaN-ignoring ``vfmin``
@@ -34,9 +37,25 @@ import sys
 
 import numpy as np
 
+from ffsm.models.errors import ParameterError
+
+#: the values of ``FFSM_JIT`` (unset: "1")
+JIT_VALUES = {"0": "the kernels run as numpy", "1": "the kernels are compiled when numba is installed"}
+_ENV = os.environ.get("FFSM_JIT", "1")
+ENV_ERROR = None if _ENV in JIT_VALUES else ParameterError(
+    "FFSM_JIT", "must be 0 (the law as numpy) or 1 (compiled when numba is installed), or unset (the same as 1)",
+    _ENV)
+
+
+def check_env() -> None:
+    """Raises the ParameterError of a value of ``FFSM_JIT`` other than 0 and 1 (read at import)."""
+    if ENV_ERROR is not None:
+        raise ENV_ERROR
+
+
 try:
-    if os.environ.get("FFSM_JIT", "1") == "0":
-        raise ImportError("FFSM_JIT=0")
+    if _ENV != "1":
+        raise ImportError(f"FFSM_JIT={_ENV}")
     import numba
     ENABLED = not numba.config.DISABLE_JIT
 except ImportError:
