@@ -19,7 +19,7 @@ from ffsm.diagrams.paper.figures import make_figures, treatment_figure
 from ffsm.diagrams.paper.runs import (ALTERNATIVES, BEYOND, EXPECTED_S, HALF_PEAK, REPLAYED, SECTION4, TIGHT,
                                       UNMEASURED_S, Run)
 from ffsm.diagrams.paper.treatment import load_treatment_study
-from ffsm.diagrams.paper.writer import markdown_to_html, write_markdown
+from ffsm.diagrams.paper.writer import markdown_to_html, treatment_section, write_markdown
 from ffsm.diagrams.replay import replay
 from ffsm.diagrams.scenario import load_scenario, tighter
 from ffsm.diagrams.provenance import run_versions
@@ -81,7 +81,8 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     if horizon is not None:
         positive("--horizon", horizon)
         base["horizon"] = repr(float(horizon))
-    treatment = load_treatment_study(study) if study is not None else None
+    check_writable(out / "runs", field="--out")   # every run writes under it
+    treatment = check_study(load_treatment_study(study), study) if study is not None else None
     plan = reproduction_runs(base, check_accuracy)
     if only:
         known = [k for k, _, _ in plan if TIGHT not in k]
@@ -121,6 +122,18 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     atomic_write(out / "report.html", markdown_to_html(md, title="ffsm: reproduction of Section 4"))
     print(f"wrote {out / 'report.md'} and {out / 'report.html'}")
     return 3 if any(o.failed for o in outcomes) else 0
+
+
+def check_study(df, study):
+    """The treatment study read as the report will read it, before any run starts: a summary
+    that the report's treatment section cannot read is bad input (``--study``) now rather
+    than after every run has finished."""
+    try:
+        treatment_section(df, {})
+    except Exception as err:
+        raise ParameterError("--study", f"its summary cannot be read as the treatment study ({type(err).__name__}: "
+                             f"{' '.join(str(err).split())[:120]})", str(study)) from None
+    return df
 
 
 def reusable(task: Task) -> bool:

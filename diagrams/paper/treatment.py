@@ -15,6 +15,8 @@ from ffsm.diagrams.paper.runs import TREATMENT_KEY
 from ffsm.systems.params import PAPER_U_MAX, ParameterError
 
 ACCURACY_KEY = "simulator_config.accuracy"
+#: the columns the report reads from every study: which run, did it complete, the margin, max |z|
+STUDY_COLUMNS = ("variant", "status", TREATMENT_KEY, "max_abs_z_any_step")
 
 
 def load_treatment_study(folder):
@@ -29,15 +31,30 @@ def load_treatment_study(folder):
         raise ParameterError("--study", f"the shipped study results moved from diagrams/studies/results/ to "
                              f"docs/studies/: use --study docs/studies/{parts[-1]}", str(folder))
     if (folder / "summary.parquet").is_file():
-        df = pd.read_parquet(folder / "summary.parquet")
+        path, read = folder / "summary.parquet", pd.read_parquet
     elif (folder / "summary.csv").is_file():
-        df = pd.read_csv(folder / "summary.csv")
+        path, read = folder / "summary.csv", pd.read_csv
     else:
         raise ParameterError("--study", "must be the output folder of `ffsm sweep barrier-margin` "
                              "(no summary.parquet or summary.csv there)", str(folder))
+    try:
+        df = read(path)
+    except Exception as err:   # damaged, binary, cut before its header ends: pandas' and pyarrow's errors
+        raise ParameterError("--study", f"{path.name} cannot be read as a table ({type(err).__name__}: "
+                             f"{' '.join(str(err).split())[:120]}); `ffsm sweep barrier-margin --report-only --out "
+                             "DIR` writes it again from the cases", str(path)) from None
     if TREATMENT_KEY not in df.columns:
         raise ParameterError("--study", f"its summary has no column {TREATMENT_KEY}: not the treatment study",
                              str(folder))
+    missing = [c for c in STUDY_COLUMNS if c not in df.columns]
+    if missing:
+        raise ParameterError("--study", f"{path.name} has no column {', '.join(missing)} (a summary cut short, or "
+                             "not one of `ffsm sweep`)", str(path))
+    if df.empty:
+        raise ParameterError("--study", f"{path.name} holds no cases (only its header)", str(path))
+    for c in (TREATMENT_KEY, "max_abs_z_any_step"):
+        if not pd.api.types.is_numeric_dtype(df[c]):
+            raise ParameterError("--study", f"{path.name}'s column {c} must hold numbers", str(path))
     return df
 
 

@@ -246,7 +246,7 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
     for key, r in runs.items():
         m = r.metrics
         if m is None:
-            add(f"| {key} | {r.status()} | {r.done.wall_s:.1f} | — | — | — | — | — |")
+            add(f"| {key} | {_cell(r.status())} | — | — | — | — | — | — |")
             continue
         add(f"| {key} | {r.status()} | {m['wall_time_s']:.1f} | {m['simulator']['steps']} | {m['bound_held']} | "
             f"{_fmt(m['first_violation_t'])} | {_fmt(max(m['max_abs_z']), 7)} | {_fmt(m['max_abs_z_any_step'], 7)} |")

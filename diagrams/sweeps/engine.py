@@ -59,6 +59,8 @@ class Outcome:
     def from_folder(cls, key: str, out: Path, reused: bool = False) -> "Outcome":
         """The outcome of a run folder that is complete on disk (its metrics.json)."""
         metrics = json.loads((Path(out) / "metrics.json").read_text())
+        if not isinstance(metrics, dict):
+            raise ValueError(f"{Path(out) / 'metrics.json'} holds no mapping of metrics")
         return cls(key, Path(out), 0 if metrics.get("failure") is None else 3, metrics, reused=reused)
 
 
@@ -173,9 +175,12 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
         clean_partial(parent)
     for t in tasks:
         if resume and is_complete(t.out, t.log):
-            outcomes[t.key] = Outcome.from_folder(t.key, t.out, reused=True)
-        else:
-            todo.append(t)
+            try:
+                outcomes[t.key] = Outcome.from_folder(t.key, t.out, reused=True)
+                continue
+            except (OSError, ValueError):   # a damaged metrics.json: the case runs again
+                pass
+        todo.append(t)
     tick = _Progress(len(tasks), label, sum(t.cost for t in todo))
     failed = sum(o.failed for o in outcomes.values())
     own = None

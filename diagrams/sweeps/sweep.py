@@ -53,7 +53,10 @@ def check_manifest(out: Path, resume: bool) -> None:
     try:
         old = json.loads(path.read_text())
     except ValueError:
-        raise ParameterError("--out", f"{path} is not a sweep manifest; use another folder or --no-resume") from None
+        old = None
+    if not isinstance(old, dict):   # not JSON, or JSON that is no mapping ([], null, a number)
+        raise ParameterError("--out", f"{path} is not a sweep manifest (a JSON mapping of the versions that made "
+                             "the cases); use another folder or --no-resume") from None
     new = manifest()
     old.setdefault("law", "numpy")   # a manifest older than the compiled law: its cases ran uncompiled
     diff = [k for k in (*MANIFEST_KEYS, "metrics_schema_version") if old.get(k) != new.get(k)]
