@@ -113,3 +113,17 @@ def test_never_crossing_holds():
 def dc_replace(point, **kw):
     import dataclasses
     return dataclasses.replace(point, **kw)
+
+
+def test_stays_is_decided_within_the_error_estimates_of_the_two_tightest_values():
+    """Present at the two tightest values, the tightest a little smaller than the other:
+    3.05e-3 (error 5e-5) against 3.1e-3 (error 1e-4) stays within their errors (1.5e-4),
+    so the crossing does not shrink away (does not hold); 2.69e-3 (error 1e-5) is below
+    3.1e-3 − 1.1e-4 and shrinks, still resolved (not decided)."""
+    stays = decide(table([3e-3] * 6, tight=[3e-3, 3e-3, 3e-3, 3e-3, 3.1e-3, 3.05e-3]))
+    assert stays.outcome == FAILS
+    assert stays.reason.startswith("it stays as the treatment tightens: 0.0031 at 1e-07, 0.00305 at 1e-08")
+    assert stays.readings[-1].error == pytest.approx(5e-5) and stays.readings[-2].error == pytest.approx(1e-4)
+    assert decide(table([3e-3] * 6, tight=[3e-3, 3e-3, 3e-3, 3e-3, 3.1e-3, 3.05e-3]), True).outcome == HOLDS
+    shrinks = decide(table([3e-3] * 5 + [2.7e-3], tight=[3e-3, 3e-3, 3e-3, 3e-3, 3.1e-3, 2.69e-3]))
+    assert shrinks.outcome == UNDECIDED and shrinks.reason.startswith("it shrinks (0.0031 at 1e-07 to 0.00269")

@@ -165,3 +165,27 @@ def test_reproduce_resume_keeps_only_same_scenario_and_code(tmp_path, capsys, mo
     assert cli.main(args + ["--resume"]) == 0
     assert ran == ["saturated-ftsmc"] and "1 of 2 runs kept" in capsys.readouterr().out
     assert "tau: 0.3" in path.read_text()
+
+
+def test_a_resume_does_not_reuse_a_run_written_by_another_version(tmp_path):
+    """``reusable``: a complete folder of the same scenario is kept only when its metrics'
+    ``versions`` are this code's; another ffsm, law or Drake is run again (no simulation here:
+    the folder is written by hand)."""
+    import json
+    from ffsm.diagrams.paper.reproduce import reusable
+    from ffsm.diagrams.provenance import run_versions
+    from ffsm.diagrams.sweeps.engine import Task
+    yaml = load_scenario("healthy-afsmtc", {"horizon": 0.01}).to_yaml()
+    out = tmp_path / "healthy-afsmtc"
+    out.mkdir()
+    (out / "scenario.yaml").write_text(yaml)
+    (out / "log.npz").write_bytes(b"")
+    task = Task("healthy-afsmtc", yaml, out)
+    for versions, kept in ((run_versions(), True), ({**run_versions(), "law": "numba 0.0.0"}, False),
+                           ({**run_versions(), "ffsm": "0.1.0"}, False), ({**run_versions(), "drake": "0.0.1"}, False),
+                           (None, False)):
+        (out / "metrics.json").write_text(json.dumps({"versions": versions}))
+        assert reusable(task) is kept, versions
+    other = Task("healthy-afsmtc", load_scenario("healthy-afsmtc", {"horizon": 0.02}).to_yaml(), out)
+    (out / "metrics.json").write_text(json.dumps({"versions": run_versions()}))
+    assert reusable(other) is False                                # another scenario on disk

@@ -109,3 +109,24 @@ def test_a_study_without_an_accuracy_axis_decides_nothing_and_says_why(tmp_path)
     one = df[np.isclose(df[ACCURACY_KEY], 1e-6)].drop(columns=[ACCURACY_KEY])
     for d in limit_claims(one):
         assert d["verdict"].outcome == "not decided" and "10x tighter not run" in d["verdict"].reason
+
+
+def test_claim_c_is_the_event_in_its_rows_of_the_claims_tables(tmp_path):
+    """Claim (c) says the bound *is* crossed without the compensator: a crossing that stays
+    (max |z| = 2 at every margin, both accuracies) makes it hold in the limit, one that shrinks
+    to absent makes it fail, in the main claims table's cell and in the limit table's row."""
+    from ffsm.diagrams.paper.claims import claims
+    from ffsm.diagrams.paper.writer import limit_column, treatment_section
+    claim_c = next(c for c, _, _ in claims({}) if c.startswith("(c)"))
+
+    def study(z_of_margin):
+        return pd.DataFrame([_row("saturated-no-compensator", m, acc, z_of_margin(m) + (1e-9 if acc < 1e-6 else 0.0),
+                                  start=2.295 if z_of_margin(m) > 1 else None, first=z_of_margin(m))
+                             for m in MARGINS for acc in (1e-6, 1e-7)])
+    for z, word in ((lambda m: 2.0, "**holds in the limit**"),
+                    (lambda m: 1.0 + 7 * m if m >= 1e-5 else 0.9, "**does not hold**")):
+        df = study(z)
+        assert limit_column(df)(claim_c) == word
+        rows = [ln for ln in treatment_section(df, {}) if ln.startswith("| (c) without the compensator the bound is "
+                                                                        "crossed | saturated-no-compensator |")]
+        assert len(rows) == 1 and rows[0].split(" | ")[2] == word
