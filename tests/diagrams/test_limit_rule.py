@@ -127,3 +127,13 @@ def test_stays_is_decided_within_the_error_estimates_of_the_two_tightest_values(
     assert decide(table([3e-3] * 6, tight=[3e-3, 3e-3, 3e-3, 3e-3, 3.1e-3, 3.05e-3]), True).outcome == HOLDS
     shrinks = decide(table([3e-3] * 5 + [2.7e-3], tight=[3e-3, 3e-3, 3e-3, 3e-3, 3.1e-3, 2.69e-3]))
     assert shrinks.outcome == UNDECIDED and shrinks.reason.startswith("it shrinks (0.0031 at 1e-07 to 0.00269")
+
+
+def test_shrinking_is_judged_within_the_error_estimates():
+    """Absent at the two tightest values; at 1e-4 a size 1.95e-3 (error 1e-4) after 1.9e-3
+    (error 1e-4) at 1e-3: larger by 5e-5, within their errors (2e-4), so it shrinks steadily
+    (holds in the limit); 2.3e-3 after it is beyond them (not decided)."""
+    v = decide(table([2.0e-3, 2.05e-3, 5e-4, 5e-5, -1e-8, -1e-8], tight=[1.9e-3, 1.95e-3, 4.9e-4, 4.9e-5, -1e-8, -1e-8]))
+    assert v.outcome == HOLDS and v.reason.startswith("it shrinks from 0.0019 at 0.001 to absent from 1e-07")
+    grew = decide(table([2.0e-3, 2.4e-3, 5e-4, 5e-5, -1e-8, -1e-8], tight=[1.9e-3, 2.3e-3, 4.9e-4, 4.9e-5, -1e-8, -1e-8]))
+    assert grew.outcome == UNDECIDED and "but larger at 0.0001 (0.0023) than at the looser 0.001 (0.0019)" in grew.reason

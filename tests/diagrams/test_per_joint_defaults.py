@@ -53,3 +53,11 @@ def test_a_one_number_list_is_n_entries_when_loaded_and_in_the_case_id():
     written = load_scenario("dual-arm-proposed", {"controller.proposed.K1": "[2.0, 2.0, 2.0, 2.0, 2.0, 2.0]"})
     other = load_scenario("dual-arm-proposed", {"controller.proposed.K1": "[2.5]"})
     assert case_id(listed) == case_id(number) == case_id(written) != case_id(other)
+
+
+def test_a_waypoint_of_one_number_is_n_entries_when_loaded():
+    """planar-proposed (n = 2) with waypoints: a position of one number stands for both
+    joints (the ``columns`` form), a list of two is kept."""
+    s = load_scenario("planar-proposed", {"trajectory.kind": "waypoints", "trajectory.times": "[0.0, 1.0]",
+                                          "trajectory.positions": "[0.4, [0.6, 0.9]]", "initial.q": "[0.4, 0.4]"})
+    assert s.trajectory.positions == [[0.4, 0.4], [0.6, 0.9]]

@@ -161,3 +161,26 @@ def test_treatment_study_loads_from_the_shipped_csv(tmp_path):
     with pytest.raises(ParameterError, match="moved from diagrams/studies/results/ to docs/studies/: use "
                                              "--study docs/studies/barrier-margin"):
         load_treatment_study(tmp_path / "diagrams" / "studies" / "results" / "barrier-margin")
+
+
+def test_the_treatment_reads_each_joints_command_and_the_scenarios_accuracy():
+    """command_excess: the largest peak |u_c,i| / u_max,i − 1 over the joints (by hand);
+    base_rows: each variant's rows at its larger accuracy; feasible at a margin only when
+    every joint is within its limit."""
+    from ffsm.diagrams.paper.treatment import ACCURACY_KEY, base_rows, command_excess
+    from ffsm.systems.params import PAPER_U_MAX
+    peaks = [0.5 * u for u in PAPER_U_MAX]
+    peaks[3] = 1.25 * PAPER_U_MAX[3]                                  # joint 4 beyond its limit by 25 %
+    row = {f"peak_abs_u_c_any_step_j{i + 1}": p for i, p in enumerate(peaks)}
+    assert command_excess("peak_abs_u_c_any_step")(row) == pytest.approx(0.25, rel=1e-12)
+    df = pd.DataFrame([{"variant": v, TREATMENT_KEY: 1e-4, ACCURACY_KEY: acc, "status": "ok", "bound_held": held}
+                       for v, acc, held in (("healthy-proposed", 1e-6, True), ("healthy-proposed", 1e-7, False),
+                                            ("saturated-proposed", 1e-5, False), ("saturated-proposed", 1e-6, True))])
+    kept = base_rows(df)
+    assert sorted(zip(kept["variant"], kept[ACCURACY_KEY])) == [("healthy-proposed", 1e-6), ("saturated-proposed", 1e-5)]
+    one_over = {**{k: v for k, v in row.items()}, "variant": "saturated-proposed", TREATMENT_KEY: 1e-4, "status": "ok",
+                "bound_held": True}
+    within = {**one_over, "peak_abs_u_c_any_step_j4": 0.5 * PAPER_U_MAX[3], TREATMENT_KEY: 1e-5}
+    out = {c: v for c, v, _ in treatment_claims(pd.DataFrame([one_over, within]), {})}
+    assert out["(f) torque commands feasible (peak |u_c| over steps ≤ u_max)"] == {1e-4: False, 1e-5: True}
+    assert out["(a) proposed keeps |e1i| < ρi, saturated"] == {1e-4: True, 1e-5: True}

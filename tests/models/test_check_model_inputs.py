@@ -111,3 +111,41 @@ def test_a_difference_of_1e_6_relative_from_pinocchio_fails(monkeypatch):
     assert 1e-7 < p["max_rel_diff_H_star"] < 1e-5
     assert p["status"] == "fail" and p["tolerance"] == check.PIN_RTOL == 1e-8
     assert np.isfinite(p["max_rel_diff_joint_accelerations"])
+
+
+def test_a_nearly_singular_H_star_fails_the_spd_check(tmp_path):
+    """The continuous model with the forearm's inertia about its own (elbow, y) axis 1e-9
+    kg m^2 and its centre of mass on that axis: H*'s smallest eigenvalue is ~1e-9 of the
+    largest's order 0.1-1, so the ratio is below SPD_RTOL (1e-9) though H* is not singular."""
+    text = (DATA / "continuous.urdf").read_text().replace(
+        '<inertial><origin xyz="0.3 0 0"/><mass value="3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.09" iyz="0" '
+        'izz="0.09"/>',
+        '<inertial><origin xyz="0 0 0"/><mass value="3"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="1e-10" iyz="0" '
+        'izz="0.05"/>')
+    assert 'iyy="1e-10"' in text
+    (tmp_path / "thin.urdf").write_text(text)
+    s = check_model(str(tmp_path / "thin.urdf"), samples=3)["checks"]["H_star_spd"]
+    assert 0 < s["min_eigenvalue_ratio"] < check.SPD_RTOL and s["status"] == "fail"
+
+
+def test_joint_accelerations_that_differ_by_1e_6_relative_fail(monkeypatch):
+    """H* equal to rounding, Pinocchio's joint accelerations scaled by 1 + 1e-6: the check
+    compares the accelerations too, so it fails."""
+    import pinocchio as pin
+    real = pin.aba
+    monkeypatch.setattr(pin, "aba", lambda *args: real(*args) * (1 + 1e-6))
+    p = check_model(str(DATA / "continuous.urdf"), samples=3)["checks"]["pinocchio"]
+    assert p["max_rel_diff_H_star"] < 1e-12
+    assert 5e-7 < p["max_rel_diff_joint_accelerations"] < 2e-6 and p["status"] == "fail"
+
+
+def test_random_states_spread_over_the_joints_spans(rng):
+    """check-model's random states: over 200 draws each joint of the continuous model takes
+    values across ±π (so H* and the accelerations are compared away from q = 0)."""
+    from ffsm.models.check import random_state
+    from ffsm.models.robot import load_robot
+    robot = load_robot(str(DATA / "continuous.urdf"))
+    q = np.array([random_state(robot, rng)[7:9] for _ in range(200)])
+    assert np.all(np.abs(q) <= np.pi)
+    assert np.all(q.min(axis=0) < -2.5) and np.all(q.max(axis=0) > 2.5)
+    assert abs(np.corrcoef(q.T)[0, 1]) < 0.3                     # drawn independently per joint

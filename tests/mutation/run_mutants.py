@@ -199,7 +199,7 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", help="run only these mutant ids")
     ap.add_argument("--list", action="store_true", help="list the mutants and their tests; run nothing")
     ap.add_argument("--json", help="also write the results here")
-    ap.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant (a timeout counts as killed)")
+    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per mutant (a timeout counts as killed)")
     args = ap.parse_args(argv)
     chosen = [m for m in MUTANTS if not args.only or m[0] in args.only]
     if args.list:
