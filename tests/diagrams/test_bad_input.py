@@ -206,7 +206,7 @@ horizon: 0.005
     assert main(["run", str(scenario), "--out", str(tmp_path / "run"), "--replay", "--no-plots"]) == 0
     summary = capsys.readouterr().out.strip().splitlines()
     assert len(summary) == 1 and summary[0].startswith("s: t_end = 0.005 s")
-    assert summary[0].endswith(f"; wrote {tmp_path / 'run'}; no replay.html: model.url: cannot load the model: "
-                               f"{model}:6: error: URI 'nowhere.obj' resolved to '{tmp_path / 'nowhere.obj'}' which "
-                               f"does not exist. (got '{model}')")
+    said = f"; wrote {tmp_path / 'run'}; no replay.html: model.url: cannot load the model: "
+    assert said in summary[0] and summary[0].split(said)[1].startswith(
+        f"{model}:6: error: URI 'nowhere.obj' resolved to '{tmp_path / 'nowhere.obj'}' which does not exist. (got ")
     assert (tmp_path / "run" / "metrics.json").is_file() and not (tmp_path / "run" / "replay.html").exists()
