@@ -291,8 +291,10 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--package", action="append", metavar="NAME=FOLDER",
                    help="map package NAME to FOLDER for package:// URIs (repeatable)")
     p.add_argument("--json", action="store_true", help="print the report as JSON (for scripts)")
-    p.add_argument("--samples", type=int, default=5, help="random states of the H* and Pinocchio checks, 1 to 10,000 (default 5)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random states and torques, 0 to 2**63 - 1 (default 0)")
+    p.add_argument("--samples", type=int, default=5,
+                   help="random states of the H* and Pinocchio checks, 1 to 10,000 (default 5)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the random states and torques, 0 to 2**63 - 1 (default 0)")
     p.set_defaults(func=cmd_check_model)
 
     p = sub.add_parser("sweep", help="run a study: variants, grids and Monte Carlo draws on Dask")

@@ -106,8 +106,8 @@ def test_a_run_that_ends_without_metrics_still_gets_its_report(tmp_path, monkeyp
     out = tmp_path / "rep"
     assert reproduce(out, jobs=0, only=["healthy-afsmtc"], figures=False, run_plots=False) == 3
     rows = [ln for ln in (out / "report.md").read_text().splitlines() if ln.startswith("| healthy-afsmtc |")]
-    assert rows == [f"| healthy-afsmtc | no result (OSError: [Errno 20] Not a directory: '{out / 'runs' / 'healthy-afsmtc'}')"
-                    " | — | — | — | — | — | — |"]
+    cause = f"OSError: [Errno 20] Not a directory: '{out / 'runs' / 'healthy-afsmtc'}'"
+    assert rows == [f"| healthy-afsmtc | no result ({cause}) | — | — | — | — | — | — |"]
     assert (out / "report.html").is_file()
 
 
