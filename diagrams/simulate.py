@@ -30,6 +30,7 @@ from ffsm.diagrams.files import UMASK, check_writable, json_default, save_npz  #
 from ffsm.diagrams.replay import replay as write_replay
 from ffsm.diagrams.scenario import Scenario
 from ffsm.models.dynamics import all_finite
+from ffsm.models.jit import check_env
 from ffsm.models.plant import initial_state
 
 
@@ -176,6 +177,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         ``logs`` (name → time-major array), ``metrics`` (as ``metrics.json``), ``failure``
         (None, or when and why), ``ok``.
     """
+    check_env()   # a value of FFSM_JIT other than 0 and 1: bad input, not a silent default
     scenario.validate()
     if out is not None:
         check_writable(Path(out))

@@ -9,6 +9,9 @@ physics and a second dynamics engine before it is simulated.
   the state layout, and whether ffsm added the actuators;
 * ``checks``: one entry each, ``status`` pass / fail / skipped with its numbers:
 
+  - ``geometry``: the model parsed with its geometry, as the replay draws it: every mesh file
+    resolves (beside the model, or through ``packages``); a missing file or an unmapped
+    ``package://`` fails, naming it;
   - ``H_star_spd``: H*(q) of eq. (3) symmetric and positive definite at random configurations
     (smallest eigenvalue > 1e-9 × the largest);
   - ``pinocchio``: H* and the joint accelerations H*⁻¹(τ − c*) against Pinocchio's (crba,
@@ -30,7 +33,8 @@ import math
 import numpy as np
 
 from ffsm.models.dynamics import reduced_dynamics
-from ffsm.models.robot import RobotModel, build_plant, model_file
+from ffsm.models.errors import ParameterError
+from ffsm.models.robot import RobotModel, add_robot, build_plant, model_file, model_source
 
 PIN_RTOL = 1e-8
 SPD_RTOL = 1e-9
@@ -38,6 +42,20 @@ MOMENTUM_T = 1.0
 MOMENTUM_ACCURACY = 1e-10
 MOMENTUM_RTOL = 1e-8
 INSTALL_PIN = "pip install 'ffsm[check]' (or: pip install pin)"
+#: the largest --samples: each sample costs ~0.3 ms for the 7-joint arm on a 2-core VM, so
+#: 10,000 take ~3 s (and a 30-joint model tens of seconds); more adds no confidence worth the wait
+MAX_SAMPLES = 10_000
+#: seeds are 0 … 2**63 − 1: numpy's generator takes any integer >= 0, and the report's JSON
+#: keeps the seed as a 64-bit integer for any reader
+MAX_SEED = 2**63 - 1
+
+
+def check_sampling(samples, seed, fields=("samples", "seed")) -> None:
+    """ParameterError unless ``samples`` is an integer in 1 … MAX_SAMPLES and ``seed`` one in
+    0 … MAX_SEED (``fields``: the names to report, the CLI's flags there)."""
+    for value, low, high, field in ((samples, 1, MAX_SAMPLES, fields[0]), (seed, 0, MAX_SEED, fields[1])):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= high:
+            raise ParameterError(field, f"must be an integer from {low} to {high:,}", value)
 
 
 def random_state(robot: RobotModel, rng, *, rates: bool = True) -> np.ndarray:
@@ -222,8 +240,11 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
         if not model.existJointName(name):
             return {"status": "fail", "why": f"Pinocchio has no joint {name!r}"}
         order.append(model.joints[model.getJointId(name)].idx_v)
-    if model.nv != robot.nv:
-        return {"status": "fail", "why": f"Pinocchio reads nv = {model.nv}; Drake {robot.nv}"}
+    continuous = sum(model.joints[model.getJointId(name)].nq == 2 for name in robot.joint_names)   # (cos, sin)
+    if model.nq != robot.nq + continuous or model.nv != robot.nv:
+        return {"status": "fail", "why": f"Pinocchio reads nq = {model.nq}, nv = {model.nv}; Drake {robot.nq}, "
+                f"{robot.nv}" + (f" ({continuous} continuous joints: 2 entries each in Pinocchio)" if continuous
+                                 else "")}
     order = np.array(order)
     qslots = [(model.joints[model.getJointId(name)].idx_q, model.joints[model.getJointId(name)].nq)
               for name in robot.joint_names]   # a continuous joint is (cos, sin) in Pinocchio
@@ -309,6 +330,27 @@ def check_momentum(plant, robot, rng) -> dict:
             "angular_drift_rel": rel_L, "linear_drift_rel": rel_P, "tolerance": MOMENTUM_RTOL}
 
 
+def check_geometry(robot: RobotModel) -> dict:
+    """The model parsed with its geometry (as the replay draws it): every mesh file resolves,
+    through the model's folder and its packages (``model.packages``, ``--package``)."""
+    from pydrake.geometry import SceneGraph
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant, scene_graph = MultibodyPlant(0.0), SceneGraph()
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    try:
+        add_robot(plant, robot.source or model_source(robot.url, robot.packages))
+    except ParameterError as err:
+        why = str(err).split(": cannot load the model: ", 1)[-1].rsplit(" (got ", 1)[0]
+        if "unknown package" in why:
+            why += " (map it: --package NAME=FOLDER, or model.packages: {NAME: FOLDER} in a scenario)"
+        return {"status": "fail", "why": why}
+    inspector = scene_graph.model_inspector()
+    shapes = [inspector.GetShape(g) for g in inspector.GetAllGeometryIds()]
+    return {"status": "pass", "geometries": len(shapes),
+            "meshes": sum(type(s).__name__ in ("Mesh", "Convex") for s in shapes)}
+
+
 def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, source=None) -> dict:
     """The report of the module docstring (what ``ffsm check-model`` prints).
 
@@ -322,9 +364,9 @@ def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, 
         What to build instead of ``url`` (a composed spacecraft, locked joints, strict parsing:
         ``ffsm.models.robot.model_source``).
     samples : int
-        Random configurations and states per check.
+        Random configurations and states per check (1 … ``MAX_SAMPLES``).
     seed : int
-        The random generator's seed.
+        The random generator's seed (0 … ``MAX_SEED``).
 
     Returns
     -------
@@ -335,12 +377,15 @@ def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, 
     Raises
     ------
     ParameterError
-        ``model.url``: a model that breaks the rules of ``ffsm.models.robot``.
+        ``model.url``: a model that breaks the rules of ``ffsm.models.robot``; ``samples``,
+        ``seed``: out of their range.
     """
+    check_sampling(samples, seed)
     plant, robot = build_plant(url, packages, source=source)
     rng = np.random.default_rng(seed)
     checks = {}
-    for name, fn in (("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
+    for name, fn in (("geometry", lambda: check_geometry(robot)),
+                     ("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
                      ("pinocchio", lambda: check_pinocchio(plant, robot, rng, samples,
                                                            checks["H_star_spd"]["status"] == "pass")),
                      ("momentum", lambda: check_momentum(plant, robot, rng))):
@@ -350,7 +395,7 @@ def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, 
         try:
             checks[name] = fn()
         except RuntimeError as err:   # e.g. Drake's articulated-body algorithm refusing a singular model
-            checks[name] = {"status": "fail", "why": " ".join(str(err).split())[:300]}
+            checks[name] = {"status": "fail", "why": " ".join(str(err).split())}
     status = "fail" if any(c["status"] == "fail" for c in checks.values()) else "pass"
     return {"status": status, "model": describe(robot), "checks": checks}
 
@@ -387,6 +432,10 @@ def format_report(report: dict) -> str:
     L.append(f"  state: {m['state_layout']}")
     L.extend(format_model_report(m.get("model_report") or {}, strict=m.get("strict", False)))
     c = report["checks"]
+    g = c.get("geometry")
+    if g is not None:
+        L.append(f"geometry (every mesh resolves, as the replay draws it): {g['status']} "
+                 + (f"({g['why']})" if "why" in g else f"({g['geometries']} geometries, {g['meshes']} meshes)"))
     s = c["H_star_spd"]
     if "samples" not in s:
         s = {**s, "samples": 0, "min_eigenvalue_ratio": float("nan"), "tolerance": SPD_RTOL}

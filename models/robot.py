@@ -231,7 +231,7 @@ def _one_line(err) -> str:
         moments = next((lines[i + 1] for i, ln in enumerate(lines[:-1]) if "principal moments" in ln), "")
         text = (f"{where}: an inertia violates the triangle inequality (principal moments {' '.join(moments.split())} "
                 "kg m^2)")
-    return " ".join(text.split())[:300]
+    return " ".join(text.split())
 
 
 def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = True, field: str = FIELD,

@@ -235,7 +235,7 @@ def write_markdown(runs, figures, horizon, check_accuracy=True, treatment=None, 
     for key, r in runs.items():
         m = r.metrics
         if m is None:
-            rows.append([key, r.status(), f"{r.done.wall_s:.1f}"] + ["—"] * 5)
+            rows.append([key, r.status()] + ["—"] * 6)   # no metrics: no wall time either
             continue
         rows.append([key, r.status(), f"{m['wall_time_s']:.1f}", m["simulator"]["steps"], m["bound_held"],
                      _fmt(m["first_violation_t"]), _fmt(max(m["max_abs_z"]), 7), _fmt(m["max_abs_z_any_step"], 7)])
