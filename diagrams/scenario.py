@@ -11,7 +11,6 @@ LeafSystems). Every failure is a ``ParameterError`` (a ``ValueError``).
 
 import copy
 import dataclasses as dc
-import math
 import re
 import typing
 from pathlib import Path
@@ -22,10 +21,11 @@ from pydrake.common.yaml import yaml_load as drake_yaml_load
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.diagrams import per_joint
+from ffsm.diagrams.model_config import ArmConfig, BusConfig, EndEffector, ModelConfig, MountConfig  # noqa: F401
 from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0
-from ffsm.models.compose import ArmSpec, BusSpec
-from ffsm.models.robot import ModelSource, RobotModel, is_url, load_robot, model_source
+from ffsm.models.limits import model_effort_limits
+from ffsm.models.robot import RobotModel, is_url, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (PER_JOINT, ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
@@ -37,78 +37,6 @@ from ffsm.systems.trajectory import TrajectoryConfig
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
 CONTROLLER_KINDS = tuple(SHIPPED)   # the shipped kinds, each with its own block below
 ON_BOUND_VIOLATION = ("record", "stop")
-
-
-@dc.dataclass
-class EndEffector:
-    """A point of a body, drawn with its path in the replay."""
-    body: str = ""     # the body's name in the model
-    point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the body's frame
-
-
-@dc.dataclass
-class BusConfig:
-    """The spacecraft's bus (ffsm.models.compose): a rigid body at the root of the robot."""
-    name: str = "bus"                   # the bus body's name (the robot's base)
-    mass: float = 0.0                   # kg
-    # about its centre of mass, in its frame: 3 principal moments or [ixx, iyy, izz, ixy, ixz, iyz]
-    # (kg m^2); empty: a box of `size` with uniform density
-    inertia: list[float] = dc.field(default_factory=list)
-    size: list[float] = dc.field(default_factory=list)          # m, the box of uniform density
-    visual_size: list[float] = dc.field(default_factory=list)   # m, the box the replay draws (default size)
-
-
-@dc.dataclass
-class MountConfig:
-    xyz: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the bus's frame
-    rpy: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # rad (roll, pitch, yaw)
-
-
-@dc.dataclass
-class ArmConfig:
-    """A fixed-base arm file as published, its root welded to the bus at ``mount``."""
-    url: str = ""            # URDF, SDFormat or MJCF: a path (relative to the scenario file) or a URI
-    mount: MountConfig = dc.field(default_factory=MountConfig)
-    prefix: str = ""         # before its joint and body names (two copies of one file coexist)
-
-
-@dc.dataclass
-class ModelConfig:
-    # A URDF, SDFormat or MJCF file: a path (relative to the scenario file) or a package:// or
-    # file:// URI; its rules in ffsm.models.robot (`ffsm check-model FILE` checks it).
-    url: str = MODEL_URL
-    nominal_mass_scale: float = 0.9  # controller's masses = scale × true (Section 4: 0.9)
-    # package name -> folder (relative to the scenario file), so that package:// URIs of the
-    # model (its meshes) resolve; a package.xml beside the model file is found without it
-    packages: dict[str, str] = dc.field(default_factory=dict)
-    # the points whose paths the replay draws; none given: the paper's model its point 0.6 m
-    # along B7, any other model the origin of each body with no child (the end of each arm)
-    end_effectors: list[EndEffector] = dc.field(default_factory=list)
-    # the file exactly as written (Drake's strict parser, no pre-pass: nothing dropped or rewritten)
-    strict: bool = False
-    # joints held still: the robot's joint name -> its position (rad, m), welded there
-    lock: dict[str, float] = dc.field(default_factory=dict)
-    # the bus of a spacecraft composed by ffsm (with model.arms, instead of model.url)
-    bus: BusConfig = dc.field(default_factory=BusConfig)
-    # fixed-base arm files mounted on the bus (none: the robot is model.url)
-    arms: list[ArmConfig] = dc.field(default_factory=list)
-
-    def source(self) -> ModelSource:
-        """What the robot is built from (``ffsm.models.robot.ModelSource``)."""
-        composed = bool(self.arms)
-        if not composed and self.bus != BusConfig():
-            raise ParameterError("model.bus", "is the bus of a spacecraft composed by ffsm: give model.arms too (or "
-                                 "leave model.bus out for model.url's robot)")
-        if composed and self.url not in ("", MODEL_URL):
-            raise ParameterError("model.url", "is for a robot that is free-floating already; with model.bus and "
-                                 "model.arms leave it out", self.url)
-        if not composed and (not isinstance(self.url, str) or not self.url):
-            raise ParameterError("model.url", "must name a model file or a package:// or file:// URI", self.url)
-        bus = BusSpec(self.bus.name, self.bus.mass, tuple(self.bus.inertia), tuple(self.bus.size),
-                      tuple(self.bus.visual_size)) if composed else None
-        arms = [ArmSpec(a.url, tuple(a.mount.xyz), tuple(a.mount.rpy), a.prefix) for a in self.arms]
-        return model_source("" if composed else self.url, self.packages, strict=self.strict, lock=self.lock,
-                            bus=bus, arms=arms)
 
 
 @dc.dataclass
@@ -484,19 +412,6 @@ def _robot_of(raw: dict) -> RobotModel | None:
     if not isinstance(url, str):
         return None
     return load_robot(url, packages)
-
-
-def model_effort_limits(robot: RobotModel, field: str = "actuators.u_max") -> list[float]:
-    """``actuators.u_max: model``: the model file's effort limit of each joint (joint order);
-    ParameterError naming the joints that have none."""
-    none = [j.name for j in robot.joints if not (math.isfinite(j.effort_limit) and j.effort_limit > 0)]
-    if none:
-        many = len(none) > 1
-        raise ParameterError(field, "model: takes the file's effort limits, but joint" + ("s " if many else " ")
-                             + ", ".join(repr(j) for j in none) + " of the model " + ("have" if many else "has")
-                             + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
-                             "as numbers (N·m, N; one per joint, or one for every joint)")
-    return [float(j.effort_limit) for j in robot.joints]
 
 
 def _initial_q_source(raw: dict, start_on_trajectory: bool, t0) -> str | None:

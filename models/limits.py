@@ -23,6 +23,8 @@ import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from ffsm.models.errors import ParameterError
+
 
 def joint_limits(joint, effort: float = math.inf) -> tuple[tuple, tuple, float]:
     """(position (lower, upper), velocity (lower, upper), effort) of a one-degree-of-freedom
@@ -54,3 +56,16 @@ def urdf_effort_limits(path: Path | None) -> dict[str, float]:
         if math.isfinite(effort) and effort > 0 and joint.get("name"):
             out[joint.get("name")] = effort
     return out
+
+
+def model_effort_limits(robot, field: str = "actuators.u_max") -> list[float]:
+    """``actuators.u_max: model``: the model file's effort limit of each joint (joint order);
+    ParameterError naming the joints that have none."""
+    none = [j.name for j in robot.joints if not (math.isfinite(j.effort_limit) and j.effort_limit > 0)]
+    if none:
+        many = len(none) > 1
+        raise ParameterError(field, "model: takes the file's effort limits, but joint" + ("s " if many else " ")
+                             + ", ".join(repr(j) for j in none) + " of the model " + ("have" if many else "has")
+                             + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
+                             "as numbers (N·m, N; one per joint, or one for every joint)")
+    return [float(j.effort_limit) for j in robot.joints]
