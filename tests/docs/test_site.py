@@ -39,13 +39,13 @@ def missing_outputs(html_dir: Path) -> list[str]:
 
 def test_the_site_builds_and_shows_the_tutorials_outputs(tmp_path):
     """One execution of the tutorials, cached; the site built from that cache (no second
-    execution: the cache keeps exactly the three notebooks put in it, none staged to run)."""
+    execution: the cache keeps exactly the notebooks put in it, none staged to run)."""
     results = executed_tutorials(tmp_path / "run")
     cache = cache_executed(results, tmp_path / "cache")
     out = tmp_path / "html"
     assert build(B.ROOT / "docs", out, tmp_path / "doctrees", f"nb_execution_cache_path={tmp_path / 'cache'}") == 0, \
         "sphinx -W failed: see the warnings above"
-    assert len(cache.list_cache_records()) == 3 and cache.list_project_records() == []
+    assert len(cache.list_cache_records()) == len(NOTEBOOKS) and cache.list_project_records() == []
     for page in ("index", "getting-started", "tutorials/own-robot", "reference/cli", "reference/api",
                  "paper/report/report", "guides/scenario-fields", "model"):
         assert (out / f"{page}.html").is_file(), page
