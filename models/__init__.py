@@ -1,6 +1,6 @@
 """Free-floating manipulators: any model file checked and described (``robot``), plant
 builders and the paper's 7-DOF arm (``plant``), reduced dynamics H*, c* (``dynamics``), the
-model check of ``ffsm check-model`` (``check``)."""
+generalized Jacobian J* (``jacobian``), the model check of ``ffsm check-model`` (``check``)."""
 
 from ffsm.models.plant import (  # noqa: F401
     BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_N_JOINTS, PAPER_Q0,
@@ -10,4 +10,7 @@ from ffsm.models.plant import (  # noqa: F401
 from ffsm.models.robot import RobotModel, build_plant, load_robot  # noqa: F401
 from ffsm.models.dynamics import (  # noqa: F401
     ReducedDynamics, reduced_dynamics, system_momentum,
+)
+from ffsm.models.jacobian import (  # noqa: F401
+    base_drift, base_response, drift_velocity, generalized_jacobian,
 )

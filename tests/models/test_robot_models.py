@@ -13,6 +13,7 @@ from numpy.testing import assert_allclose
 from ffsm.diagrams.cli import main
 from ffsm.models.check import check_model, check_momentum, check_pinocchio, random_state
 from ffsm.models.dynamics import reduced_dynamics
+from ffsm.models.jacobian import generalized_jacobian
 from ffsm.models.plant import MODEL_URL
 from ffsm.models.robot import build_plant, load_robot
 from ffsm.systems.params import ParameterError
@@ -134,7 +135,7 @@ I1 = I2 = 10.0
 
 
 def planar_by_hand(q1, q2):
-    """H*(q) and the generalized Jacobian of the tip (models/README.md): the kinetic energy
+    """H*(q) and the generalized Jacobian of the tip, rows ω_z, v_x, v_y (models/README.md): the kinetic energy
     with the centre of mass fixed and zero angular momentum, in the absolute angles
     φ = (φ0, φ0 + q1, φ0 + q1 + q2), T = ½ φ̇ᵀ D φ̇ with D = diag(I) + Σ_{i<j} m_i m_j/M a aᵀ
     ∘ cos(φ_k − φ_l) over the three pairs of bodies; φ̇ = S (ω0, q̇), D' = Sᵀ D S, ω0 =
@@ -151,7 +152,9 @@ def planar_by_hand(q1, q2):
     e = np.array([B0 * M0 / M, L1 - (M1 * C1 + M2 * L1) / M, L2 - M2 * C2 / M])
     perp = np.stack([-np.sin(phi), np.cos(phi)])       # d u(φ)/dφ
     J = perp @ np.diag(e) @ S @ np.vstack([-Dp[0, 1:] / Dp[0, 0], np.eye(2)])
-    return H, J
+    # the tip's angular velocity about z: φ̇2 = φ̇0 + q̇1 + q̇2
+    w = np.ones(2) - Dp[0, 1:] / Dp[0, 0]
+    return H, np.vstack([w, J])
 
 
 @pytest.mark.parametrize("q", [(0.3, 0.6), (1.2, -2.0), (0.0, 0.0), (-2.5, 3.0)])
@@ -164,15 +167,9 @@ def test_planar_H_star_and_generalized_jacobian_equal_the_hand_derivation(q):
     H, _ = reduced_dynamics(plant, ctx)
     H_hand, J_hand = planar_by_hand(*q)
     assert_allclose(H, H_hand, rtol=1e-12, atol=1e-12)
-    # Drake's generalized Jacobian of the tip: J* = Jm − Jb Mb⁻¹ Mbm (zero base momentum)
-    from pydrake.multibody.tree import JacobianWrtVariable
-    tip = plant.GetBodyByName("tip").body_frame()
-    Jv = plant.CalcJacobianTranslationalVelocity(ctx, JacobianWrtVariable.kV, tip, np.zeros(3),
-                                                 plant.world_frame(), plant.world_frame())
-    Mfull = plant.CalcMassMatrix(ctx)
-    J_star = Jv[:, 6:] - Jv[:, :6] @ np.linalg.solve(Mfull[:6, :6], Mfull[:6, 6:])
-    assert_allclose(J_star[:2], J_hand, rtol=1e-12, atol=1e-12)
-    assert_allclose(J_star[2], 0.0, atol=1e-12)        # the motion stays in the plane
+    J_star = generalized_jacobian(plant, ctx, "tip")   # [ω; v] rows, J* = Jm − Jb Mb⁻¹ Mbm
+    assert_allclose(J_star[[2, 3, 4]], J_hand, rtol=1e-12, atol=1e-12)   # ω_z, v_x, v_y
+    assert_allclose(J_star[[0, 1, 5]], 0.0, atol=1e-12)   # the motion stays in the plane
 
 
 # ---------------------------------------------------------------- ffsm check-model
