@@ -24,6 +24,7 @@ from ffsm.systems.controller_base import JointSpaceController
 from ffsm.systems.disturbance import Disturbance
 from ffsm.systems.registry import construct, resolve_kind
 from ffsm.systems.saturation import ActuatorSaturation
+from ffsm.systems.task_space import plan_task_space
 from ffsm.systems.trajectory import DesiredTrajectory
 
 
@@ -38,6 +39,7 @@ class Handles:
     disturbance: object
     loggers: dict
     robot: object = None     # the model's RobotModel (joints, bodies, actuators)
+    plan: object = None      # a task_space trajectory's Plan (ffsm.systems.task_space), else None
 
 
 def _load_model(url: str, mass_scale: float, packages=()):
@@ -62,7 +64,8 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     diagram : pydrake.systems.framework.Diagram
         The plant, trajectory, bound, disturbance, saturation and controller, with loggers.
     handles : Handles
-        The named systems (``plant``, ``controller``, ``loggers``, ``robot``, …), to read
+        The named systems (``plant``, ``controller``, ``loggers``, ``robot``, a task_space
+        trajectory's ``plan``, …), to read
         ports and contexts; ``collect_logs(handles, root_context)`` gives the logs after a run.
     """
     builder = DiagramBuilder()
@@ -73,7 +76,13 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     controller = builder.AddSystem(construct(kind, scenario.controller_params(kind), nominal=nominal,
                                              sample_period=scenario.controller.sample_period,
                                              compute_delay=scenario.controller.compute_delay))
-    traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory, n=n))
+    plan = None
+    if scenario.trajectory.kind == "task_space":   # planned before the run; its q_d feeds the same ports
+        plan = plan_task_space(scenario.trajectory, plant, robot, scenario.initial_state(),
+                               float(scenario.simulator_config.start_time), scenario.horizon)
+        traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(trajectory=plan.joints, n=n))
+    else:
+        traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory, n=n))
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound, n))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max, n=n))
     dist = builder.AddNamedSystem("disturbance", Disturbance(scenario.disturbance, n=n))
@@ -112,7 +121,7 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     loggers["controller"] = logger
     diagram = builder.Build()
     diagram.set_name(scenario.name)
-    return diagram, Handles(plant, controller, traj, bound, sat, dist, loggers, robot)
+    return diagram, Handles(plant, controller, traj, bound, sat, dist, loggers, robot, plan)
 
 
 def collect_logs(handles: Handles, root) -> dict:

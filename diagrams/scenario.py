@@ -22,14 +22,15 @@ from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.diagrams import per_joint
 from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
-from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0
-from ffsm.models.robot import RobotModel, is_url, load_robot
+from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0, initial_state
+from ffsm.models.robot import RobotModel, build_plant, is_url, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (PER_JOINT, ActuatorParams, BoundParams, DisturbanceParams, ParameterError,
                                  PPCParams, check_initial_error, check_raw, check_sampling,
                                  dataclass_fields, finite, is_dataclass_type, joint_vector, positive, vector)
 from ffsm.systems.registry import SHIPPED, resolve_kind, validated
+from ffsm.systems.task_space import resolve_tasks
 from ffsm.systems.trajectory import TrajectoryConfig
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
@@ -197,11 +198,25 @@ class Scenario:
         if cfg.target_realtime_rate != 0.0:
             raise ParameterError("simulator_config.target_realtime_rate", "must be 0 (run as fast as possible)",
                                  cfg.target_realtime_rate)
-        if isinstance(law, PPCParams) and law.ppc_term:   # the barrier needs |e1(0)| < ρ(0), by any name
+        if self.trajectory.kind == "task_space":   # the paths on the model; q_d(t0) = initial.q: e1(0) = 0
+            self.task_space_paths()
+        elif isinstance(law, PPCParams) and law.ppc_term:   # the barrier needs |e1(0)| < ρ(0), by any name
             qd0 = self.trajectory.evaluate(t0, n)[0]
             e1_0 = joint_vector("initial.q", self.initial.q, n) - qd0
             check_initial_error("initial.q", e1_0, bound_rho(self.bound, t0, n))
         return self
+
+    def initial_state(self) -> np.ndarray:
+        """The plant's initial state [q (7 + n), v (6 + n)] of ``initial``."""
+        ini = self.initial
+        return initial_state(ini.q, ini.v, ini.base_pose, ini.base_velocity)
+
+    def task_space_paths(self, plant=None):
+        """The task_space paths checked on the model at the initial state (``trajectory.paths``;
+        ``ffsm.systems.task_space.resolve_tasks``)."""
+        if plant is None:
+            plant = build_plant(self.model.url, self.model.packages)[0]
+        return resolve_tasks(self.trajectory, plant, self.robot(), self.initial_state())
 
     def controller_params(self, kind=None):
         """The parameter dataclass of the scenario's controller kind (validated)."""
@@ -387,7 +402,10 @@ def _resolve_paths(raw: dict, folder: Path) -> None:
         return str((folder / p).resolve()) if isinstance(p, str) and p and not Path(p).is_absolute() else p
     traj = raw.get("trajectory")
     if isinstance(traj, dict) and isinstance(traj.get("file"), str):
-        raw["trajectory"] = {**traj, "file": absolute(traj["file"])}
+        raw["trajectory"] = traj = {**traj, "file": absolute(traj["file"])}
+    if isinstance(traj, dict) and isinstance(traj.get("paths"), list):   # task_space: each path's file
+        raw["trajectory"] = {**traj, "paths": [{**p, "file": absolute(p["file"])} if isinstance(p, dict) and
+                                               isinstance(p.get("file"), str) else p for p in traj["paths"]]}
     model = raw.get("model")
     if isinstance(model, dict):
         model = dict(model)

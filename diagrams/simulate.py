@@ -31,7 +31,7 @@ from ffsm.diagrams.files import UMASK, check_writable, json_default, save_npz  #
 from ffsm.diagrams.replay import replay as write_replay
 from ffsm.diagrams.scenario import Scenario
 from ffsm.models.dynamics import all_finite
-from ffsm.models.plant import initial_state
+from ffsm.systems.task_space import plan_logs
 
 
 @dc.dataclass
@@ -183,9 +183,9 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     ApplySimulatorConfig(scenario.simulator_config, simulator)
     root = simulator.get_mutable_context()
     plant_ctx = handles.plant.GetMyMutableContextFromRoot(root)
-    ini = scenario.initial
-    handles.plant.SetPositionsAndVelocities(
-        plant_ctx, initial_state(ini.q, ini.v, ini.base_pose, ini.base_velocity))
+    handles.plant.SetPositionsAndVelocities(plant_ctx, scenario.initial_state())
+    plan = handles.plan   # a task_space path that cannot be followed: the run ends where its plan does
+    end = scenario.horizon if plan is None or plan.failure is None else plan.failure["t"]
     watch = _Watch(diagram, handles, scenario, progress)
     simulator.set_monitor(watch)
 
@@ -200,7 +200,10 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     old_err = np.seterr(over="ignore", invalid="ignore", divide="ignore")
     try:
         simulator.Initialize()
-        simulator.AdvanceTo(scenario.horizon)
+        simulator.AdvanceTo(end)
+        if watch.failure is None and end < scenario.horizon:
+            x = handles.plant.GetPositionsAndVelocities(plant_ctx)
+            watch.failure = {**plan.failure, "t": float(root.get_time()), "last_state": [float(v) for v in x]}
     except Exception as err:  # integrator failure (minimum step, ...) or an error inside a system
         x = handles.plant.GetPositionsAndVelocities(handles.plant.GetMyContextFromRoot(root))
         text = str(err)
@@ -224,6 +227,8 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         watch.failure["interrupted"] = True
 
     logs = collect_logs(handles, root)
+    if plan is not None:
+        logs.update(plan_logs(plan, handles.plant, logs["t"], logs["x"]))
     integ = simulator.get_integrator()
     sim_stats = {
         "integrator": scenario.simulator_config.integration_scheme,

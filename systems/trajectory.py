@@ -6,7 +6,9 @@ with analytic derivatives (the paper's "s0.17" is read as 0.17). A scenario's
 (an .npz or .csv of t and q), both splined by Drake's ``PiecewisePolynomial`` as a cubic
 with continuous second derivatives (so q̈_d is continuous), with zero velocity at both ends
 (``end_velocity: zero``, the arm starts and ends at rest) or Drake's not-a-knot ends
-(``not_a_knot``). Any Drake ``Trajectory`` may be given from Python. All are Drake C++
+(``not_a_knot``). ``task_space`` gives end-effector paths instead (``TaskPath``), which
+``ffsm.systems.task_space`` plans into a joint spline before the run (the guide *End-effector
+paths*). Any Drake ``Trajectory`` may be given from Python. All are Drake C++
 primitives (``TrajectorySource``): no Python runs per evaluation. ``exponential_sum`` is the
 same formula in numpy, for checks and for the scenario's initial-error test.
 """
@@ -20,7 +22,8 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, TrajectorySource
 from pydrake.trajectories import ExponentialPlusPiecewisePolynomial, PiecewisePolynomial
 
-from ffsm.systems.params import PER_JOINT, PER_JOINT_ROWS, ParameterError, joint_rows, joint_vector, vector
+from ffsm.systems.params import (PER_JOINT, PER_JOINT_ROWS, ParameterError, joint_rows, joint_vector, nonnegative,
+                                 positive, vector)
 
 
 @dc.dataclass
@@ -63,8 +66,58 @@ class ExponentialTrajectory:
         return tuple(exponential_sum(*args, order) for order in range(3))
 
 
-TRAJECTORY_KINDS = ("exponential", "waypoints", "file")
+TRAJECTORY_KINDS = ("exponential", "waypoints", "file", "task_space")
 END_VELOCITY = ("zero", "not_a_knot")
+NULL_SPACE = ("minimum_velocity", "base_attitude")
+
+
+@dc.dataclass
+class TaskPath:
+    """One end effector's path (``trajectory.kind: task_space``): a point fixed on a body and its
+    waypoints in World, splined with zero velocity at both ends (``ffsm.systems.task_space``)."""
+    body: str = ""           # the end effector's body (a body of the model)
+    point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the body's frame
+    # s, strictly increasing; one entry more than positions: the path starts where the point is at the initial state
+    times: list[float] = dc.field(default_factory=list)
+    positions: list[list[float]] = dc.field(default_factory=list)   # m, the point in World, one per time
+    # rad, roll-pitch-yaw of the body's frame in World, one per position (none: position only)
+    orientations: list[list[float]] = dc.field(default_factory=list)
+    # instead of times, positions, orientations: a .csv of rows t, x, y, z[, roll, pitch, yaw] or an .npz of t (N)
+    # and q (N x 3 or N x 6), relative to the scenario file
+    file: str = ""
+
+    def samples(self, prefix: str) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+        """(t (K), positions (K×3, or (K−1)×3 when the first point is left out), orientations
+        (same rows) or None), checked: finite, K ≥ 2, times strictly increasing."""
+        if self.file:
+            if self.times or self.positions or self.orientations:
+                raise ParameterError(prefix + "file", "give a file or times/positions/orientations, not both",
+                                     self.file)
+            t, q = read_trajectory_file(self.file, prefix + "file")
+            if q.shape[1] not in (3, 6):
+                raise ParameterError(prefix + "file", "needs 3 columns x, y, z or 6 with roll, pitch, yaw after t",
+                                     q.shape[1])
+            P, R, field = q[:, :3], (q[:, 3:] if q.shape[1] == 6 else None), prefix + "file"
+        else:
+            field = prefix + "times"
+            t = vector(field, self.times, len(self.times)) if len(self.times) else np.zeros(0)
+            if len(self.positions) not in (len(t), len(t) - 1) or not self.positions:
+                raise ParameterError(prefix + "positions", f"must give one position per time ({len(t)}), or one "
+                                     "fewer (the path then starts where the point is)", len(self.positions))
+            P = np.array([vector(f"{prefix}positions[{i}]", p, 3) for i, p in enumerate(self.positions)])
+            R = None
+            if self.orientations:
+                if len(self.orientations) != len(P):
+                    raise ParameterError(prefix + "orientations", f"must give one per position ({len(P)})",
+                                         len(self.orientations))
+                R = np.array([vector(f"{prefix}orientations[{i}]", r, 3) for i, r in enumerate(self.orientations)])
+        if len(t) < 2:
+            raise ParameterError(field, "must give at least 2 times (the path's start and its end)", len(t))
+        if np.any(np.diff(t) <= 0):
+            i = int(np.argmax(np.diff(t) <= 0))
+            raise ParameterError(field, f"times must increase strictly (t[{i + 1}] = {t[i + 1]:g} after "
+                                 f"t[{i}] = {t[i]:g})")
+        return t, P, R
 
 
 @dc.dataclass
@@ -73,19 +126,32 @@ class TrajectoryConfig(ExponentialTrajectory):
     ``amplitude``), waypoints (``times`` in s, ``positions``: per time one list of n joint
     positions, rad or m, or one number for every joint) or file (``file``: an .npz with arrays
     ``t`` (N) and ``q`` (N×n), or a .csv of n + 1 columns t, q_1…q_n, an optional header line;
-    a relative path is relative to the scenario file). Splined as the module says; outside the times the last value is held
+    a relative path is relative to the scenario file) or task_space (``paths``: one ``TaskPath``
+    per end effector, planned through the generalized Jacobian before the run; the guide
+    *End-effector paths*). Splined as the module says; outside the times the last value is held
     with zero derivatives."""
-    kind: str = "exponential"    # exponential (the paper's) | waypoints | file
+    kind: str = "exponential"    # exponential (the paper's) | waypoints | file | task_space
     times: list[float] = dc.field(default_factory=list)   # waypoints: s, strictly increasing
     # waypoints: per time one list of n joint positions (rad, m)
     positions: list[list[float]] = dc.field(default_factory=list, metadata={"per_joint": "columns"})
     file: str = ""               # file: .npz (t, q) or .csv (t, q_1 … q_n), relative to the scenario file
     end_velocity: str = "zero"   # waypoints, file: zero (at rest at both ends) | not_a_knot
+    # task_space: minimum_velocity (the pseudo-inverse of J*) | base_attitude (the reaction null space)
+    null_space: str = "minimum_velocity"
+    paths: list[TaskPath] = dc.field(default_factory=list)   # task_space: one path per end effector
+    damping: float = 1e-4        # task_space: λ of the damped least squares, in the units of J*'s singular values
+    gain: float = 20.0           # task_space: 1/s, the plan's feedback on its own path error (closed-loop RMRC)
+    tolerance: float = 1e-9      # task_space: the planner's integrator accuracy (Drake's runge_kutta5)
+    plan_period: float = 5e-3    # task_space: s, the knot spacing of the planned joint spline
+    min_singular_value: float = 1e-3   # task_space: exit 3 when J*'s smallest singular value falls below (0: never)
+    path_tolerance: float = 1e-6       # task_space: m and rad, exit 3 when the plan leaves its path by more
 
     def joints(self) -> int:
         """n of the samples (waypoints: the first position's length; a file: its columns)."""
         if self.kind == "exponential":
             return super().joints()
+        if self.kind == "task_space":
+            raise ParameterError("trajectory.kind", "task_space: the number of joints comes from the model")
         if self.kind == "waypoints":
             first = self.positions[0] if self.positions else []
             return len(first) if isinstance(first, (list, tuple)) else 1
@@ -96,10 +162,30 @@ class TrajectoryConfig(ExponentialTrajectory):
             raise ParameterError(prefix + "kind", f"must be one of {', '.join(TRAJECTORY_KINDS)}", self.kind)
         if self.kind == "exponential":
             return super().validate(prefix, n)
+        if self.kind == "task_space":
+            return self._validate_task_space(prefix)
         if self.end_velocity not in END_VELOCITY:
             raise ParameterError(prefix + "end_velocity", f"must be one of {', '.join(END_VELOCITY)}",
                                  self.end_velocity)
         self.spline(prefix, n)
+        return self
+
+    def _validate_task_space(self, prefix: str) -> "TrajectoryConfig":
+        """The task_space fields that need no model (the model's: ``ffsm.systems.task_space``)."""
+        if self.null_space not in NULL_SPACE:
+            raise ParameterError(prefix + "null_space", f"must be one of {', '.join(NULL_SPACE)}", self.null_space)
+        if not self.paths:
+            raise ParameterError(prefix + "paths", "must give one path (body, point, times, positions) per end "
+                                 "effector")
+        for name in ("damping", "gain", "min_singular_value"):
+            nonnegative(prefix + name, getattr(self, name))
+        for name in ("tolerance", "plan_period", "path_tolerance"):
+            positive(prefix + name, getattr(self, name))
+        for i, path in enumerate(self.paths):
+            if not isinstance(path.body, str) or not path.body:
+                raise ParameterError(f"{prefix}paths[{i}].body", "must name a body of the model", path.body)
+            vector(f"{prefix}paths[{i}].point", path.point, 3)
+            path.samples(f"{prefix}paths[{i}].")
         return self
 
     def samples(self, prefix: str = "trajectory.", n: int | None = None) -> tuple[np.ndarray, np.ndarray, str]:
@@ -129,6 +215,9 @@ class TrajectoryConfig(ExponentialTrajectory):
 
     def spline(self, prefix: str = "trajectory.", n: int | None = None) -> PiecewisePolynomial:
         """The Drake ``PiecewisePolynomial`` of q_d (waypoints, file), q̈_d checked finite."""
+        if self.kind == "task_space":
+            raise ValueError("trajectory: a task_space kind is planned with the model "
+                             "(ffsm.systems.task_space.plan_task_space)")
         t, q, field = self.samples(prefix, n)
         try:
             if self.end_velocity == "zero":
@@ -147,6 +236,9 @@ class TrajectoryConfig(ExponentialTrajectory):
         """(q_d, q̇_d, q̈_d) at time t (floats; AutoDiffXd for the exponential kind)."""
         if self.kind == "exponential":
             return super().evaluate(t, n)
+        if self.kind == "task_space":   # q_d starts at initial.q: the plan needs it
+            raise ParameterError("initial.q", f"must be given with a task_space trajectory on a model of {n} joints "
+                                 "(the plan starts from it)")
         pp = self.spline(n=n)
         if not pp.start_time() <= t <= pp.end_time():
             hold = pp.value(min(max(t, pp.start_time()), pp.end_time())).reshape(-1)
