@@ -44,7 +44,11 @@ NESTED_METRICS = {
     "invariants": ("angular_momentum_drift", "linear_momentum_drift", "momentum_scale",
                    "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
-                   "base_position_drift_m")}
+                   "base_position_drift_m"),
+    "task_space": ("ee_position_error_max_m", "ee_position_error_rms_m", "ee_position_error_max_after_0_5s_m",
+                   "ee_orientation_error_max_rad", "ee_orientation_error_rms_rad", "path_error_max_m",
+                   "base_attitude_change_max_rad", "planned_base_attitude_change_max_rad",
+                   "jstar_min_singular_value", "joint_motion_rad", "peak_abs_qdot_d")}
 RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
             "joint_units")
 
@@ -195,7 +199,41 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
     }
     m.update(error_indices(t, e1, u))
     m["invariants"] = invariants(plant, logs["x"], robot)
+    if "ee_planned" in logs:
+        m["task_space"] = task_space_metrics(logs)
     return _clean(m)
+
+
+def _rms(y) -> float | None:
+    return float(np.sqrt(np.mean(np.square(y)))) if np.size(y) else None
+
+
+def task_space_metrics(logs) -> dict:
+    """A task_space run's block (``ffsm.systems.task_space.plan_logs``): the end effectors'
+    errors, actual against planned, over every path and log sample (position m, orientation
+    rad: max, RMS; the max after 0.5 s); the plan's largest distance to its path (m); the base's
+    attitude change from its first sample, actual and planned (max angle, rad); J*'s smallest
+    singular value along the plan (at the log samples); the planned joint motion
+    Σ_i ∫|q̇_d,i| dt (rad) and its peak |q̇_d| (rad/s)."""
+    t, ep, eo = logs["t"], logs["ee_position_error"], logs["ee_orientation_error"]
+    k = ep.shape[1]
+    planned = logs["ee_planned"].reshape(len(t), k, 6)[:, :, :3].reshape(len(t), 3 * k)
+    base = logs["base_planned"]
+    late = ep[t > 0.5]
+    return {
+        "ee_position_error_max_m": float(ep.max(initial=0.0)),
+        "ee_position_error_rms_m": _rms(ep),
+        "ee_position_error_max_after_0_5s_m": float(late.max()) if late.size else None,
+        "ee_orientation_error_max_rad": float(eo.max(initial=0.0)),
+        "ee_orientation_error_rms_rad": _rms(eo),
+        "path_error_max_m": float(np.linalg.norm((planned - logs["ee_path"]).reshape(len(t), k, 3), axis=2).max(
+            initial=0.0)),
+        "base_attitude_change_max_rad": float(base_attitude_change(logs["x"]).max(initial=0.0)) if len(t) else 0.0,
+        "planned_base_attitude_change_max_rad": float(base_attitude_change(base).max(initial=0.0)) if len(t) else 0.0,
+        "jstar_min_singular_value": float(logs["jstar_sigma_min"].min(initial=np.inf)) if len(t) else None,
+        "joint_motion_rad": float(np.sum(_trapz(np.abs(logs["dqd"]), t))),
+        "peak_abs_qdot_d": float(np.abs(logs["dqd"]).max(initial=0.0)),
+    }
 
 
 def _clean(value):

@@ -1,5 +1,6 @@
 """Plots of one run (matplotlib, PNG): errors with ±ρ(t), velocity errors, torques with
-limits, controller states, base drift. One row per joint, labelled with the joint's name and
+limits, controller states, base drift; for a task_space trajectory the end-effector path
+(planned and actual) and the base's attitude. One row per joint, labelled with the joint's name and
 its units (rad or m).
 
 The figures are matplotlib ``Figure`` objects drawn straight to PNG, without pyplot: no
@@ -52,7 +53,8 @@ def plot_run(scenario, logs, out: Path, figures=None) -> list[Path]:
         An existing folder.
     figures : iterable of str, optional
         Names from ``FIGURES`` (default: all). ``controller_states`` is drawn only for a
-        controller kind with continuous states.
+        controller kind with continuous states, ``end_effector_path`` and ``base_attitude``
+        only for a task_space trajectory.
 
     Returns
     -------
@@ -159,10 +161,47 @@ def _base_drift(scenario, logs):
     return fig
 
 
+def _end_effector_path(scenario, logs):
+    """task_space: each end effector's x, y, z planned (dashed) and actual, and its error."""
+    if "ee_planned" not in logs:
+        return None
+    t, k = logs["t"], logs["ee_position_error"].shape[1]
+    fig, axes = subplots(4, k, figsize=(5.5 * k, 8), sharex=True, squeeze=False)
+    for j, path in enumerate(scenario.trajectory.paths):
+        for c, name in enumerate("xyz"):
+            ax = axes[c, j]
+            ax.plot(t, logs["ee_planned"][:, 6 * j + c], "k--", lw=0.8, label="planned")
+            ax.plot(t, logs["ee_actual"][:, 6 * j + c], color=joint_color(c), lw=0.9, label="actual")
+            ax.set_ylabel(f"{name} (m)")
+        axes[0, j].set_title(f"{path.body}: end effector in World")
+        axes[0, j].legend(fontsize=7)
+        ax = axes[3, j]
+        ax.semilogy(t, logs["ee_position_error"][:, j] + 1e-16, "k", lw=0.9)
+        ax.set_ylabel("|actual − planned| (m)")
+        ax.set_xlabel("t (s)")
+    return fig
+
+
+def _base_attitude(scenario, logs):
+    """task_space: the base's attitude change from its start, planned and actual."""
+    if "base_planned" not in logs:
+        return None
+    t = logs["t"]
+    fig, ax = subplots(figsize=(9, 3.5))
+    ax.plot(t, np.degrees(base_attitude_change(logs["base_planned"])), "k--", lw=0.8, label="planned")
+    ax.plot(t, np.degrees(base_attitude_change(logs["x"])), color=joint_color(0), lw=0.9, label="actual")
+    ax.set_ylabel("base attitude change (deg)")
+    ax.set_xlabel("t (s)")
+    ax.set_title(f"base attitude (null_space: {scenario.trajectory.null_space})")
+    ax.legend(fontsize=7)
+    return fig
+
+
 #: each figure of a run and the function that draws it, in the order ``plot_run`` draws them
 #: (file ``<name>.png``)
 _DRAW = {"position_errors": _position_errors, "velocity_errors": _velocity_errors, "torques": _torques,
-         "controller_states": _controller_states, "base_drift": _base_drift}
+         "controller_states": _controller_states, "base_drift": _base_drift,
+         "end_effector_path": _end_effector_path, "base_attitude": _base_attitude}
 #: the names of a run's figures (``plot_run``'s ``figures``)
 FIGURES = tuple(_DRAW)
 

@@ -20,10 +20,13 @@ is integrated by Drake's runge_kutta5 at the accuracy ``tolerance``, sampled eve
 ``plan_period``, and q_d is the C² cubic spline through the samples with the planned q̇ at both
 ends: q̇_d and q̈_d are its derivatives, so q̈_d is the derivative of q̇_d.
 
-A plan that cannot follow its path stops at the sample where J*'s smallest singular value is
-below ``min_singular_value`` (a singularity: kinematic, or dynamic, depending on the masses) or
-where the plan is farther than ``path_tolerance`` from its path (out of reach); ``Plan.failure``
-then says when and why, and the samples before are kept.
+A plan that cannot follow its path stops at the first sample where the path's point is farther
+from its arm's first joint than the arm's reach (out of reach: the sum of the distances between
+the arm's joints, exact for revolute joints whatever the base does), where J*'s smallest
+singular value is below ``min_singular_value`` (a singularity: kinematic, or dynamic, which
+depends on the masses), or where the plan is farther than ``path_tolerance`` from its path (too
+fast, or too near a singularity for the damped inverse); ``Plan.failure`` then says when and
+why, and the samples up to it are kept.
 """
 
 from __future__ import annotations
@@ -54,6 +57,9 @@ class Task:
     position: PiecewisePolynomial
     rpy: PiecewisePolynomial | None
     label: str                   # trajectory.paths[i] (body)
+    root: object = None          # the frame on the base side of the arm's first joint
+    root_joint: str = ""
+    reach: float | None = None   # m, the arm's length from its first joint to the point (None: a prismatic joint)
 
     @property
     def rows(self) -> int:
@@ -91,6 +97,22 @@ def arm_joints(plant, context, body, point) -> list[int]:
     return [int(j) for j in np.flatnonzero(np.abs(Jm).max(axis=0) > 0.0)]
 
 
+def arm_reach(plant, context, robot, arm, body, point):
+    """(the first joint's frame on its parent, its name, the arm's reach): Σ of the distances
+    between consecutive joint origins of the arm, and from the last to the point (m; constant
+    for revolute joints, whose origins lie on their axes). A point farther than the reach from
+    the first joint is out of reach whatever the base does. None as the reach with a prismatic joint."""
+    by_v = {plant.get_joint(j).velocity_start(): plant.get_joint(j) for j in plant.GetJointIndices()
+            if plant.get_joint(j).num_velocities() == 1}
+    joints = [by_v[6 + j] for j in arm]
+    root = joints[0].frame_on_parent()
+    if any(robot.joints[j].type != "revolute" for j in arm):
+        return root, joints[0].name(), None
+    origins = [jt.frame_on_child().CalcPoseInWorld(context).translation() for jt in joints]
+    origins.append(plant.EvalBodyPoseInWorld(context, body).multiply(point))
+    return root, joints[0].name(), float(sum(np.linalg.norm(b - a) for a, b in zip(origins, origins[1:])))
+
+
 def resolve_tasks(config: TrajectoryConfig, plant, robot, x0, prefix: str = "trajectory.") -> list[Task]:
     """The checked paths on the model at the initial state ``x0``: each body exists, an
     orientation has an arm of at least 6 joints, a given first point lies within 1 mm (1 mrad)
@@ -109,8 +131,8 @@ def resolve_tasks(config: TrajectoryConfig, plant, robot, x0, prefix: str = "tra
         point = np.asarray(path.point, float)
         t, P, R = path.samples(at)
         p0, R0 = pose_of(plant, ctx, body, point)
+        arm = arm_joints(plant, ctx, body, point)
         if R is not None:
-            arm = arm_joints(plant, ctx, body, point)
             if len(arm) < 6:
                 names = ", ".join(robot.joint_names[j] for j in arm)
                 raise ParameterError(at + "orientations", f"need an arm of at least 6 joints to {path.body} "
@@ -138,8 +160,9 @@ def resolve_tasks(config: TrajectoryConfig, plant, robot, x0, prefix: str = "tra
         if R is not None:
             R = np.unwrap(R, axis=0)
         rows += 6 if R is not None else 3
+        root, root_joint, reach = arm_reach(plant, ctx, robot, arm, body, point)
         tasks.append(Task(body, point, _spline(t, P), None if R is None else _spline(t, R),
-                          f"{prefix}paths[{i}] ({path.body})"))
+                          f"{prefix}paths[{i}] ({path.body})", root, root_joint, reach))
     if rows > robot.n:
         raise ParameterError(prefix + "paths", f"ask {rows} rows (3 per position, 6 with an orientation) of a model of "
                              f"{robot.n} joints; give at most {robot.n}")
@@ -155,7 +178,8 @@ def _dls(s, lam):
 class RmrcPlanner(LeafSystem):
     """The plan's ODE: continuous state the plant's positions [q_b (7), q (n)], their rates from
     resolved motion rate control through J* (the module docstring). ``rates`` is the same
-    arithmetic for a sample: (d[q_b, q]/dt, q̇, J*'s smallest singular value, the path error)."""
+    arithmetic for a sample: (d[q_b, q]/dt, q̇, J*'s smallest singular value, each path's error:
+    m, or the larger of m and rad with an orientation)."""
 
     def __init__(self, plant, tasks: list[Task], config: TrajectoryConfig, momentum):
         super().__init__()
@@ -173,6 +197,18 @@ class RmrcPlanner(LeafSystem):
         self.plant.SetPositions(self._ctx, q)
         return q
 
+    def beyond_reach(self, t):
+        """(the task, the distance) of the first path whose point at t is farther from its arm's
+        first joint than the arm's reach, at the positions last set; None when every point is in reach."""
+        for task in self.tasks:
+            if task.reach is None:
+                continue
+            root = task.root.CalcPoseInWorld(self._ctx).translation()
+            dist = float(np.linalg.norm(task.desired(t)[0] - root))
+            if dist > task.reach:
+                return task, dist
+        return None
+
     def DoCalcTimeDerivatives(self, context, derivatives):
         q = context.get_continuous_state_vector().CopyToVector()
         derivatives.get_mutable_vector().SetFromVector(self.rates(context.get_time(), q)[0])
@@ -185,20 +221,20 @@ class RmrcPlanner(LeafSystem):
         R = -np.linalg.solve(Mb, M[:6, 6:])                                # base response −H_b⁻¹ H_bm
         b = np.linalg.solve(Mb, momentum_about_base(plant, ctx, self.momentum)) if self._drift \
             else np.zeros(6)                                                # base drift H_b⁻¹ h_Bo
-        Js, rs, err = [], [], 0.0
+        Js, rs, errs = [], [], []
         for task in self.tasks:
             J = point_jacobian(plant, ctx, task.body, task.point)
             Jstar, drift = J[:, 6:] + J[:, :6] @ R, J[:, :6] @ b
             p, Rot = pose_of(plant, ctx, task.body, task.point)
             p_d, v_d, R_d, w_d = task.desired(t)
             e = p_d - p
-            err = max(err, float(np.linalg.norm(e)))
+            errs.append(float(np.linalg.norm(e)))
             Js.append(Jstar[3:])
             rs.append(v_d + cfg.gain * e - drift[3:])
             if R_d is not None:
                 aa = RotationMatrix(R_d @ Rot.T).ToAngleAxis()
                 e_o = aa.angle() * aa.axis()
-                err = max(err, abs(aa.angle()))
+                errs[-1] = max(errs[-1], abs(aa.angle()))
                 Js.append(Jstar[:3])
                 rs.append(w_d + cfg.gain * e_o - drift[:3])
         J, r = np.vstack(Js), np.concatenate(rs)
@@ -212,7 +248,7 @@ class RmrcPlanner(LeafSystem):
             w0 = Rw @ qdot + b[:3]
             qdot = qdot + N @ (Vta.T @ (_dls(sa, cfg.damping) * (Ua.T @ -w0)))
         v = np.concatenate([R @ qdot + b, qdot])
-        return plant.MapVelocityToQDot(ctx, v), qdot, float(s.min()), err
+        return plant.MapVelocityToQDot(ctx, v), qdot, float(s.min()), errs
 
 
 @dc.dataclass
@@ -273,21 +309,31 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
                                 f"({' '.join(str(err).split())[:160]})", "t": float(T[-1] if T else t0)}
             break
         q = planner.set_positions(ctx.get_continuous_state_vector().CopyToVector())
-        _, qdot, smin, err = planner.rates(tk, q)
+        _, qdot, smin, errs = planner.rates(tk, q)
+        err = max(errs)
+        beyond = planner.beyond_reach(tk)
         T.append(float(tk))
         Q.append(q)
         QD.append(qdot)
         S.append(smin)
         E.append(err)
+        if beyond is not None:
+            task, dist = beyond
+            failure = {"cause": f"task_space: {task.label}: out of reach at t = {tk:.4g} s, the path's point "
+                                f"{dist:.4g} m from the arm's first joint {task.root_joint}, beyond the arm's reach "
+                                f"{task.reach:.4g} m", "t": float(tk), "distance_m": dist}
+            break
         if smin < config.min_singular_value:
-            failure = {"cause": f"task_space: J*'s smallest singular value {smin:.3g} < min_singular_value "
+            failure = {"cause": f"task_space: J*'s smallest singular value {smin:.3g} < min_singular_value = "
                                 f"{config.min_singular_value:g} at t = {tk:.4g} s: a singular path (kinematic or "
                                 "dynamic singularity)", "t": float(tk), "sigma_min": smin}
             break
         if err > config.path_tolerance:
-            failure = {"cause": f"task_space: the plan is {err:.3g} (m or rad) from its path at t = {tk:.4g} s "
-                                f"> path_tolerance {config.path_tolerance:g}: out of reach", "t": float(tk),
-                       "path_error": err}
+            label = tasks[int(np.argmax(errs))].label
+            failure = {"cause": f"task_space: {label}: the plan is {err:.3g} (m or rad) from its path at "
+                                f"t = {tk:.4g} s, more than path_tolerance = {config.path_tolerance:g} (J*'s smallest "
+                                f"singular value {smin:.3g}): the path cannot be followed (too fast, or too near a "
+                                "singularity)", "t": float(tk), "path_error": err, "sigma_min": smin}
             break
     T, Q, QD = np.array(T), np.array(Q), np.array(QD)
     n = robot.n
