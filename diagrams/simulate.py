@@ -4,7 +4,9 @@ Nothing is written before the scenario has been validated and the diagram built.
 files go to a temporary sibling folder that replaces ``out`` in one rename at the end, so
 a killed run never leaves a half-written ``log.npz`` nor a folder that mixes two runs.
 A failed run (integrator failure, NaN/inf, the bound crossed under ``on_bound_violation:
-stop``, SIGINT) keeps its log up to that moment and ``metrics.json`` says ``partial``.
+stop``, SIGINT) keeps its log up to that moment and ``metrics.json`` says ``partial``. A
+task_space path that cannot be followed fails before the closed loop starts: the log holds
+the plan's samples up to where it stopped (``plan_*``).
 """
 
 import dataclasses as dc
@@ -184,8 +186,8 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     root = simulator.get_mutable_context()
     plant_ctx = handles.plant.GetMyMutableContextFromRoot(root)
     handles.plant.SetPositionsAndVelocities(plant_ctx, scenario.initial_state())
-    plan = handles.plan   # a task_space path that cannot be followed: the run ends where its plan does
-    end = scenario.horizon if plan is None or plan.failure is None else plan.failure["t"]
+    plan = handles.plan   # a task_space path that cannot be followed: no closed loop, its plan is the result
+    end = scenario.horizon if plan is None or plan.failure is None else float(scenario.simulator_config.start_time)
     watch = _Watch(diagram, handles, scenario, progress)
     simulator.set_monitor(watch)
 
@@ -203,7 +205,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         simulator.AdvanceTo(end)
         if watch.failure is None and end < scenario.horizon:
             x = handles.plant.GetPositionsAndVelocities(plant_ctx)
-            watch.failure = {**plan.failure, "t": float(root.get_time()), "last_state": [float(v) for v in x]}
+            watch.failure = {**plan.failure, "last_state": [float(v) for v in x]}
     except Exception as err:  # integrator failure (minimum step, ...) or an error inside a system
         x = handles.plant.GetPositionsAndVelocities(handles.plant.GetMyContextFromRoot(root))
         text = str(err)
@@ -229,6 +231,8 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     logs = collect_logs(handles, root)
     if plan is not None:
         logs.update(plan_logs(plan, handles.plant, logs["t"], logs["x"]))
+        logs.update(plan_t=plan.t, plan_q=plan.q, plan_qdot=plan.qdot, plan_sigma_min=plan.sigma_min,
+                    plan_path_error=plan.path_error)
     integ = simulator.get_integrator()
     sim_stats = {
         "integrator": scenario.simulator_config.integration_scheme,

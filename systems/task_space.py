@@ -36,7 +36,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import EventStatus, LeafSystem
 from pydrake.trajectories import PiecewisePolynomial
 
 from ffsm.models.jacobian import momentum_about_base, point_jacobian
@@ -197,16 +197,47 @@ class RmrcPlanner(LeafSystem):
         self.plant.SetPositions(self._ctx, q)
         return q
 
-    def beyond_reach(self, t):
-        """(the task, the distance) of the first path whose point at t is farther from its arm's
-        first joint than the arm's reach, at the positions last set; None when every point is in reach."""
+    def check(self, t, smin, errs):
+        """None, or the failure at the sample (t, J*'s smallest singular value, each path's error)
+        whose positions were set last: out of reach (the point beyond its arm's reach now, or, the
+        plan singular or off its path, later on its path), singular, or off its path (the module
+        docstring)."""
+        cfg = self.config
+        err = max(errs)
+        beyond = self.beyond_reach(t)
+        if beyond is None and (smin < cfg.min_singular_value or err > cfg.path_tolerance):
+            beyond = self.beyond_reach(t, ahead=True)   # stretched toward a point out of reach?
+        if beyond is not None:
+            task, dist, when = beyond
+            return {"cause": f"task_space: {task.label}: out of reach: the path's point at t = {when:.4g} s is "
+                             f"{dist:.4g} m from the arm's first joint {task.root_joint}, beyond the arm's reach "
+                             f"{task.reach:.4g} m (the plan stops at t = {t:.4g} s, J*'s smallest singular value "
+                             f"{smin:.3g})", "t": float(t), "distance_m": dist, "sigma_min": smin}
+        if smin < cfg.min_singular_value:
+            return {"cause": f"task_space: J*'s smallest singular value {smin:.3g} < min_singular_value = "
+                             f"{cfg.min_singular_value:g} at t = {t:.4g} s: a singular path (kinematic or dynamic "
+                             "singularity)", "t": float(t), "sigma_min": smin}
+        if err > cfg.path_tolerance:
+            label = self.tasks[int(np.argmax(errs))].label
+            return {"cause": f"task_space: {label}: the plan is {err:.3g} (m or rad) from its path at t = {t:.4g} s, "
+                             f"more than path_tolerance = {cfg.path_tolerance:g} (J*'s smallest singular value "
+                             f"{smin:.3g}): the path cannot be followed (too fast, or too near a singularity)",
+                    "t": float(t), "path_error": err, "sigma_min": smin}
+        return None
+
+    def beyond_reach(self, t, ahead=False):
+        """(the task, the distance, the path's time) of the first path whose point at t (with
+        ``ahead``: at any later time of its path, 200 samples) is farther from its arm's first joint,
+        where it is at the positions last set, than the arm's reach; None when every point is in reach."""
         for task in self.tasks:
             if task.reach is None:
                 continue
             root = task.root.CalcPoseInWorld(self._ctx).translation()
-            dist = float(np.linalg.norm(task.desired(t)[0] - root))
-            if dist > task.reach:
-                return task, dist
+            end = task.position.end_time()
+            for when in (np.linspace(t, end, 200) if ahead and t < end else [t]):
+                dist = float(np.linalg.norm(task.desired(when)[0] - root))
+                if dist > task.reach:
+                    return task, dist, float(when)
         return None
 
     def DoCalcTimeDerivatives(self, context, derivatives):
@@ -295,47 +326,44 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
     ctx = sim.get_mutable_context()
     ctx.SetTime(t0)
     ctx.SetContinuousState(x0[:nq])
+    samples, failure = [], []
+
+    def sample(t):
+        q = planner.set_positions(ctx.get_continuous_state_vector().CopyToVector())
+        _, qdot, smin, errs = planner.rates(t, q)
+        return t, q, qdot, smin, errs
+
+    def monitor(context):   # every accepted step: stop where the path cannot be followed
+        if failure:
+            return EventStatus.ReachedTermination(planner, failure[0]["cause"])
+        s = sample(context.get_time())
+        why = planner.check(*s[:1], s[3], s[4])
+        if why is not None:
+            samples.append(s)
+            failure.append(why)
+            return EventStatus.ReachedTermination(planner, why["cause"])
+        return EventStatus.DidNothing()
+
+    sim.set_monitor(monitor)
     sim.Initialize()
     grid = np.arange(t0, horizon, config.plan_period)
     grid = np.append(grid[grid < horizon - 1e-9 * config.plan_period] if len(grid) else grid, horizon)
-    T, Q, QD, S, E = [], [], [], [], []
-    failure = None
     for tk in grid:
         try:
             if tk > ctx.get_time():
                 sim.AdvanceTo(tk)
         except RuntimeError as err:
-            failure = {"cause": f"task_space: the planner's integrator failed at t = {ctx.get_time():.4g} s "
-                                f"({' '.join(str(err).split())[:160]})", "t": float(T[-1] if T else t0)}
+            failure.append({"cause": f"task_space: the planner's integrator failed at t = {ctx.get_time():.4g} s "
+                                     f"({' '.join(str(err).split())[:160]})", "t": float(ctx.get_time())})
+        if failure:
             break
-        q = planner.set_positions(ctx.get_continuous_state_vector().CopyToVector())
-        _, qdot, smin, errs = planner.rates(tk, q)
-        err = max(errs)
-        beyond = planner.beyond_reach(tk)
-        T.append(float(tk))
-        Q.append(q)
-        QD.append(qdot)
-        S.append(smin)
-        E.append(err)
-        if beyond is not None:
-            task, dist = beyond
-            failure = {"cause": f"task_space: {task.label}: out of reach at t = {tk:.4g} s, the path's point "
-                                f"{dist:.4g} m from the arm's first joint {task.root_joint}, beyond the arm's reach "
-                                f"{task.reach:.4g} m", "t": float(tk), "distance_m": dist}
-            break
-        if smin < config.min_singular_value:
-            failure = {"cause": f"task_space: J*'s smallest singular value {smin:.3g} < min_singular_value = "
-                                f"{config.min_singular_value:g} at t = {tk:.4g} s: a singular path (kinematic or "
-                                "dynamic singularity)", "t": float(tk), "sigma_min": smin}
-            break
-        if err > config.path_tolerance:
-            label = tasks[int(np.argmax(errs))].label
-            failure = {"cause": f"task_space: {label}: the plan is {err:.3g} (m or rad) from its path at "
-                                f"t = {tk:.4g} s, more than path_tolerance = {config.path_tolerance:g} (J*'s smallest "
-                                f"singular value {smin:.3g}): the path cannot be followed (too fast, or too near a "
-                                "singularity)", "t": float(tk), "path_error": err, "sigma_min": smin}
-            break
-    T, Q, QD = np.array(T), np.array(Q), np.array(QD)
+        samples.append(sample(float(tk)))
+    failure = failure[0] if failure else None
+    T = np.array([s[0] for s in samples])
+    Q = np.array([s[1] for s in samples])
+    QD = np.array([s[2] for s in samples])
+    S = np.array([s[3] for s in samples])
+    E = np.array([max(s[4]) for s in samples])
     n = robot.n
     if len(T) >= 2:
         qdot_b = [planner.rates(T[k], Q[k])[0][:7] for k in (0, -1)]
@@ -347,7 +375,7 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
         joints = PiecewisePolynomial.ZeroOrderHold([t0, t0 + 1.0], np.tile(Q[0, 7:].reshape(-1, 1), 2))
         base = PiecewisePolynomial.ZeroOrderHold([t0, t0 + 1.0], np.tile(Q[0, :7].reshape(-1, 1), 2))
     assert joints.rows() == n
-    return Plan(T, Q, QD, np.array(S), np.array(E), joints, base, tasks, failure)
+    return Plan(T, Q, QD, S, E, joints, base, tasks, failure)
 
 
 def _rpy(Rm) -> np.ndarray:

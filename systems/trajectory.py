@@ -142,7 +142,7 @@ class TrajectoryConfig(ExponentialTrajectory):
     damping: float = 1e-4        # task_space: λ of the damped least squares, in the units of J*'s singular values
     gain: float = 20.0           # task_space: 1/s, the plan's feedback on its own path error (closed-loop RMRC)
     tolerance: float = 1e-9      # task_space: the planner's integrator accuracy (Drake's runge_kutta5)
-    plan_period: float = 5e-3    # task_space: s, the knot spacing of the planned joint spline
+    plan_period: float = 1e-2    # task_space: s, the knot spacing of the planned joint spline
     min_singular_value: float = 1e-3   # task_space: exit 3 when J*'s smallest singular value falls below (0: never)
     path_tolerance: float = 1e-6       # task_space: m and rad, exit 3 when the plan leaves its path by more
 
