@@ -1,10 +1,10 @@
 """End-effector paths of a free-floating robot (``trajectory.kind: task_space``), planned before
 the run through the generalized Jacobian J* (``ffsm.models.jacobian``).
 
-Each path (``TaskPath``) is a C² cubic spline of its waypoints with zero velocity at both ends
-(Drake's ``CubicWithContinuousSecondDerivatives``, as the joint ``waypoints`` kind), positions
-in World and, optionally, roll-pitch-yaw angles splined likewise (ω_d from the rates of the
-angles). The plan integrates, together with the base's pose under the momentum constraint, the
+Each path (``TaskPath``) passes its waypoints at their times, C² (``SmoothPath``: quintic
+segments with the velocities and accelerations of Drake's C² cubic spline of the waypoints at
+the interior ones), at rest at both ends (zero velocity and acceleration), positions in World
+and, optionally, roll-pitch-yaw angles interpolated likewise (ω_d from the rates of the angles). The plan integrates, together with the base's pose under the momentum constraint, the
 resolved motion rate control (Umetani and Yoshida, 1989; closed loop on the plan's own error):
 
     ẋ_r = ẋ_d + K (x_d − x) − J_b H_b⁻¹ h_Bo        (the drift of a nonzero momentum h),
@@ -17,8 +17,8 @@ least-norm q̇); ``base_attitude`` (the reaction null space of Nenchev, Yoshida 
 ζ = −(R_ω N)⁺_λ (R_ω J*⁺_λ ẋ_r + ω_drift), R_ω the base response's angular rows: the base's
 angular velocity driven to zero with the redundancy left after the paths. The state [q_b, q]
 is integrated by Drake's runge_kutta5 at the accuracy ``tolerance``, sampled every
-``plan_period``, and q_d is the C² cubic spline through the samples with the planned q̇ at both
-ends: q̇_d and q̈_d are its derivatives, so q̈_d is the derivative of q̇_d.
+``plan_period`` and at every waypoint time, and q_d is the C² cubic spline through the samples
+with the planned q̇ at both ends: q̇_d and q̈_d are its derivatives, so q̈_d is the derivative of q̇_d.
 
 A plan that cannot follow its path stops at the first sample where the path's point is farther
 from its arm's first joint than the arm's reach (out of reach: the sum of the distances between
@@ -54,8 +54,8 @@ class Task:
     """One path resolved on the model: the body, the point, the splines of the path."""
     body: object                 # the Body
     point: np.ndarray            # m, body frame
-    position: PiecewisePolynomial
-    rpy: PiecewisePolynomial | None
+    position: SmoothPath
+    rpy: SmoothPath | None
     label: str                   # trajectory.paths[i] (body)
     root: object = None          # the frame on the base side of the arm's first joint
     root_joint: str = ""
@@ -82,6 +82,51 @@ class Task:
 def _spline(t, values) -> PiecewisePolynomial:
     zero = np.zeros((values.shape[1], 1))
     return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, values.T, zero, zero)
+
+
+class SmoothPath:
+    """x(t) through the waypoints (t_i, x_i): on each segment the quintic that matches the value,
+    velocity and acceleration at both of its ends, those of Drake's C² cubic spline through the
+    waypoints (zero end velocities) at the interior waypoints and zero at both ends. So x is C²
+    and at rest (no velocity, no acceleration) at its ends, where it is then held."""
+
+    def __init__(self, t, X):
+        t, X = np.asarray(t, float), np.asarray(X, float)
+        cubic = _spline(t, X)
+        V = np.array([cubic.EvalDerivative(ti, 1).ravel() for ti in t])
+        A = np.array([cubic.EvalDerivative(ti, 2).ravel() for ti in t])
+        V[[0, -1]] = 0.0
+        A[[0, -1]] = 0.0
+        self.t = t
+        self.coef = []   # per segment: 6 × dim, x = Σ_k c_k τ^k with τ = t − t_i
+        for i in range(len(t) - 1):
+            h = t[i + 1] - t[i]
+            M = np.array([[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 2, 0, 0, 0],
+                          [1, h, h ** 2, h ** 3, h ** 4, h ** 5], [0, 1, 2 * h, 3 * h ** 2, 4 * h ** 3, 5 * h ** 4],
+                          [0, 0, 2, 6 * h, 12 * h ** 2, 20 * h ** 3]])
+            self.coef.append(np.linalg.solve(M, np.vstack([X[i], V[i], A[i], X[i + 1], V[i + 1], A[i + 1]])))
+
+    def start_time(self) -> float:
+        return float(self.t[0])
+
+    def end_time(self) -> float:
+        return float(self.t[-1])
+
+    def EvalDerivative(self, t: float, order: int = 0) -> np.ndarray:
+        """The ``order``-th time derivative at t (a column), the end values held outside."""
+        tc = min(max(t, self.t[0]), self.t[-1])
+        if tc != t and order:
+            return np.zeros((self.coef[0].shape[1], 1))
+        i = min(int(np.searchsorted(self.t, tc, side="right")) - 1, len(self.coef) - 1)
+        tau, c = tc - self.t[i], self.coef[i]
+        k = np.arange(order, 6)
+        fall = np.ones(len(k))
+        for j in range(order):
+            fall *= k - j
+        return ((fall * tau ** (k - order)) @ c[order:]).reshape(-1, 1)
+
+    def value(self, t: float) -> np.ndarray:
+        return self.EvalDerivative(t, 0)
 
 
 def pose_of(plant, context, body, point):
@@ -161,7 +206,7 @@ def resolve_tasks(config: TrajectoryConfig, plant, robot, x0, prefix: str = "tra
             R = np.unwrap(R, axis=0)
         rows += 6 if R is not None else 3
         root, root_joint, reach = arm_reach(plant, ctx, robot, arm, body, point)
-        tasks.append(Task(body, point, _spline(t, P), None if R is None else _spline(t, R),
+        tasks.append(Task(body, point, SmoothPath(t, P), None if R is None else SmoothPath(t, R),
                           f"{prefix}paths[{i}] ({path.body})", root, root_joint, reach))
     if rows > robot.n:
         raise ParameterError(prefix + "paths", f"ask {rows} rows (3 per position, 6 with an orientation) of a model of "
@@ -346,8 +391,14 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
 
     sim.set_monitor(monitor)
     sim.Initialize()
+    # the samples: every plan_period, and every waypoint time (where the path's jerk may jump)
     grid = np.arange(t0, horizon, config.plan_period)
-    grid = np.append(grid[grid < horizon - 1e-9 * config.plan_period] if len(grid) else grid, horizon)
+    grid = np.append(grid[grid < horizon - 1e-3 * config.plan_period] if len(grid) else grid, horizon)
+    waypoints = np.unique(np.concatenate([task.position.t for task in tasks]))
+    waypoints = waypoints[(waypoints > t0) & (waypoints < horizon)]
+    far = np.min(np.abs(grid[:, None] - waypoints[None, :]), axis=1) > 1e-3 * config.plan_period \
+        if len(waypoints) else np.ones(len(grid), bool)
+    grid = np.sort(np.concatenate([grid[far], waypoints]))
     for tk in grid:
         try:
             if tk > ctx.get_time():

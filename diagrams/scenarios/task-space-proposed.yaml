@@ -27,8 +27,8 @@ trajectory:
                   [-0.879, -0.228, 2.434]]
 # The bound: the plan starts at initial.q (e1(0) = 0), so rho0 may be small. Under the Section-4
 # disturbance the errors ride the bound (|e1| ~ rho after ~0.3 s), and the end effector's error is
-# ~0.75 m/rad times the largest |e1|: rho0 = 0.003 rad (l0 2.5, rho(0.5 s) = 8.6e-4 rad) keeps it
-# under 1 mm after 0.5 s; the default rho0 0.15 gave 1.5 mm at 1.3 s.
+# ~0.75 m/rad times the largest |e1|: rho0 = 0.002 rad (l0 2.5, rho(0.5 s) = 5.7e-4 rad) keeps it
+# under 1 mm after 0.5 s (0.76 mm measured over 2 s); the default rho0 = 0.15 rad allows 75x more.
 bound:
-  rho0: 0.003
+  rho0: 0.002
 horizon: 3.0

@@ -20,10 +20,12 @@ HALF_PEAK = ["halfpeak-proposed", "halfpeak-no-compensator", "halfpeak-ftsmc", "
 EXTENSION = ["saturated-computed-torque"]
 # robots of their own (tests/diagrams/test_own_robot.py)
 OWN_ROBOTS = ["planar-proposed", "dual-arm-proposed", "dual-arm-one-still"]
+# end-effector paths (tests/diagrams/test_task_space_run.py)
+TASK_SPACE = ["task-space-proposed", "dual-arm-paths"]
 
 
 def test_shipped_names():
-    assert sorted(shipped_scenarios()) == sorted(SHIPPED + HALF_PEAK + EXTENSION + OWN_ROBOTS)
+    assert sorted(shipped_scenarios()) == sorted(SHIPPED + HALF_PEAK + EXTENSION + OWN_ROBOTS + TASK_SPACE)
 
 
 @pytest.mark.parametrize("name", SHIPPED)

@@ -31,7 +31,7 @@ def test_help_list_and_graph_ports(tmp_path, capsys):
     kinds = {ln.split()[0]: ln for ln in out[1].splitlines() if ln.strip()}
     from ffsm.diagrams.scenario import shipped_scenarios
     from ffsm.diagrams.sweeps.spec import shipped_studies
-    assert scen == list(shipped_scenarios()) and len(scen) == 14 and "halfpeak-anftsmc" in scen
+    assert scen == list(shipped_scenarios()) and len(scen) == 16 and "halfpeak-anftsmc" in scen
     assert studies == list(shipped_studies()) and {"barrier-margin", "robustness-mc", "sample-rate"} <= set(studies)
     assert list(kinds)[:3] == ["proposed", "ftsmc", "anftsmc"]   # registered like any other, then entry points
     assert "ffsm.systems.examples.computed_torque:ComputedTorqueController; entry point of ffsm" in \

@@ -104,9 +104,9 @@ def test_a_bad_path_is_exit_2_with_one_line_and_writes_nothing(case, tmp_path, c
 # the dual arm: left_tool starts at [0, 1.689, -0.022] m, its arm reaches 1.3 m from left_shoulder_yaw
 FAILS = {
     "out of reach": (_dual([{"body": "left_tool", "times": [0.0, 1.5], "positions": [[0.0, 2.5, 0.0]]}]),
-                     "task_space: trajectory.paths[0] (left_tool): out of reach: the path's point at t = 0.3512 s is "
+                     "task_space: trajectory.paths[0] (left_tool): out of reach: the path's point at t = 0.4217 s is "
                      "1.303 m from the arm's first joint left_shoulder_yaw, beyond the arm's reach 1.3 m (the plan "
-                     "stops at t = 0.3454 s, J*'s smallest singular value 0.00146)", 0.3454),
+                     "stops at t = 0.4163 s, J*'s smallest singular value 0.00146)", 0.41627),
     # elbow bent the other way: moving the tool out crosses J*'s singularity at an elbow of 0.0213 rad,
     # before the kinematic one at 0 (where J*'s smallest singular value is 4.5e-3): a dynamic singularity
     "a dynamic singularity": (_dual([{"body": "left_tool", "times": [0.0, 1.0], "positions": [[0.0, 1.7271, 0.3962]]},
@@ -130,7 +130,7 @@ def test_a_path_that_cannot_be_followed_is_exit_3_with_when_and_why(case, tmp_pa
         assert t == pytest.approx(t_fail, abs=1e-4)
     else:
         assert "< min_singular_value = 0.001 at t = " in err and 0.9e-3 < metrics["failure"]["sigma_min"] < 1e-3
-        assert 0.2 < t < 0.35
+        assert 0.3 < t < 0.45
     logs = np.load(out / "log.npz")   # the plan up to its failure (no closed loop on it)
     assert logs["plan_t"][-1] == pytest.approx(t) and logs["t"][-1] == 0.0
     assert logs["plan_q"].shape == (len(logs["plan_t"]), 13) and logs["plan_sigma_min"][0] > 0.03
