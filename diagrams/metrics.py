@@ -48,7 +48,8 @@ NESTED_METRICS = {
     "task_space": ("ee_position_error_max_m", "ee_position_error_rms_m", "ee_position_error_max_after_0_5s_m",
                    "ee_orientation_error_max_rad", "ee_orientation_error_rms_rad", "path_error_max_m",
                    "base_attitude_change_max_rad", "planned_base_attitude_change_max_rad",
-                   "jstar_min_singular_value", "joint_motion_rad", "peak_abs_qdot_d")}
+                   "jstar_min_singular_value", "joint_motion_rad", "peak_abs_qdot_d", "planned_torque_peak",
+                   "planned_torque_integral")}
 RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
             "joint_units")
 
@@ -214,7 +215,9 @@ def task_space_metrics(logs) -> dict:
     rad: max, RMS; the max after 0.5 s); the plan's largest distance to its path (m); the base's
     attitude change from its first sample, actual and planned (max angle, rad); J*'s smallest
     singular value along the plan (at the log samples); the planned joint motion
-    Σ_i ∫|q̇_d,i| dt (rad) and its peak |q̇_d| (rad/s)."""
+    Σ_i ∫|q̇_d,i| dt (rad) and its peak |q̇_d| (rad/s); the torques the plan needs (``u_plan``:
+    H* q̈_d + c* at the planned state), their peak (N·m, N) and Σ_i ∫|u_plan,i| dt, the
+    controller's own terms left out."""
     t, ep, eo = logs["t"], logs["ee_position_error"], logs["ee_orientation_error"]
     k = ep.shape[1]
     planned = logs["ee_planned"].reshape(len(t), k, 6)[:, :, :3].reshape(len(t), 3 * k)
@@ -233,6 +236,8 @@ def task_space_metrics(logs) -> dict:
         "jstar_min_singular_value": float(logs["jstar_sigma_min"].min(initial=np.inf)) if len(t) else None,
         "joint_motion_rad": float(np.sum(_trapz(np.abs(logs["dqd"]), t))),
         "peak_abs_qdot_d": float(np.abs(logs["dqd"]).max(initial=0.0)),
+        "planned_torque_peak": float(np.abs(logs["u_plan"]).max(initial=0.0)),
+        "planned_torque_integral": float(np.sum(_trapz(np.abs(logs["u_plan"]), t))),
     }
 
 

@@ -39,6 +39,7 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import EventStatus, LeafSystem
 from pydrake.trajectories import PiecewisePolynomial
 
+from ffsm.models.dynamics import reduced_dynamics
 from ffsm.models.jacobian import momentum_about_base, point_jacobian
 from ffsm.systems.params import ParameterError
 from ffsm.systems.trajectory import TrajectoryConfig
@@ -343,6 +344,7 @@ class Plan:
     base: PiecewisePolynomial
     tasks: list
     failure: dict | None = None
+    momentum: np.ndarray | None = None   # [L; P] about the World origin, conserved along the plan
 
     @property
     def end_time(self) -> float:
@@ -426,7 +428,7 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
         joints = PiecewisePolynomial.ZeroOrderHold([t0, t0 + 1.0], np.tile(Q[0, 7:].reshape(-1, 1), 2))
         base = PiecewisePolynomial.ZeroOrderHold([t0, t0 + 1.0], np.tile(Q[0, :7].reshape(-1, 1), 2))
     assert joints.rows() == n
-    return Plan(T, Q, QD, S, E, joints, base, tasks, failure)
+    return Plan(T, Q, QD, S, E, joints, base, tasks, failure, planner.momentum)
 
 
 def _rpy(Rm) -> np.ndarray:
@@ -438,8 +440,9 @@ def plan_logs(plan: Plan, plant, t: np.ndarray, x: np.ndarray) -> dict:
     in order: ``ee_planned`` and ``ee_actual`` (N × 6k: [x, y, z (m), roll, pitch, yaw (rad)] of
     each path, World), ``ee_path`` (N × 3k, the path's positions), ``ee_position_error`` and
     ``ee_orientation_error`` (N × k: actual against planned, m and rad: the angle of R_pᵀ R_a),
-    ``base_planned`` (N × 7, [qw qx qy qz x y z]) and ``jstar_sigma_min`` (N: J*'s smallest
-    singular value at the planned state)."""
+    ``base_planned`` (N × 7, [qw qx qy qz x y z]), ``jstar_sigma_min`` (N: J*'s smallest
+    singular value at the planned state) and ``u_plan`` (N × n: the joint torques the plan needs,
+    H* q̈_d + c* of eq. (3) at the planned state, the base velocity −H_b⁻¹ H_bm q̇_d + H_b⁻¹ h_Bo)."""
     ctx = plant.CreateDefaultContext()
     nq = plant.num_positions()
     k = len(plan.tasks)
@@ -447,6 +450,8 @@ def plan_logs(plan: Plan, plant, t: np.ndarray, x: np.ndarray) -> dict:
                                                         ("ee_path", 3 * k), ("ee_position_error", k),
                                                         ("ee_orientation_error", k), ("base_planned", 7))}
     out["jstar_sigma_min"] = np.zeros(len(t))
+    out["u_plan"] = np.zeros((len(t), plan.joints.rows()))
+    d1, d2 = plan.joints.derivative(1), plan.joints.derivative(2)
     for i, ti in enumerate(t):
         tc = min(max(ti, plan.t[0]), plan.t[-1])
         qb = plan.base.value(tc).ravel()
@@ -462,6 +467,13 @@ def plan_logs(plan: Plan, plant, t: np.ndarray, x: np.ndarray) -> dict:
             Jstar = J[:, 6:] + J[:, :6] @ R
             rows.append(Jstar if task.rpy is not None else Jstar[3:])
         out["jstar_sigma_min"][i] = np.linalg.svd(np.vstack(rows), compute_uv=False).min()
+        inside = plan.t[0] <= ti <= plan.t[-1]
+        qd_dot = d1.value(tc).ravel() if inside else np.zeros(R.shape[1])
+        b = np.linalg.solve(M[:6, :6], momentum_about_base(plant, ctx, plan.momentum)) if plan.momentum is not None \
+            else np.zeros(6)
+        plant.SetVelocities(ctx, np.concatenate([R @ qd_dot + b, qd_dot]))
+        H, c = reduced_dynamics(plant, ctx)
+        out["u_plan"][i] = H @ (d2.value(tc).ravel() if inside else 0.0 * qd_dot) + c
         plant.SetPositions(ctx, x[i, :nq] / np.r_[np.linalg.norm(x[i, :4]) * np.ones(4), np.ones(nq - 4)])
         for j, task in enumerate(plan.tasks):
             p_a, R_a = pose_of(plant, ctx, task.body, task.point)

@@ -157,7 +157,7 @@ def spec_from_dict(raw) -> SweepSpec:
                 raise ParameterError("metrics", f"unknown metric {name!r}; allowed: "
                                      + ", ".join(SCALAR_METRICS + PER_JOINT_METRICS)
                                      + " (a per-joint one also as name_j1..name_j<n> or name_max), "
-                                     "simulator.<key>, invariants.<key>", m)
+                                     "simulator.<key>, invariants.<key>, task_space.<key>", m)
         spec.metrics = m
     if raw.get("analysis") is not None:
         if raw["analysis"] not in ANALYSES:
@@ -381,14 +381,21 @@ def case_id(scenario: Scenario) -> str:
         traj.pop(key, None)
     if kind == "file":  # the samples, not where they are kept
         traj["file"] = hashlib.sha256(Path(scenario.trajectory.file).read_bytes()).hexdigest()
+    for path, given in zip(traj.get("paths", []) if kind == "task_space" else [], scenario.trajectory.paths):
+        if given.file:   # a task_space path's samples, likewise
+            path["file"] = hashlib.sha256(Path(given.file).read_bytes()).hexdigest()
     return hashlib.sha256(yaml_dump(raw).encode()).hexdigest()[:12]
 
 
 #: per trajectory kind, the fields it does not read (left out of a case id; the exponential
 #: kind's id is the one it had before the other kinds existed)
-UNUSED_TRAJECTORY_FIELDS = {"exponential": ("kind", "times", "positions", "file", "end_velocity"),
-                            "waypoints": ("offset", "rate", "amplitude", "file"),
-                            "file": ("offset", "rate", "amplitude", "times", "positions")}
+TASK_SPACE_FIELDS = ("null_space", "paths", "damping", "gain", "tolerance", "plan_period", "min_singular_value",
+                     "path_tolerance")
+UNUSED_TRAJECTORY_FIELDS = {"exponential": ("kind", "times", "positions", "file", "end_velocity") + TASK_SPACE_FIELDS,
+                            "waypoints": ("offset", "rate", "amplitude", "file") + TASK_SPACE_FIELDS,
+                            "file": ("offset", "rate", "amplitude", "times", "positions") + TASK_SPACE_FIELDS,
+                            "task_space": ("offset", "rate", "amplitude", "times", "positions", "file",
+                                           "end_velocity")}
 
 
 def expand(spec: SweepSpec) -> list[Case]:

@@ -134,3 +134,22 @@ def test_a_path_that_cannot_be_followed_is_exit_3_with_when_and_why(case, tmp_pa
     logs = np.load(out / "log.npz")   # the plan up to its failure (no closed loop on it)
     assert logs["plan_t"][-1] == pytest.approx(t) and logs["t"][-1] == 0.0
     assert logs["plan_q"].shape == (len(logs["plan_t"]), 13) and logs["plan_sigma_min"][0] > 0.03
+
+
+def test_the_planned_torques_drive_the_plant_along_the_plan(run):
+    """u_plan at the planned state, applied to Drake's plant (its forward dynamics, the base free):
+    the joints accelerate as q̈_d, and the base velocity used is the zero-momentum one."""
+    from ffsm.models.jacobian import base_response
+    from ffsm.models.robot import build_plant
+    plant, robot = build_plant(run.scenario.model.url)
+    ctx = plant.CreateDefaultContext()
+    logs = run.logs
+    for i in range(0, len(logs["t"]), 97):
+        plant.SetPositions(ctx, np.concatenate([logs["base_planned"][i], logs["qd"][i]]))
+        qdot = logs["dqd"][i]
+        plant.SetVelocities(ctx, np.concatenate([base_response(plant, ctx) @ qdot, qdot]))
+        plant.get_actuation_input_port().FixValue(ctx, logs["u_plan"][i])
+        vdot = plant.EvalTimeDerivatives(ctx).get_generalized_velocity().CopyToVector()
+        assert np.abs(vdot[6:] - logs["ddqd"][i]).max() < 1e-9 * max(1.0, np.abs(logs["ddqd"][i]).max())
+    m = run.metrics["task_space"]
+    assert m["planned_torque_peak"] == pytest.approx(np.abs(logs["u_plan"]).max()) and m["planned_torque_peak"] > 1.0
