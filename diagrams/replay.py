@@ -9,7 +9,9 @@ renormalised), and ``Meshcat.StaticHtml()``: one self-contained HTML file (Meshc
 JavaScript and every command inline) with the animation and its time slider. The World frame
 is drawn as a triad; each end effector's path (``model.end_effectors``; the paper's model: the
 point 0.6 m along B7's z; any other model: the origin of each body without a child, the end of
-each arm), over every log sample, as a line; the camera frames every body over the run. The
+each arm), over every log sample, as a line; a ``task_space`` run's planned end-effector
+paths (``ee_planned``, at true scale) as green lines beside them; the camera frames every body
+over the run. The
 model is the run's own (``model.url`` with its ``model.packages``): its visual geometry,
 meshes included.
 
@@ -204,6 +206,11 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
         meshcat.SetLine("/ffsm/end_effector_path" + ("" if k == 0 else f"_{k + 1}"), path.T, line_width=3.0,
                         rgba=Rgba(0.9, 0.35, 0.05, 1.0) if k == 0 else Rgba(0.05, 0.45, 0.9, 1.0))
         paths.append(path)
+    planned = np.asarray(logs["ee_planned"], float) if "ee_planned" in logs else np.zeros((len(t), 0))
+    for k in range(planned.shape[1] // 6):   # a task_space run: each path as planned (the base at true scale)
+        path = planned[idx, 6 * k:6 * k + 3]
+        meshcat.SetLine(f"/ffsm/planned_path_{k + 1}", path.T, line_width=2.0, rgba=Rgba(0.1, 0.7, 0.2, 1.0))
+        paths.append(path)
     pts = np.vstack([body_points(plant, bodies, qf[:: max(1, len(qf) // 50)]).reshape(-1, 3), *paths])
     lo, hi = pts.min(0), pts.max(0)
     target = 0.5 * (lo + hi)
@@ -221,7 +228,8 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
     meshcat.StopRecording()
     meshcat.PublishRecording()
     info = {"name": name, "frames": len(times), "t_start": float(t[0]), "t_end": float(t[-1]),
-            "base_scale": float(base_scale), "fps": fps, "end_effectors": effectors}
+            "base_scale": float(base_scale), "fps": fps, "end_effectors": effectors,
+            "planned_paths": planned.shape[1] // 6}
     return meshcat, info
 
 

@@ -153,3 +153,16 @@ def test_the_planned_torques_drive_the_plant_along_the_plan(run):
         assert np.abs(vdot[6:] - logs["ddqd"][i]).max() < 1e-9 * max(1.0, np.abs(logs["ddqd"][i]).max())
     m = run.metrics["task_space"]
     assert m["planned_torque_peak"] == pytest.approx(np.abs(logs["u_plan"]).max()) and m["planned_torque_peak"] > 1.0
+
+
+def test_the_replay_draws_the_planned_path_beside_the_actual_one(run, tmp_path):
+    from test_replay import meshcat_commands
+    out = tmp_path / "r.html"
+    assert main(["replay", str(run.out), "--out", str(out), "--fps", "5"]) == 0
+    lines = {c["path"]: c for c in meshcat_commands(out.read_text()) if c.get("type") == "set_object"
+             and c["path"].startswith("/ffsm/")}
+    assert {"/ffsm/end_effector_path", "/ffsm/planned_path_1"} <= set(lines)
+    geom = lines["/ffsm/planned_path_1"]["object"]["geometries"][0]["data"]["attributes"]["position"]
+    pts = np.frombuffer(getattr(geom["array"], "data", geom["array"]), dtype="<f4").reshape(-1, 3)
+    assert len(pts) == len(run.logs["t"])
+    assert np.abs(pts - run.logs["ee_planned"][:, :3]).max() < 1e-5     # float32
