@@ -44,12 +44,13 @@ NESTED_METRICS = {
     "invariants": ("angular_momentum_drift", "linear_momentum_drift", "momentum_scale",
                    "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
-                   "base_position_drift_m"),
-    "task_space": ("ee_position_error_max_m", "ee_position_error_rms_m", "ee_position_error_max_after_0_5s_m",
+                   "base_position_drift_m")}
+#: the ``task_space`` block, in a run with a task_space trajectory only (``task_space.<key>``)
+TASK_SPACE_METRICS = ("ee_position_error_max_m", "ee_position_error_rms_m", "ee_position_error_max_after_0_5s_m",
                    "ee_orientation_error_max_rad", "ee_orientation_error_rms_rad", "path_error_max_m",
                    "base_attitude_change_max_rad", "planned_base_attitude_change_max_rad",
                    "jstar_min_singular_value", "joint_motion_rad", "peak_abs_qdot_d", "planned_torque_peak",
-                   "planned_torque_integral")}
+                   "planned_torque_integral")
 RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
             "joint_units")
 
@@ -60,7 +61,7 @@ def is_metric_name(name: str) -> bool:
         return True
     block, _, key = name.partition(".")
     if key:
-        return key in NESTED_METRICS.get(block, ())
+        return key in {**NESTED_METRICS, "task_space": TASK_SPACE_METRICS}.get(block, ())
     base, _, suffix = name.rpartition("_")
     return base in PER_JOINT_METRICS and (suffix == "max" or (suffix[:1] == "j" and suffix[1:].isdigit()
                                                               and int(suffix[1:]) >= 1))

@@ -43,7 +43,9 @@ def test_the_proposed_controller_follows_the_path_within_1_mm_after_0_5_s(run):
 
 
 def test_a_run_writes_its_plan(run):
+    from ffsm.diagrams.metrics import TASK_SPACE_METRICS, is_metric_name
     m = json.loads((run.out / "metrics.json").read_text())["task_space"]
+    assert tuple(m) == TASK_SPACE_METRICS and all(is_metric_name(f"task_space.{k}") for k in m)
     logs = np.load(run.out / "log.npz")
     t = logs["t"]
     assert m["ee_position_error_max_m"] == pytest.approx(logs["ee_position_error"].max(), rel=1e-12)
