@@ -88,6 +88,9 @@ BAD_INPUT = {
                                      for b in ("left_tool", "right_tool", "left_arm")]),
                               "trajectory.paths: ask 9 rows (3 per position, 6 with an orientation) of a model of 6 "
                               "joints; give at most 6"),
+    "times that do not increase": ({"base": "task-space-proposed", "trajectory": {"paths": [
+        {"body": "B7", "point": [0.0, 0.0, 0.6], "times": [0.0, 1.0, 1.0], "positions": [[0.0, 0.0, 2.0]] * 2}]}},
+        "trajectory.paths[0].times: times must increase strictly (t[2] = 1 after t[1] = 1)"),
     "an unknown null space": ({"base": "task-space-proposed", "trajectory": {"null_space": "reaction"}},
                               "trajectory.null_space: must be one of minimum_velocity, base_attitude (got 'reaction')"),
 }

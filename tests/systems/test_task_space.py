@@ -125,3 +125,21 @@ def test_an_orientation_path_and_a_nonzero_momentum(rng):
         assert R_d.inverse().multiply(X.rotation()).ToAngleAxis().angle() <= 1e-6
         assert_allclose(_momentum(plant, ctx, v), h0, rtol=0, atol=1e-4 * np.abs(h0).max())
     assert np.abs(h0).max() > 1.0          # a momentum the drift term had to carry
+
+
+def test_a_path_from_a_file_is_the_same_path(tmp_path):
+    """A .csv (t, x, y, z, with a header) relative to the scenario file gives the path its
+    waypoints give; the first point given within 1 mm is replaced by the point itself."""
+    scenario = load_scenario(SHIPPED)
+    (task,) = scenario.task_space_paths()
+    p0 = task.position.value(0.0).ravel()
+    rows = [[0.0, *(p0 + 4e-4)], [1.0, -0.779, -0.328, 2.334], [2.0, -0.879, -0.228, 2.434]]
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data" / "path.csv").write_text("t,x,y,z\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in rows))
+    (tmp_path / "s.yaml").write_text("base: task-space-proposed\ntrajectory:\n  paths:\n"
+                                     "    - {body: B7, point: [0.0, 0.0, 0.6], file: data/path.csv}\n")
+    (from_file,) = load_scenario(str(tmp_path / "s.yaml")).task_space_paths()
+    for t in np.linspace(0.0, 2.5, 26):
+        for k in range(3):
+            assert_allclose(from_file.position.EvalDerivative(t, k), task.position.EvalDerivative(t, k),
+                            rtol=0, atol=1e-12)
