@@ -94,7 +94,7 @@ def test_the_reaction_null_space_holds_the_base_still(plans):
         assert plan.path_error.max() < 1e-8
 
 
-def test_an_orientation_path_and_a_nonzero_momentum(rng):
+def test_an_orientation_path_and_a_nonzero_momentum():
     """The 7-DOF end effector's position and roll-pitch-yaw together (6 rows), from a state
     whose base drifts and spins: the path is reproduced (1e-6 m, 1e-6 rad) and the momentum of
     the initial state is kept (the drift term). The start is not the shipped one: there the six
