@@ -1,6 +1,6 @@
 """The tutorials (MyST notebooks, docs/tutorials/*.md) execute cell by cell, once, with their
 tiny horizons; a cell that raises fails. The site renders them without executing them again.
-The three run at once, each in its own kernel and folder: a kernel's start is mostly waiting
+The four run at once, each in its own kernel and folder: a kernel's start is mostly waiting
 (~1 s of its ~2.5 s), which the others' work fills."""
 
 import asyncio
@@ -40,8 +40,8 @@ def test_tutorials_execute(tmp_path):
         assert len(code) >= 3 and all(c.get("execution_count") for c in code), p.stem
 
 
-def test_the_three_tutorials_exist():
-    assert [p.stem for p in NOTEBOOKS] == ["first-run", "own-controller", "own-robot"]
+def test_the_four_tutorials_exist():
+    assert [p.stem for p in NOTEBOOKS] == ["end-effector-path", "first-run", "own-controller", "own-robot"]
 
 
 def test_a_cell_that_raises_fails(tmp_path):
