@@ -91,6 +91,9 @@ BAD_INPUT = {
     "times that do not increase": ({"base": "task-space-proposed", "trajectory": {"paths": [
         {"body": "B7", "point": [0.0, 0.0, 0.6], "times": [0.0, 1.0, 1.0], "positions": [[0.0, 0.0, 2.0]] * 2}]}},
         "trajectory.paths[0].times: times must increase strictly (t[2] = 1 after t[1] = 1)"),
+    "no initial.q on a model of 6 joints": ({**DUAL, "trajectory": {"kind": "task_space", "paths": [
+        {"body": "left_tool", "times": [0.0, 1.0], "positions": [[0.0, 1.7, 0.0]]}]}},
+        "initial.q: must be given with a task_space trajectory on a model of 6 joints (the plan starts from it)"),
     "an unknown null space": ({"base": "task-space-proposed", "trajectory": {"null_space": "reaction"}},
                               "trajectory.null_space: must be one of minimum_velocity, base_attitude (got 'reaction')"),
 }
