@@ -42,7 +42,8 @@ def point_jacobian(plant, context, body, point=(0.0, 0.0, 0.0)) -> np.ndarray:
 
 def base_response(plant, context) -> np.ndarray:
     """−H_b⁻¹ H_bm (6 × n): the base's spatial velocity [ω_b; v_Bo] (World) per unit joint rate
-    at zero momentum, H the mass matrix at the state in ``context`` (the module docstring)."""
+    at zero momentum (Umetani and Yoshida, 1989), H the mass matrix at the positions in
+    ``context`` (the module docstring)."""
     M = plant.CalcMassMatrix(context)
     return -np.linalg.solve(M[:6, :6], M[:6, 6:])
 
