@@ -1,8 +1,9 @@
 """The generalized Jacobian J* (ffsm.models.jacobian) on the 7-DOF arm and the dual-arm tree,
 against Drake's own kinematics at states built without the mass matrix: the base velocity
 solved from the momentum (``CalcSpatialMomentumInWorldAboutPoint``, linear in v), the point's
-velocity from the body's spatial velocity (``EvalBodySpatialVelocityInWorld`` shifted to it).
-The planar arm's hand derivation is in test_robot_models.py."""
+velocity from the body's spatial velocity (``EvalBodySpatialVelocityInWorld`` shifted to it);
+and on the 7-DOF arm against Pinocchio's centroidal momentum and frame velocity. The planar
+arm's hand derivation is in test_robot_models.py."""
 
 import numpy as np
 import pytest
@@ -78,3 +79,30 @@ def test_a_nonzero_momentum_needs_the_drift_term(url, points, rng):
             drift = drift_velocity(plant, ctx, body, point, h)
             assert np.linalg.norm(actual - zero_momentum) > 1e-3      # J* q̇ alone misses it
             assert_allclose(zero_momentum + drift, actual, rtol=0, atol=1e-10)
+
+
+def test_jstar_against_pinocchio_on_the_7dof_arm(rng):
+    """Pinocchio's own way: the base velocity that zeroes its centroidal momentum (ccrba, the
+    free flyer's velocity in the base frame), then B7's frame velocity (LOCAL_WORLD_ALIGNED)
+    shifted to the point: equal to J* q̇ (1e-10)."""
+    import pinocchio as pin
+    from ffsm.models.plant import package_map_dir
+    model = pin.buildModelFromUrdf(str(package_map_dir() / "space_manipulator.urdf"), pin.JointModelFreeFlyer())
+    data = model.createData()
+    frame = model.getFrameId("B7")
+    plant, robot = build_plant(MODEL_URL)
+    ctx = plant.CreateDefaultContext()
+    point = np.array([0.0, 0.0, 0.6])
+    for _ in range(4):
+        x = random_state(robot, rng)
+        plant.SetPositions(ctx, x[:robot.nq])
+        qdot = rng.uniform(-1.0, 1.0, robot.n)
+        q = np.concatenate([x[4:7], x[1:4], x[:1], x[7:14]])      # [p, qx qy qz qw, joints]
+        Ag = pin.ccrba(model, data, q, np.zeros(model.nv))
+        v = np.concatenate([-np.linalg.solve(Ag[:, :6], Ag[:, 6:] @ qdot), qdot])
+        pin.forwardKinematics(model, data, q, v)
+        pin.updateFramePlacements(model, data)
+        V = pin.getFrameVelocity(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+        R = data.oMf[frame].rotation
+        expected = np.concatenate([V.angular, V.linear + np.cross(V.angular, R @ point)])
+        assert_allclose(generalized_jacobian(plant, ctx, "B7", point) @ qdot, expected, rtol=0, atol=1e-10)
