@@ -4,7 +4,8 @@ the run through the generalized Jacobian J* (``ffsm.models.jacobian``).
 Each path (``TaskPath``) passes its waypoints at their times, C² (``SmoothPath``: quintic
 segments with the velocities and accelerations of Drake's C² cubic spline of the waypoints at
 the interior ones), at rest at both ends (zero velocity and acceleration), positions in World
-and, optionally, roll-pitch-yaw angles interpolated likewise (ω_d from the rates of the angles). The plan integrates, together with the base's pose under the momentum constraint, the
+and, optionally, roll-pitch-yaw angles interpolated likewise (ω_d from the rates of the
+angles). The plan integrates, together with the base's pose under the momentum constraint, the
 resolved motion rate control (Umetani and Yoshida, 1989; closed loop on the plan's own error):
 
     ẋ_r = ẋ_d + K (x_d − x) − J_b H_b⁻¹ h_Bo        (the drift of a nonzero momentum h),
@@ -20,13 +21,14 @@ is integrated by Drake's runge_kutta5 at the accuracy ``tolerance``, sampled eve
 ``plan_period`` and at every waypoint time, and q_d is the C² cubic spline through the samples
 with the planned q̇ at both ends: q̇_d and q̈_d are its derivatives, so q̈_d is the derivative of q̇_d.
 
-A plan that cannot follow its path stops at the first sample where the path's point is farther
-from its arm's first joint than the arm's reach (out of reach: the sum of the distances between
-the arm's joints, exact for revolute joints whatever the base does), where J*'s smallest
-singular value is below ``min_singular_value`` (a singularity: kinematic, or dynamic, which
-depends on the masses), or where the plan is farther than ``path_tolerance`` from its path (too
-fast, or too near a singularity for the damped inverse); ``Plan.failure`` then says when and
-why, and the samples up to it are kept.
+A plan that cannot follow its path stops at the first accepted integrator step (a monitor
+checks each) where the path's point, now or, the plan being singular or off its path, later, is
+farther from its arm's first joint than the arm's reach (out of reach: the sum of the distances
+between the arm's joints, an upper bound for revolute joints whatever the base does), where J*'s
+smallest singular value is below ``min_singular_value`` (a singularity: kinematic, or dynamic,
+which depends on the masses), or where the plan is farther than ``path_tolerance`` from its path
+(too fast, or too near a singularity for the damped inverse); ``Plan.failure`` then says when
+and why, and the samples up to it are kept.
 """
 
 from __future__ import annotations
