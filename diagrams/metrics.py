@@ -52,6 +52,12 @@ NESTED_METRICS = {
                    "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
                    "base_position_drift_m")}
+#: the ``task_space`` block, in a run with a task_space trajectory only (``task_space.<key>``)
+TASK_SPACE_METRICS = ("ee_position_error_max_m", "ee_position_error_rms_m", "ee_position_error_max_after_0_5s_m",
+                   "ee_orientation_error_max_rad", "ee_orientation_error_rms_rad", "path_error_max_m",
+                   "base_attitude_change_max_rad", "planned_base_attitude_change_max_rad",
+                   "jstar_min_singular_value", "joint_motion_rad", "peak_abs_qdot_d", "planned_torque_peak",
+                   "planned_torque_integral")
 RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
             "joint_units", "model_report", "position_limits", "velocity_limits")
 
@@ -62,7 +68,7 @@ def is_metric_name(name: str) -> bool:
         return True
     block, _, key = name.partition(".")
     if key:
-        return key in NESTED_METRICS.get(block, ())
+        return key in {**NESTED_METRICS, "task_space": TASK_SPACE_METRICS}.get(block, ())
     base, _, suffix = name.rpartition("_")
     return base in PER_JOINT_METRICS and (suffix == "max" or (suffix[:1] == "j" and suffix[1:].isdigit()
                                                               and int(suffix[1:]) >= 1))
@@ -224,7 +230,45 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
     }
     m.update(error_indices(t, e1, u))
     m["invariants"] = invariants(plant, logs["x"], robot)
+    if "ee_planned" in logs:
+        m["task_space"] = task_space_metrics(logs)
     return _clean(m)
+
+
+def _rms(y) -> float | None:
+    return float(np.sqrt(np.mean(np.square(y)))) if np.size(y) else None
+
+
+def task_space_metrics(logs) -> dict:
+    """A task_space run's block (``ffsm.systems.task_space.plan_logs``): the end effectors'
+    errors, actual against planned, over every path and log sample (position m, orientation
+    rad: max, RMS; the max after 0.5 s); the plan's largest distance to its path (m); the base's
+    attitude change from its first sample, actual and planned (max angle, rad); J*'s smallest
+    singular value along the plan (at the log samples); the planned joint motion
+    Σ_i ∫|q̇_d,i| dt (rad) and its peak |q̇_d| (rad/s); the torques the plan needs (``u_plan``:
+    H* q̈_d + c* at the planned state), their peak (N·m, N) and Σ_i ∫|u_plan,i| dt, the
+    controller's own terms left out."""
+    t, ep, eo = logs["t"], logs["ee_position_error"], logs["ee_orientation_error"]
+    k = ep.shape[1]
+    planned = logs["ee_planned"].reshape(len(t), k, 6)[:, :, :3].reshape(len(t), 3 * k)
+    base = logs["base_planned"]
+    late = ep[t > 0.5]
+    return {
+        "ee_position_error_max_m": float(ep.max(initial=0.0)),
+        "ee_position_error_rms_m": _rms(ep),
+        "ee_position_error_max_after_0_5s_m": float(late.max()) if late.size else None,
+        "ee_orientation_error_max_rad": float(eo.max(initial=0.0)),
+        "ee_orientation_error_rms_rad": _rms(eo),
+        "path_error_max_m": float(np.linalg.norm((planned - logs["ee_path"]).reshape(len(t), k, 3), axis=2).max(
+            initial=0.0)),
+        "base_attitude_change_max_rad": float(base_attitude_change(logs["x"]).max(initial=0.0)) if len(t) else 0.0,
+        "planned_base_attitude_change_max_rad": float(base_attitude_change(base).max(initial=0.0)) if len(t) else 0.0,
+        "jstar_min_singular_value": float(logs["jstar_sigma_min"].min(initial=np.inf)) if len(t) else None,
+        "joint_motion_rad": float(np.sum(_trapz(np.abs(logs["dqd"]), t))),
+        "peak_abs_qdot_d": float(np.abs(logs["dqd"]).max(initial=0.0)),
+        "planned_torque_peak": float(np.abs(logs["u_plan"]).max(initial=0.0)),
+        "planned_torque_integral": float(np.sum(_trapz(np.abs(logs["u_plan"]), t))),
+    }
 
 
 def _clean(value):

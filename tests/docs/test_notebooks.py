@@ -58,7 +58,7 @@ def cache_executed(results: dict, cache_path: Path):
 
 
 def test_the_tutorials_exist():
-    assert [p.stem for p in NOTEBOOKS] == ["first-run", "own-controller", "own-robot", "stock-arm"]
+    assert [p.stem for p in NOTEBOOKS] == ["end-effector-path", "first-run", "own-controller", "own-robot", "stock-arm"]
 
 
 def test_a_cell_that_raises_fails(tmp_path):
