@@ -72,7 +72,9 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     kind = resolve_kind(scenario.controller.kind)   # a shipped kind, an entry point or an import path
     controller = builder.AddSystem(construct(kind, scenario.controller_params(kind), nominal=nominal,
                                              sample_period=scenario.controller.sample_period,
-                                             compute_delay=scenario.controller.compute_delay))
+                                             compute_delay=scenario.controller.compute_delay,
+                                             **({"adaptation": scenario.controller.adaptation}
+                                                if scenario.controller.adaptation is not None else {})))
     traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory, n=n))
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound, n))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max, n=n))
@@ -125,8 +127,14 @@ def collect_logs(handles: Handles, root) -> dict:
             logs["t"] = np.array(log.sample_times())
         data = np.array(log.data()).T
         if name == "controller":
-            for key, sl in handles.controller.log_layout.items():   # no name taken twice: RESERVED_OUTPUTS
-                logs[key] = data[:, sl]
+            ctrl = handles.controller
+            # sampled: e1 and z are not in the stacked log but rebuilt from x, q_d and ρ
+            live = {} if ctrl.sampled is None else ctrl.sampled.live_log(logs["x"], logs["qd"], logs["rho"])
+            for key in ctrl.OUTPUTS:   # no name taken twice: RESERVED_OUTPUTS
+                if key in ctrl.log_layout:
+                    logs[key] = data[:, ctrl.log_layout[key]]
+                elif key in live:
+                    logs[key] = live[key]
         else:
             logs[name] = data
     n = min(len(v) for v in logs.values())

@@ -71,6 +71,10 @@ class ControllerConfig:
     # the paper's model); the command computed from the sample at t_k applied from t_k + delay.
     sample_period: Optional[float] = None   # s
     compute_delay: float = 0.0              # s, in [0, sample_period]
+    # The kind's states when sampled: discrete (null: the default with a sample period; updated
+    # once per sample, forward Euler) or continuous (integrated between samples with the latest
+    # sample's quantities). Null without a sample period.
+    adaptation: Optional[str] = None
     # Parameters of a kind that is not shipped: a mapping loaded into the kind's Params dataclass
     # (same typed loader and messages); after loading, that dataclass.
     params: Optional[Any] = None
@@ -158,7 +162,7 @@ class Scenario:
         else:
             law = self.controller.params = self.controller_params(kind)
         T = self.controller.sample_period
-        check_sampling(T, self.controller.compute_delay)
+        check_sampling(T, self.controller.compute_delay, adaptation=self.controller.adaptation)
         if T is not None and T > self.horizon:
             raise ParameterError("controller.sample_period", f"must be <= horizon = {self.horizon:g}", T)
         self.trajectory.validate("trajectory.", n=n)

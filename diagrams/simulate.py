@@ -81,6 +81,10 @@ class _Watch:
         self._initialize_call = True
         self._contexts = None   # (root, plant context, controller context), found on the first call
         self._x_port = handles.plant.get_state_output_port()
+        #: sampled: the values are checked in the sample's update (``check``), not per step
+        self.at_samples = handles.controller.sampled is not None
+        if self.at_samples:
+            handles.controller.sampled.monitor = self.check
 
     def __call__(self, root):
         # Drake calls the monitor once from Simulator.Initialize() (no step taken): not a step
@@ -89,16 +93,28 @@ class _Watch:
         else:
             self.steps += 1
         t = root.get_time()
+        if self.at_samples:   # the values are checked at each sample (check): here only the step's
+            return self._step_checks(root, t)
         # one Simulator per _Watch (simulate()): the same root context at every step
         if self._contexts is None or self._contexts[0] is not root:
             self._contexts = (root, self.h.plant.GetMyContextFromRoot(root),
                               self.h.controller.GetMyContextFromRoot(root))
         x = self._x_port.Eval(self._contexts[1])
-        if not all_finite(x):
-            return self._fail(root, "non-finite plant state (NaN or inf)", t, x)
         u_c, z, guarded = self.h.controller.monitor_values(self._contexts[2])
+        cause = self.check(t, x, u_c, z, guarded)
+        if cause is not None:
+            return EventStatus.ReachedTermination(self.diagram, cause)
+        return self._step_checks(root, t)
+
+    def check(self, t, x, u_c, z, guarded):
+        """The values' checks (finite state and command, the bound's excursions) at an accepted
+        step (continuous) or at a sample (sampled: the sampled state, the command computed
+        there); the failure's cause, or None."""
+        if not all_finite(x):
+            return self._fail("non-finite plant state (NaN or inf)", t, x)
         if guarded:
-            return self._fail(root, "non-finite torque command u_c (NaN or inf) at an accepted step", t, x)
+            return self._fail("non-finite torque command u_c (NaN or inf) at an accepted "
+                              + ("sample" if self.at_samples else "step"), t, x)
         np.maximum(self.peak_abs_u_c, np.abs(u_c), out=self.peak_abs_u_c)
         mz = float(np.maximum.reduce(np.abs(z)))
         prior = self.max_abs_z
@@ -112,13 +128,17 @@ class _Watch:
             self.max_abs_z_before_first_excursion = prior
             if self.stop_on_bound:
                 joint = int(np.argmax(np.abs(z))) + 1
-                return self._fail(root, f"prescribed bound crossed: |z_{joint}| = {mz:.6g} >= 1", t, x)
+                return self._fail(f"prescribed bound crossed: |z_{joint}| = {mz:.6g} >= 1", t, x)
+        return None
+
+    def _step_checks(self, root, t):
+        """Every accepted step: SIGINT, the stall guard, progress."""
         if self.interrupted:
-            return self._fail(root, "interrupted (SIGINT)", t, x)
+            return self._terminate(root, "interrupted (SIGINT)", t)
         if self._guard.steps and self.steps and self.steps % self._guard.steps == 0:
             if t - self._window_t0 < self._guard.min_advance_s:
-                return self._fail(root, f"integrator stalled: {self._guard.steps} steps advanced only "
-                                  f"{t - self._window_t0:.3g} s (stall_guard)", t, x)
+                return self._terminate(root, f"integrator stalled: {self._guard.steps} steps advanced only "
+                                       f"{t - self._window_t0:.3g} s (stall_guard)", t)
             self._window_t0 = t
         if self.progress is not None:
             wall = time.perf_counter() - self.wall0
@@ -126,6 +146,11 @@ class _Watch:
                 self._next_report = wall + 0.5
                 self.progress(t, self.scenario.horizon, wall)
         return EventStatus.DidNothing()
+
+    def _terminate(self, root, cause, t):
+        x = self._x_port.Eval(self.h.plant.GetMyContextFromRoot(root))
+        self._fail(cause, t, x)
+        return EventStatus.ReachedTermination(self.diagram, cause)
 
     def _excursion_step(self, mz, t):
         """Bookkeeping of the excursions after the first crossing (see the class docstring)."""
@@ -141,9 +166,9 @@ class _Watch:
         if self.max_abs_z_after_first_excursion is None or mz > self.max_abs_z_after_first_excursion:
             self.max_abs_z_after_first_excursion = mz
 
-    def _fail(self, root, cause, t, x):
+    def _fail(self, cause, t, x):
         self.failure = {"cause": cause, "t": float(t), "last_state": [float(v) for v in x]}
-        return EventStatus.ReachedTermination(self.diagram, cause)
+        return cause
 
 
 

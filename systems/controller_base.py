@@ -15,19 +15,11 @@ call per sample (the sizes are checked against ``OUTPUTS`` at the first one).
 The controller holds its own *nominal* plant (masses scaled, by default to 90 %) and
 evaluates H0, c0 there at the measured full state; it never sees the true plant.
 
-Sampled-data mode (``sample_period`` T, scenario ``controller.sample_period``): the law is
-computed by a periodic unrestricted update at t = k·T (and by an initialization event at
-the initial state) and held in an abstract state; ``u_c`` and the law's other outputs read
-the held law until the next sample (no feedthrough from x between samples). With
-``compute_delay`` d ∈ (0, T], the law computed from the sample at t_k is applied from
-t_k + d (a second periodic event, offset d), the previous one until then; before the first
-delay has elapsed the initial law is applied. ``e1``, ``z``, ``bound_crossed`` and the
-state outputs stay continuous (cheap: no law). The continuous states (ĉm, Ω; ĉ of ANFTSMC)
-stay continuous: between samples their derivatives use the quantities of the latest
-sample (s, Θ, H0, ANFTSMC's regressor; a zero-order hold on the adaptive law's input) with
-the live state and δc, so the expensive part (H0, c0, the NFTSS, the barrier) runs once per
-sample. Drake publishes a periodic log at kT before the update at kT: the log at kT shows
-the command held over [(k−1)T, kT).
+Sampled-data mode (``sample_period`` T, scenario ``controller.sample_period``): the
+sampling, the hold, the compute delay, the adaptation (``adaptation``: discrete, the default,
+or continuous) and the log are ``ffsm.systems.sampled.SampledMode``, wired around the same
+``compute`` and ``state_derivative``; its forward-Euler ``discrete_update`` is the discrete
+adaptation of every kind that does not override it.
 """
 
 from __future__ import annotations
@@ -41,28 +33,13 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from ffsm.models.dynamics import ReducedDynamics
 from ffsm.models.plant import MODEL_URL, make_nominal_plant
 from ffsm.systems.params import check_sampling, positive
+from ffsm.systems.sampled import Held, SampledMode  # noqa: F401 (Held re-exported)
 
 _EMPTY = np.zeros(0)
 # a law's bound_crossed (read-only: every law shares one of the two)
 _CROSSED, _INSIDE = np.ones(1), np.zeros(1)
 _CROSSED.flags.writeable = _INSIDE.flags.writeable = False
 _max = np.maximum.reduce   # the ufunc's reduce: NaN-propagating max, without ndarray.max's wrappers
-
-
-class Held(tuple):
-    """(applied law, latest computed law) of the sampled mode: the abstract state. The laws
-    are never changed once made, so a copy is the same object: Drake copies abstract state
-    (``copy.deepcopy`` of a Python value) whenever it clones a State for an event, which
-    otherwise deep-copied both laws' arrays at every sample (measured ~6 % of a 1 kHz run)."""
-
-    def __new__(cls, applied, pending):
-        return super().__new__(cls, (applied, pending))
-
-    def __copy__(self):
-        return self
-
-    def __deepcopy__(self, memo):
-        return self
 
 
 class JointSpaceController(LeafSystem):
@@ -118,9 +95,10 @@ class JointSpaceController(LeafSystem):
 
     def __init__(self, *, initial_state=(), nominal=None, mass_scale: float = 0.9,
                  model_url: str | None = None, packages=(), sample_period: float | None = None,
-                 compute_delay: float = 0.0):
+                 compute_delay: float = 0.0, adaptation: str | None = None):
         super().__init__()
-        check_sampling(sample_period, compute_delay)
+        #: "discrete" or "continuous" when sampled (discrete unless given), None when continuous
+        self.adaptation = check_sampling(sample_period, compute_delay, adaptation=adaptation)
         self.sample_period, self.compute_delay = sample_period, float(compute_delay)
         if nominal is None:
             positive("model.nominal_mass_scale", mass_scale)
@@ -147,7 +125,7 @@ class JointSpaceController(LeafSystem):
         if callable(initial_state):
             initial_state = initial_state(n)
         self._nx = len(initial_state)
-        if self._nx:
+        if self._nx and self.adaptation != "discrete":
             self.DeclareContinuousState(BasicVector(np.asarray(initial_state, float)))
         law_inputs = [self._x, self._q_d, self._qdot_d, self._qddot_d, self._rho]
         self._law = self.DeclareCacheEntry(
@@ -176,6 +154,7 @@ class JointSpaceController(LeafSystem):
             if name != "bound_crossed":
                 self.log_layout[name] = slice(start, start + size)
                 start += size
+        self.sampled = None
         if sample_period is None:
             for name, size in self.OUTPUTS.items():
                 self.DeclareVectorOutputPort(
@@ -184,33 +163,13 @@ class JointSpaceController(LeafSystem):
             self.DeclareVectorOutputPort("log", start, self._calc_log_continuous,
                                          prerequisites_of_calc={self._law.ticket()})
             return
-        # sampled mode: abstract state [applied law, pending law]
-        self._held = self.DeclareAbstractState(AbstractValue.Make(Held(None, None)))
-        self._held_i = int(self._held)
-        self.DeclareInitializationUnrestrictedUpdateEvent(self._on_init)
-        self.DeclarePeriodicUnrestrictedUpdateEvent(sample_period, 0.0, self._on_sample)
-        if self.compute_delay > 0:
-            self.DeclarePeriodicUnrestrictedUpdateEvent(sample_period, self.compute_delay, self._on_apply)
-        error_inputs = {p.ticket() for p in (self._x, self._q_d, self._qdot_d, self._rho)}
-        #: where each logged output comes from when sampled, in the ports' precedence
-        self._log_source = {name: "state" if name in self.STATE_OUTPUTS else "live" if name in self.LIVE_OUTPUTS
-                            else "held" for name in self.log_layout}
-        for name, size in self.OUTPUTS.items():
-            if name in self.STATE_OUTPUTS:
-                calc, prereq = self._state_output_calc(self.STATE_OUTPUTS[name]), {self.xc_ticket()}
-            elif name in self.LIVE_OUTPUTS:
-                calc, prereq = self._live_output_calc(name), error_inputs
-            else:
-                calc, prereq = self._held_output_calc(name), {self.abstract_state_ticket(self._held)}
-            self.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=prereq)
-        self.DeclareVectorOutputPort("log", start, self._calc_log_sampled,
-                                     prerequisites_of_calc=error_inputs | {self.abstract_state_ticket(self._held),
-                                                                           self.xc_ticket()})
+        #: the sampled-data block (None when continuous): ``ffsm.systems.sampled``
+        self.sampled = SampledMode(self, sample_period, self.compute_delay, self.adaptation, initial_state)
+        self.log_layout = self.sampled.layout   # e1 and z: rebuilt from the logged x, q_d, ρ
 
     # ------------------------------------------------------------------ sampled mode
-    def _compute_from(self, context):
-        """The law at ``context`` (inputs and continuous state), counted; guarded u_c."""
-        xc = context.get_continuous_state_vector().CopyToVector() if self._nx else np.zeros(0)
+    def _compute_from(self, context, xc):
+        """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
         inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                   self._qddot_d.Eval(context), self._rho.Eval(context), xc)
         self.evaluations += 1
@@ -237,54 +196,12 @@ class JointSpaceController(LeafSystem):
             law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
         return law
 
-    def _on_init(self, context, state):
-        law = self._compute_from(context)
-        state.get_mutable_abstract_state(self._held_i).set_value(Held(law, law))
-
-    def _on_sample(self, context, state):
-        # reads the applied law from the context (before this time's updates): an apply
-        # event at the same instant (delay = T) writes the applied slot from it
-        self.samples += 1
-        law = self._compute_from(context)
-        held = state.get_mutable_abstract_state(self._held_i)
-        applied = held.get_value()[0] if self.compute_delay > 0 else law
-        held.set_value(Held(applied, law))
-
-    def _on_apply(self, context, state):
-        pending = context.get_abstract_state(self._held_i).get_value()[1]
-        held = state.get_mutable_abstract_state(self._held_i)
-        held.set_value(Held(pending, held.get_value()[1]))
-
-    def held_law(self, context, which: int = 0):
-        """The applied (0) or latest computed (1) law in sampled mode; computed on the spot
-        (not stored) in a context whose initialization event has not run."""
-        law = context.get_abstract_state(self._held_i).get_value()[which]
-        return law if law is not None else self._compute_from(context)
-
-    def _held_output_calc(self, name):
-        def calc(context, out):
-            out.SetFromVector(getattr(self.held_law(context), name))
-        return calc
-
-    def _live_output_calc(self, name):
-        def calc(context, out):
-            z = self.live_errors(context)
-            out.SetFromVector({"e1": z[2], "z": z[4],
-                               "bound_crossed": np.array([float(np.abs(z[4]).max() >= 1.0)])}[name])
-        return calc
-
-    def _state_output_calc(self, sl):
-        def calc(context, out):
-            out.SetFromVector(context.get_continuous_state_vector().CopyToVector()[sl])
-        return calc
-
-    def _check_sizes(self, law):
-        """Once per controller (at the first log sample): every output the stacked log reads
-        from the law has its OUTPUTS size (so that no output's values land in another's
-        columns); the state outputs' slices are checked in ``__init__``."""
-        for name in self.log_layout:
-            if self.sample_period is not None and self._log_source[name] != "held":
-                continue   # read from the live state or errors when sampled
+    def _check_sizes(self, law, parts=None):
+        """Once per controller (at the first log sample, or the first sample's log when
+        sampled): every output the stacked log reads from the law (``parts``: (slice, name)
+        pairs; all of ``log_layout`` by default) has its OUTPUTS size, so that no output's
+        values land in another's columns; the state outputs' slices are checked in ``__init__``."""
+        for name in (self.log_layout if parts is None else [name for _, name in parts]):
             got = np.shape(getattr(law, name, None))
             if got != (self.OUTPUTS[name],):
                 raise ValueError(f"{type(self).__name__}.compute must return {name} of "
@@ -297,28 +214,12 @@ class JointSpaceController(LeafSystem):
             self._check_sizes(law)
         out.SetFromVector(np.concatenate([getattr(law, name) for name in self.log_layout]))
 
-    def _calc_log_sampled(self, context, out):
-        law = self.held_law(context)
-        if not self._sizes_checked:
-            self._check_sizes(law)
-        _, _, e1, _, z = self.live_errors(context)
-        live = {"e1": e1, "z": z}
-        xc = context.get_continuous_state_vector().CopyToVector() if self.STATE_OUTPUTS else None
-        parts = []
-        for name, source in self._log_source.items():
-            parts.append(getattr(law, name) if source == "held" else live[name] if source == "live"
-                         else xc[self.STATE_OUTPUTS[name]])
-        out.SetFromVector(np.concatenate(parts))
-
     def monitor_values(self, context):
-        """(u_c, z, guarded) at an accepted step, for the simulator's monitor: the cached law
-        when continuous; when sampled the applied (held) command and the live z, no law."""
-        if self.sample_period is None:
-            law = self._law.Eval(context)
-            return law.u_c, law.z, law.guarded
-        law = self.held_law(context)
-        z = self.live_errors(context)[4]
-        return law.u_c, z, law.guarded
+        """(u_c, z, guarded) at an accepted step of a continuous controller, for the
+        simulator's monitor: the cached law. (Sampled, the checks run at each sample:
+        ``SampledMode.monitor``.)"""
+        law = self._law.Eval(context)
+        return law.u_c, law.z, law.guarded
 
     # ------------------------------------------------------------------ plumbing
     def _output_calc(self, name):
@@ -356,15 +257,21 @@ class JointSpaceController(LeafSystem):
     def law(self, context):
         """The law (all outputs and intermediates) at ``context``: the cached one when
         continuous, the applied (held) one when sampled."""
-        return self._law.Eval(context) if self.sample_period is None else self.held_law(context)
+        return self._law.Eval(context) if self.sampled is None else self.sampled.held_law(context)
+
+    def held_law(self, context, which: int = 0):
+        """Sampled: the applied (0) or latest computed (1) law (``SampledMode.held_law``)."""
+        return self.sampled.held_law(context, which)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        if not self._nx:
+        if not self._nx or self.adaptation == "discrete":
+            return
+        if self.sampled is not None:
+            derivatives.get_mutable_vector().SetFromVector(self.sampled.time_derivatives(context))
             return
         xc = context.get_continuous_state_vector().CopyToVector()
-        law = self._law.Eval(context) if self.sample_period is None else self.held_law(context, 1)
         derivatives.get_mutable_vector().SetFromVector(
-            self.state_derivative(law, xc, lambda: self._delta_c.Eval(context)))
+            self.state_derivative(self._law.Eval(context), xc, lambda: self._delta_c.Eval(context)))
 
     def live_errors(self, context):
         """``errors`` at the inputs of ``context`` (the sampled mode's live outputs, its log
@@ -384,7 +291,28 @@ class JointSpaceController(LeafSystem):
 
     # ------------------------------------------------------------------ to override
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
+        """The kind's law at one instant: an object (or a mapping) with an entry per name in
+        ``OUTPUTS`` but ``bound_crossed`` (``e1`` and ``z`` may be left out: the base fills
+        them from ``errors``), plus whatever ``state_derivative`` needs.
+
+        ``x`` is the plant state (13 + 2n), ``q_d``, ``qdot_d``, ``qddot_d`` the desired joint
+        motion, ``rho`` the bound ρ (n each), ``xc`` the kind's states (empty without). It
+        reads no δc, and must not change ``xc`` nor keep state of its own: continuous, it is
+        called for every integrator stage (its result cached); sampled, once per sample."""
         raise NotImplementedError
 
     def state_derivative(self, law, xc, delta_c):
+        """ẋc, the kind's state equations, from ``law`` (what ``compute`` returned, with its
+        inputs' states ``xc``) and ``delta_c()``, a function returning δc (called only when
+        needed: the saturation block runs only then). Continuous, it is evaluated at every
+        integrator stage; sampled with ``adaptation: continuous``, with the latest sample's
+        law and the live states and δc; with ``adaptation: discrete``, ``discrete_update``
+        calls it once per sample."""
         raise NotImplementedError
+
+    def discrete_update(self, law, xc, delta_c, period):
+        """x_{k+1}, the kind's states one sample on (``adaptation: discrete``): forward Euler
+        ``xc + period · state_derivative(law, xc, delta_c)``, from the previous sample's law,
+        its states ``xc`` and δc at this sample. Override it for another discretization (the
+        result is an array as long as ``xc``); ``ffsm.systems.sampled`` says why Euler."""
+        return xc + period * np.asarray(self.state_derivative(law, xc, delta_c), float)

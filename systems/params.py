@@ -386,17 +386,31 @@ class ActuatorParams:
 PAPER_U_MAX = [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
 
 
-def check_sampling(sample_period, compute_delay, prefix: str = "controller.") -> None:
-    """The sampled-data controller's period T (None = continuous, else > 0) and delay d in [0, T]
-    (0 when continuous)."""
+#: controller.adaptation's values (the sampled controller's states: ``ffsm.systems.sampled``)
+ADAPTATIONS = ("discrete", "continuous")
+
+
+def check_sampling(sample_period, compute_delay, prefix: str = "controller.", adaptation=None):
+    """The sampled-data controller's period T (None = continuous, else > 0), delay d in [0, T]
+    (0 when continuous) and ``adaptation`` (None, or one of discrete | continuous, only with a
+    period). Returns the adaptation in force: None when continuous, else the given one or
+    "discrete"."""
     delay = finite(prefix + "compute_delay", compute_delay)
     if sample_period is None:
         if delay != 0.0:
             raise ParameterError(prefix + "compute_delay", f"must be 0 unless {prefix}sample_period is set", delay)
-        return
+        if adaptation is not None:
+            raise ParameterError(prefix + "adaptation", f"must be null unless {prefix}sample_period is set "
+                                 "(the continuous controller has no samples)", adaptation)
+        return None
     T = positive(prefix + "sample_period", sample_period)
     if not 0.0 <= delay <= T:
         raise ParameterError(prefix + "compute_delay", f"must lie in [0, sample_period = {T:g}]", delay)
+    if adaptation is None:
+        return "discrete"
+    if not isinstance(adaptation, str) or adaptation not in ADAPTATIONS:
+        raise ParameterError(prefix + "adaptation", f"must be one of {', '.join(ADAPTATIONS)}", adaptation)
+    return adaptation
 
 
 def check_initial_error(name: str, e1_0: Sequence[float], rho_0: Sequence[float]) -> None:
