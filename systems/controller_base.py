@@ -39,6 +39,7 @@ _EMPTY = np.zeros(0)
 # a law's bound_crossed (read-only: every law shares one of the two)
 _CROSSED, _INSIDE = np.ones(1), np.zeros(1)
 _CROSSED.flags.writeable = _INSIDE.flags.writeable = False
+_VARIANTS = {}   # kind -> its discrete sampled variant (JointSpaceController.__new__)
 _max = np.maximum.reduce   # the ufunc's reduce: NaN-propagating max, without ndarray.max's wrappers
 
 
@@ -71,6 +72,17 @@ class JointSpaceController(LeafSystem):
     OUTPUTS: dict = {"u_c": "n"}
     #: added to every kind's OUTPUTS when missing
     STANDARD_OUTPUTS = {"u_c": "n", "e1": "n", "z": "n", "bound_crossed": 1}
+
+    def __new__(cls, *args, sample_period=None, adaptation=None, **kwargs):
+        # A discrete sampled controller has no continuous states, yet Drake calls a Python
+        # DoCalcTimeDerivatives at every integrator stage: its instance is of a subclass
+        # (same name, one per kind) that leaves Drake's own in place, so that between
+        # samples nothing of the controller runs in Python.
+        if sample_period is not None and adaptation in (None, "discrete"):
+            cls = _VARIANTS.get(cls) or _VARIANTS.setdefault(cls, type(cls.__name__, (cls,), {
+                "DoCalcTimeDerivatives": LeafSystem.DoCalcTimeDerivatives, "__module__": cls.__module__,
+                "__qualname__": cls.__qualname__, "__doc__": cls.__doc__}))
+        return super().__new__(cls)
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

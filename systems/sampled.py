@@ -173,7 +173,7 @@ class SampledMode:
         held = state.get_mutable_abstract_state(self._held_i)
         latest = held.get_value()
         held.set_value(Held(pending, latest[1], latest[2]))
-        xc = state.get_discrete_state(self._states_i).CopyToVector() if self._states_i is not None else \
+        xc = state.get_discrete_state().get_vector(self._states_i).CopyToVector() if self._states_i is not None else \
             self.states(context)
         self._write(state, pending, xc)
 

@@ -222,8 +222,9 @@ def test_reserved_output_names_and_state_slices_are_checked(user_path, capsys):
 
 
 def test_sampled_log_port_equals_the_output_ports():
-    """Sampled at 4 ms with a 1 ms delay: the stacked log equals every output port, held,
-    live and state ones, at times inside and at the ends of holds."""
+    """Sampled at 4 ms with a 1 ms delay: the stacked log equals every output port, held
+    and state ones, at times inside and at the ends of holds; e1 and z, rebuilt from the
+    logged x, q_d and ρ (``live_log``), equal their live ports."""
     from pydrake.systems.analysis import Simulator
     from ffsm.diagrams import build_diagram
     from ffsm.models import initial_state
@@ -242,8 +243,12 @@ def test_sampled_log_port_equals_the_output_ports():
         log = c.GetOutputPort("log").Eval(ctx)
         for name, sl in c.log_layout.items():
             assert np.array_equal(log[sl], c.GetOutputPort(name).Eval(ctx)), (t, name)
+        live = c.sampled.live_log(c.GetInputPort("x").Eval(ctx)[None], c.GetInputPort("q_d").Eval(ctx)[None],
+                                  c.GetInputPort("rho").Eval(ctx)[None])
+        for name in ("e1", "z"):
+            assert np.array_equal(live[name][0], c.GetOutputPort(name).Eval(ctx)), (t, name)
         changed += not np.array_equal(log[c.log_layout["Omega"]], [0.5, 0, 0, 0, 0, 0, 0])
-    assert set(c.log_layout) == set(c.OUTPUTS) - {"bound_crossed"} and changed  # Ω moved: the state part is live
+    assert set(c.log_layout) == set(c.OUTPUTS) - {"bound_crossed", "e1", "z"} and changed  # Ω moved
 
 
 def test_state_plot_shows_every_kinds_logged_states(user_path, tmp_path):

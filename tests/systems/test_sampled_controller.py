@@ -15,7 +15,8 @@ from ffsm.systems.ppc_controller import FixedTimePPCController
 def test_held_command_changes_only_at_samples_and_equals_the_law_there():
     """T = 4 ms, 1 ms log. Drake publishes the log at kT before the update at kT, so the log
     shows at t = kT + 1, 2, 3 ms the command computed at kT, and at (k+1)T still that one.
-    At two samples the held u_c equals the continuous law evaluated at that sample's state."""
+    At two samples the held u_c equals the continuous law evaluated at that sample's state and
+    the controller's states the sample wrote (discrete adaptation: logged from kT + 1 ms)."""
     sc = load_scenario("healthy-proposed", {"horizon": 0.1, "controller.sample_period": 4e-3})
     r = simulate(sc, None, plots=False, handle_sigint=False)
     t, u = r.logs["t"], r.logs["u_c"]
@@ -37,7 +38,7 @@ def test_held_command_changes_only_at_samples_and_equals_the_law_there():
         for name, key in (("x", "x"), ("q_d", "qd"), ("qdot_d", "dqd"), ("qddot_d", "ddqd"), ("rho", "rho")):
             ctrl.GetInputPort(name).FixValue(ctx, r.logs[key][i] if key != "x" else x)
         ctrl.GetInputPort("delta_c").FixValue(ctx, np.zeros(7))
-        ctx.SetContinuousState(np.r_[r.logs["chat"][i], r.logs["Omega"][i]])
+        ctx.SetContinuousState(np.r_[r.logs["chat"][i + 1], r.logs["Omega"][i + 1]])
         assert_allclose(u[i + 1], ctrl.GetOutputPort("u_c").Eval(ctx), rtol=1e-9, atol=1e-10)
 
 
@@ -83,6 +84,12 @@ def test_no_algebraic_loop_and_delta_c_reaches_only_derivatives():
     (["--set", "controller.sample_period=1e-3", "--set", "controller.compute_delay=2e-3"],
      "controller.compute_delay: must lie in [0, sample_period"),
     (["--set", "controller.compute_delay=1e-3"], "controller.compute_delay: must be 0 unless"),
+    (["--set", "controller.adaptation=discrete"], "controller.adaptation: must be null unless"),
+    (["--set", "controller.adaptation=continuous"], "controller.adaptation: must be null unless"),
+    (["--set", "controller.sample_period=1e-3", "--set", "controller.adaptation=euler"],
+     "controller.adaptation: must be one of discrete, continuous"),
+    (["--set", "controller.sample_period=1e-3", "--set", "controller.adaptation=discrete",
+      "--set", "controller.compute_delay=1.5e-3"], "controller.compute_delay: must lie in [0, sample_period"),
 ])
 def test_bad_period_or_delay_is_bad_input(tmp_path, capsys, args, message):
     """Through the command's main (a real subprocess of the same path: tests/diagrams/test_cli.py)."""
