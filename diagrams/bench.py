@@ -149,6 +149,8 @@ def _rows(names, keys, done, work, check_accuracy) -> list[dict]:
                "steps": sim["steps"], "law_evaluations": sim["law_evaluations"],
                "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
                "us_per_law_evaluation": round(1e6 * m["wall_time_s"] / max(sim["law_evaluations"], 1), 1),
+               "samples": sim.get("samples"), "adaptation": sim.get("adaptation"),
+               **_per_sample(m["wall_time_s"], sim),
                "integrator": sim["integrator"], "accuracy": sim["accuracy"],
                "law": m["versions"].get("law", "numpy"),
                "complete": m["failure"] is None, "failure": m["failure"] and m["failure"]["cause"],
@@ -158,6 +160,16 @@ def _rows(names, keys, done, work, check_accuracy) -> list[dict]:
                                      **compare(work / key, work / (key + "@ref"))}
         rows.append(row)
     return rows
+
+
+def _per_sample(wall, sim) -> dict:
+    """A sampled run's wall time per sample: all of it, the law's part (inputs, ``compute``
+    and its checks, ``law_wall_s``) and the rest (the integrator's stages, the events, the
+    logs); empty for a continuous run."""
+    if not sim.get("samples"):
+        return {}
+    per, law = 1e6 * wall / sim["samples"], 1e6 * (sim.get("law_wall_s") or 0.0) / sim["samples"]
+    return {"us_per_sample": round(per, 1), "law_us_per_sample": round(law, 1), "rest_us_per_sample": round(per - law, 1)}
 
 
 def _g(value) -> str:
@@ -177,6 +189,9 @@ def _print(rows) -> None:
         status = "complete" if r["complete"] else f"stopped: {r['failure']}"
         print(f"{r['scenario']:26s} {r['t_end_s']:6.3g} {r['wall_s']:8.2f} {r['realtime_factor']:7.3f} "
               f"{r['steps']:7d} {r['law_evaluations_per_step']:8.2f} {r['us_per_law_evaluation']:7.1f}  {status}")
+        if "us_per_sample" in r:
+            print(f"{'':26s} sampled ({r['adaptation']}): {r['samples']} samples, {r['us_per_sample']:.1f} us per sample "
+                  f"(law {r['law_us_per_sample']:.1f}, rest {r['rest_us_per_sample']:.1f})")
         if "accuracy_check" in r:
             c = r["accuracy_check"]
             print(f"{'':26s} vs 10x tighter ({c['accuracy_ref']:g}): max |Δe1|/ρ = {_g(c['max_rel_e1_diff'])}, "

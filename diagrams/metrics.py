@@ -40,7 +40,7 @@ PER_JOINT_METRICS = ("time_outside_per_joint_s", "max_abs_z", "max_abs_z_after_1
 NESTED_METRICS = {
     "simulator": ("integrator", "accuracy", "max_step_size", "steps", "step_shrinkages", "derivative_evaluations",
                   "law_evaluations", "law_reused", "guarded_law_evaluations", "sample_period_s", "samples",
-                  "law_evaluations_per_sample", "smallest_step_s", "largest_step_s"),
+                  "law_evaluations_per_sample", "adaptation", "law_wall_s", "smallest_step_s", "largest_step_s"),
     "invariants": ("angular_momentum_drift", "linear_momentum_drift", "momentum_scale",
                    "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
                    "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",

@@ -265,6 +265,8 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         "samples": int(handles.controller.samples) if handles.controller.sample_period else None,
         "law_evaluations_per_sample": (handles.controller.evaluations / handles.controller.samples
                                        if handles.controller.sample_period and handles.controller.samples else None),
+        "adaptation": handles.controller.adaptation,
+        "law_wall_s": float(handles.controller.law_wall_s) if handles.controller.sample_period else None,
         "smallest_step_s": float(integ.get_smallest_adapted_step_size_taken())
         if integ.get_num_steps_taken() else None,
         "largest_step_s": float(integ.get_largest_step_size_taken()) if integ.get_num_steps_taken() else None,

@@ -24,6 +24,7 @@ adaptation of every kind that does not override it.
 
 from __future__ import annotations
 
+from time import perf_counter as _clock
 from types import SimpleNamespace
 
 import numpy as np
@@ -148,6 +149,7 @@ class JointSpaceController(LeafSystem):
         self.reused = 0       # cache fills served by a kept computation (see _calc_law)
         self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
         self.samples = 0      # periodic samples taken (sampled mode)
+        self.law_wall_s = 0.0  # wall time in the sampled law's computations (inputs, compute, checks)
         self._last = None     # (inputs and state, law) of the last computation
         self._anchor = None   # the same of the last reused one: the step's initial state
         self._sizes_checked = False
@@ -182,10 +184,13 @@ class JointSpaceController(LeafSystem):
     # ------------------------------------------------------------------ sampled mode
     def _compute_from(self, context, xc):
         """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
+        t0 = _clock()
         inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
                   self._qddot_d.Eval(context), self._rho.Eval(context), xc)
         self.evaluations += 1
-        return self._finish(self.compute(*inputs), inputs)
+        law = self._finish(self.compute(*inputs), inputs)
+        self.law_wall_s += _clock() - t0
+        return law
 
     def _finish(self, law, inputs):
         """The law completed: a mapping made an object, e1 and z filled when the kind's

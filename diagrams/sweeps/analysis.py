@@ -180,7 +180,41 @@ def _plot_rate(curves, folder):
         fig.savefig(folder / name, dpi=90)
 
 
-ANALYSES = {"distributions": distributions, "grid": grid, "rate": rate}
+def adaptation(df, spec, folder: Path | None = None) -> list[str]:
+    """The digital controller's two adaptations (``controller.adaptation``) against the rate:
+    each variant that sets ``controller.sample_period`` is compared with the variant of the
+    same scenario and overrides without it (its continuous run): IAE ratio as ``rate``'s."""
+    period, adapt = "controller.sample_period", "controller.adaptation"
+    bodies = spec.variants or {}
+
+    def base_of(name):
+        return repr(sorted((k, repr(v)) for k, v in bodies.get(name, {}).items() if k not in (period, adapt)))
+    recs = {r["variant"]: r for r in df.to_dict("records")}
+    refs = {base_of(v): v for v in recs if bodies.get(v, {}).get(period) is None}
+    L = ["## Discrete and continuous adaptation against the rate", "",
+         "IAE ratio = max over joints of IAE(T) / IAE(continuous) of the same controller and scenario "
+         "(IAE as 1 ms sums). discrete: the controller's states updated once per sample (forward Euler); "
+         "continuous: integrated between samples with the latest sample's quantities.", ""]
+    rows = []
+    for name, r in recs.items():
+        body = bodies.get(name, {})
+        T = body.get(period)
+        ref_name = refs.get(base_of(name))
+        ref = recs.get(ref_name) if ref_name else None
+        ratio = None
+        if T is not None and r["status"] == "ok" and ref is not None and ref["status"] == "ok":
+            ratio = float(np.max(_joint_values(r, "IAE_sum1ms") / _joint_values(ref, "IAE_sum1ms")))
+        stable = "yes" if r["status"] == "ok" else \
+            f"no: {str(r.get('cause'))[:50]} at t = {_fmt(r.get('t_fail'))} s"
+        rows.append([ref_name or name, "continuous" if T is None else f"{1 / T:g} Hz",
+                     "—" if T is None else body.get(adapt) or "discrete", _fmt(ratio),
+                     _fmt(r.get("max_abs_z_after_1s_max")), _fmt(r.get("time_outside_s")),
+                     _fmt(r.get("final_abs_e1_max")), _fmt(r.get("peak_abs_u_max")), stable])
+    return L + _table(["controller", "rate", "adaptation", "IAE ratio", "max |z| after 1 s", "time outside (s)",
+                       "final |e1| (rad)", "peak |u| (N·m)", "stable"], rows) + [""]
+
+
+ANALYSES = {"distributions": distributions, "grid": grid, "rate": rate, "adaptation": adaptation}
 
 
 def write_analysis(out: Path, df, spec, name: str) -> Path:
