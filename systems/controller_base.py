@@ -63,13 +63,25 @@ class JointSpaceController(LeafSystem):
       evaluated only when called, so that the saturation block is not run for a state
       equation that does not read δc (e.g. Ω̇ inside its dead zone).
 
-    Its constructor is ``Kind(params, *, nominal, sample_period, compute_delay)``, the
-    keywords passed on to this ``__init__``; ``sample_period`` makes any kind a sampled-data
-    controller without code of its own. After ``super().__init__(**kwargs)`` the kind knows
+    Its constructor is ``Kind(params, *, nominal, sample_period, compute_delay)`` (and
+    ``adaptation`` when the scenario sets it), the keywords passed on to this ``__init__``;
+    ``sample_period`` makes any kind a sampled-data controller without code of its own (its
+    states discrete, stepped by ``discrete_update``, unless ``adaptation="continuous"``). After ``super().__init__(**kwargs)`` the kind knows
     ``self.n`` and ``self.joint_names`` (validate per-joint gains there, e.g. with
     ``ffsm.systems.params.joint_vector``)."""
 
+    #: The kind's parameter dataclass, loaded by the scenario's typed loader from
+    #: ``controller.<kind>`` (shipped) or ``controller.params``. Its optional
+    #: ``validate(self, prefix, n=None) -> self`` checks the values (``prefix``: the dotted
+    #: scenario path, e.g. ``"controller.params."``; ``n``: the number of joints, when the
+    #: method takes it) and raises ``ffsm.systems.params.ParameterError(prefix + field,
+    #: "what is allowed", value)`` for a bad one: exit 2 with that one line (a ValueError or
+    #: TypeError becomes the same, named by the prefix).
     Params: type | None = None
+    #: The kind's outputs: name → size, an int or ``"n"`` (the number of joints), in port
+    #: order. ``u_c`` is first; ``e1``, ``z`` (n) and ``bound_crossed`` (1) are added when
+    #: missing. ``compute``'s law has an entry of that size per name (but ``bound_crossed``);
+    #: each becomes an output port, logged under its name (``RESERVED_OUTPUTS`` excepted).
     OUTPUTS: dict = {"u_c": "n"}
     #: added to every kind's OUTPUTS when missing
     STANDARD_OUTPUTS = {"u_c": "n", "e1": "n", "z": "n", "bound_crossed": 1}
