@@ -43,6 +43,8 @@ from pydrake.systems.framework import BasicVector, DiscreteStateIndex, EventStat
 
 from ffsm.systems.params import ADAPTATIONS  # noqa: F401 (controller.adaptation's values)
 
+_concatenate = np.concatenate
+
 
 class Held(tuple):
     """(applied law, latest computed law, whether that one is the initialization's) of the
@@ -89,6 +91,9 @@ class SampledMode:
         self._log_i = int(ctrl.DeclareDiscreteState(start))
         self._state_parts = [(self.layout[name], sl) for name, sl in ctrl.STATE_OUTPUTS.items()]
         self._held_parts = [(self.layout[name], name) for name in self.layout if name not in ctrl.STATE_OUTPUTS]
+        #: the log's parts in order: (True, a held output's name) or (False, a slice of the states)
+        self._log_parts = [(False, ctrl.STATE_OUTPUTS[name]) if name in ctrl.STATE_OUTPUTS else (True, name)
+                           for name in self.layout]
         ctrl.DeclareInitializationUnrestrictedUpdateEvent(self._on_init)
         ctrl.DeclarePeriodicUnrestrictedUpdateEvent(self.period, 0.0, self._on_sample)
         if self.delay > 0:
@@ -133,12 +138,8 @@ class SampledMode:
             ctrl._check_sizes(applied, self._held_parts)
         dv = state.get_mutable_discrete_state()
         dv.get_mutable_vector(self._command_i).SetFromVector(applied.u_c)
-        log = np.empty(dv.get_vector(self._log_i).size())
-        for sl, name in self._held_parts:
-            log[sl] = getattr(applied, name)
-        for sl, xs in self._state_parts:
-            log[sl] = xc[xs]
-        dv.get_mutable_vector(self._log_i).SetFromVector(log)
+        dv.get_mutable_vector(self._log_i).SetFromVector(_concatenate(
+            [getattr(applied, part) if held else xc[part] for held, part in self._log_parts]))
 
     def _on_init(self, context, state):
         xc = self.states(context)
