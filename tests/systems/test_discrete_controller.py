@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.analysis import Simulator
 
@@ -126,11 +127,13 @@ def test_law_once_per_sample_and_nothing_of_the_controller_between_samples():
                      "DoCalcTimeDerivatives": 0}, calls
 
 
-def test_compute_delay_holds_the_previous_command_for_d():
-    """T = 4 ms, d = 1.5 ms, discrete adaptation: over [kT, kT + d) the applied command (and the
-    saturation's input) is the law of the sample (k−1)T, over [kT + d, (k+1)T) the law of kT."""
-    d = 1.5e-3
-    sim, root, h = _simulator("saturated-proposed", {"controller.sample_period": 4e-3,
+@pytest.mark.parametrize("d", [1.5e-3, 4e-3])
+def test_compute_delay_holds_the_previous_command_for_d(d):
+    """T = 4 ms, d = 1.5 ms and d = T, discrete adaptation: over [kT, kT + d) the applied
+    command (and the saturation's input) is the law of the sample (k−1)T, from kT + d the law
+    of kT (d = T: the apply and the next sample at the same instant)."""
+    T4 = 4e-3
+    sim, root, h = _simulator("saturated-proposed", {"controller.sample_period": T4,
                                                      "controller.compute_delay": d})
     c = h.controller
     laws = _recording(c)
@@ -138,13 +141,13 @@ def test_compute_delay_holds_the_previous_command_for_d():
     ctx = c.GetMyContextFromRoot(root)
     sat_ctx = h.saturation.GetMyContextFromRoot(root)
     for k in (2, 3, 5):
-        sim.AdvanceTo(k * 4e-3 + 0.5 * d)
+        sim.AdvanceTo(k * T4 + 0.5 * d)
         by_time = {t: law for t, _, law in laws}
-        previous, current = by_time[(k - 1) * 4e-3], by_time[k * 4e-3]
+        previous, current = by_time[(k - 1) * T4], by_time[k * T4]
         assert not np.array_equal(previous.u_c, current.u_c)
         assert np.array_equal(c.GetOutputPort("u_c").Eval(ctx), previous.u_c)
         assert np.array_equal(h.saturation.GetInputPort("u_c").Eval(sat_ctx), previous.u_c)
-        sim.AdvanceTo(k * 4e-3 + 1.5 * d)
+        sim.AdvanceTo(k * T4 + d + 0.5 * (T4 - d) if d < T4 else (k + 1) * T4 + 0.5 * d)
         assert np.array_equal(c.GetOutputPort("u_c").Eval(ctx), current.u_c)
 
 
