@@ -23,8 +23,6 @@ class ComputedTorqueParams:
     Kd: list[float] = dc.field(default_factory=lambda: [20.0] * 7, metadata=PER_JOINT)   # 1/s, 2ζω with ζ = 1
 
     def validate(self, prefix: str = "controller.params.", n: int | None = None) -> "ComputedTorqueParams":
-        """Checks the gains (positive, one per joint or one for all) and returns self; a bad
-        one raises ParameterError naming ``prefix`` + its field. ``n``: the model's joints."""
         n = n_joints(n, self.Kp, self.Kd)   # the model's n (the scenario gives it), else the gains' length
         joint_vector(prefix + "Kp", self.Kp, n, rule="positive")
         joint_vector(prefix + "Kd", self.Kd, n, rule="positive")
@@ -38,15 +36,13 @@ class ComputedTorqueController(JointSpaceController):
     OUTPUTS = {"u_c": "n", "v_cmd": "n"}   # v_cmd: the commanded joint acceleration; "n": one per joint
 
     def __init__(self, params: ComputedTorqueParams | None = None, **kwargs):
-        super().__init__(**kwargs)   # kwargs: nominal, sample_period, compute_delay[, adaptation]; then self.n is known
+        super().__init__(**kwargs)   # kwargs: nominal, sample_period, compute_delay; then self.n is known
         self.params = (params or ComputedTorqueParams()).validate(n=self.n)
         self._Kp = joint_vector("controller.params.Kp", self.params.Kp, self.n)
         self._Kd = joint_vector("controller.params.Kd", self.params.Kd, self.n)
         self.set_name("computed_torque_controller")
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
-        """The law at one instant (continuous: every stage; sampled: once per sample):
-        u_c and the commanded acceleration v_cmd, with e1 and z (``JointSpaceController.compute``)."""
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         v_cmd = qddot_d - self._Kd * e2 - self._Kp * e1
