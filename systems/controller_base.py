@@ -66,9 +66,9 @@ class JointSpaceController(LeafSystem):
     Its constructor is ``Kind(params, *, nominal, sample_period, compute_delay)`` (and
     ``adaptation`` when the scenario sets it), the keywords passed on to this ``__init__``;
     ``sample_period`` makes any kind a sampled-data controller without code of its own (its
-    states discrete, stepped by ``discrete_update``, unless ``adaptation="continuous"``). After ``super().__init__(**kwargs)`` the kind knows
-    ``self.n`` and ``self.joint_names`` (validate per-joint gains there, e.g. with
-    ``ffsm.systems.params.joint_vector``)."""
+    states discrete, stepped by ``discrete_update``, unless ``adaptation="continuous"``).
+    After ``super().__init__(**kwargs)`` the kind knows ``self.n`` and ``self.joint_names``
+    (validate per-joint gains there, e.g. with ``ffsm.systems.params.joint_vector``)."""
 
     #: The kind's parameter dataclass, loaded by the scenario's typed loader from
     #: ``controller.<kind>`` (shipped) or ``controller.params``. Its optional
