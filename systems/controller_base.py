@@ -161,7 +161,7 @@ class JointSpaceController(LeafSystem):
         self.reused = 0       # cache fills served by a kept computation (see _calc_law)
         self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
         self.samples = 0      # periodic samples taken (sampled mode)
-        self.law_wall_s = 0.0  # wall time in the sampled law's computations (inputs, compute, checks)
+        self.law_wall_s = 0.0  # wall time in the samples' law computations (inputs, compute, checks)
         self._last = None     # (inputs and state, law) of the last computation
         self._anchor = None   # the same of the last reused one: the step's initial state
         self._sizes_checked = False

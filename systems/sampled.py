@@ -143,7 +143,9 @@ class SampledMode:
 
     def _on_init(self, context, state):
         xc = self.states(context)
+        before = self.ctrl.law_wall_s   # the first law loads the compiled kernels: not a sample's cost
         law = self.ctrl._compute_from(context, xc)
+        self.ctrl.law_wall_s = before
         state.get_mutable_abstract_state(self._held_i).set_value(Held(law, law, True))
         self._write(state, law, xc)
 
