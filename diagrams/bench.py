@@ -34,8 +34,8 @@ from ffsm.diagrams.scenario import load_scenario, tighter
 
 @dataclass
 class Job:
-    key: str                      # unique label, also the output folder name
-    scenario: str                 # shipped name or YAML path
+    key: str  # unique label, also the output folder name
+    scenario: str  # shipped name or YAML path
     out: Path
     overrides: dict = field(default_factory=dict)
     plots: bool = True
@@ -103,10 +103,16 @@ def compare(run_dir: Path, ref_dir: Path) -> dict:
     z_a = float(np.max(np.abs(A["z"][:n][late]))) if late.any() else None
     z_b = float(np.max(np.abs(B["z"][:n][late]))) if late.any() else None
     agree = {k: _sig3(ma[k], mb[k]) for k in ("IAE", "ITAE", "EC")}
-    return {"max_rel_e1_diff": float(rel.max()) if n else None, "max_z_after_1s": z_a, "max_z_after_1s_ref": z_b,
-            "bound_held": ma["bound_held"], "bound_held_ref": mb["bound_held"],
-            "verdict_agrees": ma["bound_held"] == mb["bound_held"], "metrics_agree_3sd": agree,
-            "t_common_s": float(A["t"][n - 1]) if n else 0.0}
+    return {
+        "max_rel_e1_diff": float(rel.max()) if n else None,
+        "max_z_after_1s": z_a,
+        "max_z_after_1s_ref": z_b,
+        "bound_held": ma["bound_held"],
+        "bound_held_ref": mb["bound_held"],
+        "verdict_agrees": ma["bound_held"] == mb["bound_held"],
+        "metrics_agree_3sd": agree,
+        "t_common_s": float(A["t"][n - 1]) if n else 0.0,
+    }
 
 
 def bench(scenarios, overrides=None, json_path=None, check_accuracy=False, jobs=1) -> int:
@@ -121,8 +127,15 @@ def bench(scenarios, overrides=None, json_path=None, check_accuracy=False, jobs=
     for name, key, scenario in zip(names, keys, loaded):
         todo.append(Job(key, name, work / key, base, plots=False))
         if check_accuracy:
-            todo.append(Job(key + "@ref", name, work / (key + "@ref"),
-                            tighter(base, scenario.simulator_config.accuracy), plots=False))
+            todo.append(
+                Job(
+                    key + "@ref",
+                    name,
+                    work / (key + "@ref"),
+                    tighter(base, scenario.simulator_config.accuracy),
+                    plots=False,
+                )
+            )
     try:  # one process at a time by default: timings are not disturbed by a concurrent run
         done = {d.job.key: d for d in run_all(todo, jobs, report=lambda s: None)}
         rows = _rows(names, keys, done, work, check_accuracy)
@@ -144,20 +157,30 @@ def _rows(names, keys, done, work, check_accuracy) -> list[dict]:
             rows.append({"scenario": Path(name).stem, "error": f"exit {d.returncode}", "exit_code": d.returncode})
             continue
         sim = m["simulator"]
-        row = {"scenario": Path(name).stem, "t_end_s": m["t_end_s"], "wall_s": round(m["wall_time_s"], 3),
-               "realtime_factor": round(m["t_end_s"] / m["wall_time_s"], 4) if m["wall_time_s"] else None,
-               "steps": sim["steps"], "law_evaluations": sim["law_evaluations"],
-               "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
-               "us_per_law_evaluation": round(1e6 * m["wall_time_s"] / max(sim["law_evaluations"], 1), 1),
-               "samples": sim.get("samples"), "adaptation": sim.get("adaptation"),
-               **_per_sample(m["wall_time_s"], sim),
-               "integrator": sim["integrator"], "accuracy": sim["accuracy"],
-               "law": m["versions"].get("law", "numpy"),
-               "complete": m["failure"] is None, "failure": m["failure"] and m["failure"]["cause"],
-               "exit_code": d.returncode}
+        row = {
+            "scenario": Path(name).stem,
+            "t_end_s": m["t_end_s"],
+            "wall_s": round(m["wall_time_s"], 3),
+            "realtime_factor": round(m["t_end_s"] / m["wall_time_s"], 4) if m["wall_time_s"] else None,
+            "steps": sim["steps"],
+            "law_evaluations": sim["law_evaluations"],
+            "law_evaluations_per_step": round(sim["law_evaluations"] / max(sim["steps"], 1), 3),
+            "us_per_law_evaluation": round(1e6 * m["wall_time_s"] / max(sim["law_evaluations"], 1), 1),
+            "samples": sim.get("samples"),
+            "adaptation": sim.get("adaptation"),
+            **_per_sample(m["wall_time_s"], sim),
+            "integrator": sim["integrator"],
+            "accuracy": sim["accuracy"],
+            "law": m["versions"].get("law", "numpy"),
+            "complete": m["failure"] is None,
+            "failure": m["failure"] and m["failure"]["cause"],
+            "exit_code": d.returncode,
+        }
         if check_accuracy and done.get(key + "@ref") and done[key + "@ref"].metrics:
-            row["accuracy_check"] = {"accuracy_ref": done[key + "@ref"].metrics["simulator"]["accuracy"],
-                                     **compare(work / key, work / (key + "@ref"))}
+            row["accuracy_check"] = {
+                "accuracy_ref": done[key + "@ref"].metrics["simulator"]["accuracy"],
+                **compare(work / key, work / (key + "@ref")),
+            }
         rows.append(row)
     return rows
 
@@ -169,7 +192,11 @@ def _per_sample(wall, sim) -> dict:
     if not sim.get("samples"):
         return {}
     per, law = 1e6 * wall / sim["samples"], 1e6 * (sim.get("law_wall_s") or 0.0) / sim["samples"]
-    return {"us_per_sample": round(per, 1), "law_us_per_sample": round(law, 1), "rest_us_per_sample": round(per - law, 1)}
+    return {
+        "us_per_sample": round(per, 1),
+        "law_us_per_sample": round(law, 1),
+        "rest_us_per_sample": round(per - law, 1),
+    }
 
 
 def _g(value) -> str:
@@ -180,21 +207,29 @@ def _print(rows) -> None:
     modes = sorted({r["law"] for r in rows if "law" in r})
     if modes:
         print(f"law: {', '.join(modes)} (numba: compiled, pip install 'ffsm[fast]'; numpy: not compiled)")
-    print(f"{'scenario':26s} {'t_end':>6s} {'wall s':>8s} {'x real':>7s} {'steps':>7s} {'law/step':>8s} "
-          f"{'us/law':>7s}  status")
+    print(
+        f"{'scenario':26s} {'t_end':>6s} {'wall s':>8s} {'x real':>7s} {'steps':>7s} {'law/step':>8s} "
+        f"{'us/law':>7s}  status"
+    )
     for r in rows:
         if "error" in r:
             print(f"{r['scenario']:26s} {r['error']}")
             continue
         status = "complete" if r["complete"] else f"stopped: {r['failure']}"
-        print(f"{r['scenario']:26s} {r['t_end_s']:6.3g} {r['wall_s']:8.2f} {r['realtime_factor']:7.3f} "
-              f"{r['steps']:7d} {r['law_evaluations_per_step']:8.2f} {r['us_per_law_evaluation']:7.1f}  {status}")
+        print(
+            f"{r['scenario']:26s} {r['t_end_s']:6.3g} {r['wall_s']:8.2f} {r['realtime_factor']:7.3f} "
+            f"{r['steps']:7d} {r['law_evaluations_per_step']:8.2f} {r['us_per_law_evaluation']:7.1f}  {status}"
+        )
         if "us_per_sample" in r:
-            print(f"{'':26s} sampled ({r['adaptation']}): {r['samples']} samples, {r['us_per_sample']:.1f} us per sample "
-                  f"(law {r['law_us_per_sample']:.1f}, rest {r['rest_us_per_sample']:.1f})")
+            print(
+                f"{'':26s} sampled ({r['adaptation']}): {r['samples']} samples, {r['us_per_sample']:.1f} us per sample "
+                f"(law {r['law_us_per_sample']:.1f}, rest {r['rest_us_per_sample']:.1f})"
+            )
         if "accuracy_check" in r:
             c = r["accuracy_check"]
-            print(f"{'':26s} vs 10x tighter ({c['accuracy_ref']:g}): max |Δe1|/ρ = {_g(c['max_rel_e1_diff'])}, "
-                  f"max|z| after 1 s {_g(c['max_z_after_1s'])} vs {_g(c['max_z_after_1s_ref'])}, "
-                  f"verdict agrees: {c['verdict_agrees']}, "
-                  f"IAE/ITAE/EC agree to 3 s.d.: {c['metrics_agree_3sd']}")
+            print(
+                f"{'':26s} vs 10x tighter ({c['accuracy_ref']:g}): max |Δe1|/ρ = {_g(c['max_rel_e1_diff'])}, "
+                f"max|z| after 1 s {_g(c['max_z_after_1s'])} vs {_g(c['max_z_after_1s_ref'])}, "
+                f"verdict agrees: {c['verdict_agrees']}, "
+                f"IAE/ITAE/EC agree to 3 s.d.: {c['metrics_agree_3sd']}"
+            )

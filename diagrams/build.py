@@ -13,7 +13,6 @@ actuation input (``RobotModel.actuation_from_joints``) between the sum and the p
 import dataclasses as dc
 
 import numpy as np
-
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain
 
@@ -31,6 +30,7 @@ from ffsm.systems.trajectory import DesiredTrajectory
 @dc.dataclass
 class Handles:
     """Named systems of a built diagram; ``loggers`` maps a log name to its VectorLogSink."""
+
     plant: object
     controller: JointSpaceController
     trajectory: object
@@ -38,8 +38,8 @@ class Handles:
     saturation: object
     disturbance: object
     loggers: dict
-    robot: object = None     # the model's RobotModel (joints, bodies, actuators)
-    plan: object = None      # a task_space trajectory's Plan (ffsm.systems.task_space), else None
+    robot: object = None  # the model's RobotModel (joints, bodies, actuators)
+    plan: object = None  # a task_space trajectory's Plan (ffsm.systems.task_space), else None
 
 
 def _load_model(source, mass_scale: float):
@@ -73,20 +73,31 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     plant, robot, nominal = _load_model(scenario.model.source(), scenario.model.nominal_mass_scale)
     n = robot.n
     builder.AddNamedSystem("plant", plant)
-    kind = resolve_kind(scenario.controller.kind)   # a shipped kind, an entry point or an import path
-    controller = builder.AddSystem(construct(kind, scenario.controller_params(kind), nominal=nominal,
-                                             sample_period=scenario.controller.sample_period,
-                                             compute_delay=scenario.controller.compute_delay,
-                                             **({"adaptation": scenario.controller.adaptation}
-                                                if scenario.controller.adaptation is not None else {})))
+    kind = resolve_kind(scenario.controller.kind)  # a shipped kind, an entry point or an import path
+    controller = builder.AddSystem(
+        construct(
+            kind,
+            scenario.controller_params(kind),
+            nominal=nominal,
+            sample_period=scenario.controller.sample_period,
+            compute_delay=scenario.controller.compute_delay,
+            **({"adaptation": scenario.controller.adaptation} if scenario.controller.adaptation is not None else {}),
+        )
+    )
     plan = None
-    if scenario.trajectory.kind == "task_space":   # planned before the run; its q_d feeds the same ports
-        plan = plan_task_space(scenario.trajectory, plant, robot, scenario.initial_state(),
-                               float(scenario.simulator_config.start_time), scenario.horizon)
+    if scenario.trajectory.kind == "task_space":  # planned before the run; its q_d feeds the same ports
+        plan = plan_task_space(
+            scenario.trajectory,
+            plant,
+            robot,
+            scenario.initial_state(),
+            float(scenario.simulator_config.start_time),
+            scenario.horizon,
+        )
         traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(trajectory=plan.joints, n=n))
     else:
         traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory, n=n))
-    controller.joint_names = list(robot.joint_names)   # the robot's names: an arm's prefix, SDFormat's scope
+    controller.joint_names = list(robot.joint_names)  # the robot's names: an arm's prefix, SDFormat's scope
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound, n))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max, n=n))
     dist = builder.AddNamedSystem("disturbance", Disturbance(scenario.disturbance, n=n))
@@ -102,16 +113,22 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     builder.Connect(dist.GetOutputPort("d"), adder.get_input_port(1))
     if robot.identity_actuation:
         builder.Connect(adder.get_output_port(), plant.get_actuation_input_port())
-    else:   # joint order -> the model's actuator order
+    else:  # joint order -> the model's actuator order
         to_actuators = builder.AddNamedSystem("joints_to_actuators", MatrixGain(robot.actuation_from_joints()))
         builder.Connect(adder.get_output_port(), to_actuators.get_input_port())
         builder.Connect(to_actuators.get_output_port(), plant.get_actuation_input_port())
 
     period = scenario.log_period
-    ports = {"x": plant.get_state_output_port(), "qd": traj.GetOutputPort("q_d"),
-             "dqd": traj.GetOutputPort("qdot_d"), "ddqd": traj.GetOutputPort("qddot_d"),
-             "rho": bound.GetOutputPort("rho"), "u": sat.GetOutputPort("u"),
-             "delta_c": sat.GetOutputPort("delta_c"), "d": dist.GetOutputPort("d")}
+    ports = {
+        "x": plant.get_state_output_port(),
+        "qd": traj.GetOutputPort("q_d"),
+        "dqd": traj.GetOutputPort("qdot_d"),
+        "ddqd": traj.GetOutputPort("qddot_d"),
+        "rho": bound.GetOutputPort("rho"),
+        "u": sat.GetOutputPort("u"),
+        "delta_c": sat.GetOutputPort("delta_c"),
+        "d": dist.GetOutputPort("d"),
+    }
     loggers = {}
     for name, port in ports.items():
         logger = LogVectorOutput(port, builder, period)
@@ -141,7 +158,7 @@ def collect_logs(handles: Handles, root) -> dict:
             ctrl = handles.controller
             # sampled: e1 and z are not in the stacked log but rebuilt from x, q_d and ρ
             live = {} if ctrl.sampled is None else ctrl.sampled.live_log(logs["x"], logs["qd"], logs["rho"])
-            for key in ctrl.OUTPUTS:   # no name taken twice: RESERVED_OUTPUTS
+            for key in ctrl.OUTPUTS:  # no name taken twice: RESERVED_OUTPUTS
                 if key in ctrl.log_layout:
                     logs[key] = data[:, ctrl.log_layout[key]]
                 elif key in live:

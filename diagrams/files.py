@@ -28,8 +28,11 @@ def check_writable(out: Path, field: str = "out") -> None:
     probe_dir = out.resolve().parent
     while not probe_dir.exists():
         probe_dir = probe_dir.parent
-    if not probe_dir.is_dir() or not os.access(probe_dir, os.W_OK | os.X_OK) \
-            or (out.exists() and not os.access(out, os.W_OK)):
+    if (
+        not probe_dir.is_dir()
+        or not os.access(probe_dir, os.W_OK | os.X_OK)
+        or (out.exists() and not os.access(out, os.W_OK))
+    ):
         raise ParameterError(field, "folder cannot be written", str(out))
 
 

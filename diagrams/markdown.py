@@ -35,7 +35,8 @@ def broken_tables(text: str) -> list[tuple[int, str]]:
     with GitHub's tables, as the report's HTML and the site read them): (1-based line, line).
     A table whose separator row is narrower than its header, or whose header has an unescaped
     ``|`` more than its separator, renders as such a paragraph."""
-    from markdown_it import MarkdownIt   # only here: writing a table needs no parser
+    from markdown_it import MarkdownIt  # only here: writing a table needs no parser
+
     lines = text.splitlines()
     bad = []
     for tok in MarkdownIt("commonmark").enable("table").parse(text):

@@ -26,7 +26,6 @@ import math
 
 import numpy as np
 
-
 SAMPLE_1MS = 1e-3
 
 
@@ -36,30 +35,109 @@ SAMPLE_1MS = 1e-3
 #: scenario, controller, versions, failure, schema_version, the model's joints and their units,
 #: its pre-pass's report, and u_max, the scenario's limits) describe the run and are no summary column. Tested against
 #: a run's file.
-SCALAR_METRICS = ("horizon_s", "t_end_s", "samples", "bound_held", "first_violation_t", "time_outside_s",
-                  "max_abs_z_any_step", "excursions_any_step", "first_excursion_start_t", "first_excursion_end_t",
-                  "first_excursion_max_abs_z", "max_abs_z_before_first_excursion", "max_abs_z_after_first_excursion", "partial", "wall_time_s", "realtime_factor")
-PER_JOINT_METRICS = ("time_outside_per_joint_s", "time_outside_position_limits_s", "time_outside_velocity_limits_s",
-                     "max_abs_z", "max_abs_z_after_1s", "max_excess_rad",
-                     "peak_abs_u_c", "peak_abs_u_c_any_step", "peak_abs_u", "saturated_fraction",
-                     "settling_time_s", "final_abs_e1", "IAE", "ITAE", "EC", "IAE_paper", "ITAE_paper", "EC_paper",
-                     "IAE_sum1ms", "ITAE_sum1ms", "EC_sum1ms")
+SCALAR_METRICS = (
+    "horizon_s",
+    "t_end_s",
+    "samples",
+    "bound_held",
+    "first_violation_t",
+    "time_outside_s",
+    "max_abs_z_any_step",
+    "excursions_any_step",
+    "first_excursion_start_t",
+    "first_excursion_end_t",
+    "first_excursion_max_abs_z",
+    "max_abs_z_before_first_excursion",
+    "max_abs_z_after_first_excursion",
+    "partial",
+    "wall_time_s",
+    "realtime_factor",
+)
+PER_JOINT_METRICS = (
+    "time_outside_per_joint_s",
+    "time_outside_position_limits_s",
+    "time_outside_velocity_limits_s",
+    "max_abs_z",
+    "max_abs_z_after_1s",
+    "max_excess_rad",
+    "peak_abs_u_c",
+    "peak_abs_u_c_any_step",
+    "peak_abs_u",
+    "saturated_fraction",
+    "settling_time_s",
+    "final_abs_e1",
+    "IAE",
+    "ITAE",
+    "EC",
+    "IAE_paper",
+    "ITAE_paper",
+    "EC_paper",
+    "IAE_sum1ms",
+    "ITAE_sum1ms",
+    "EC_sum1ms",
+)
 NESTED_METRICS = {
-    "simulator": ("integrator", "accuracy", "max_step_size", "steps", "step_shrinkages", "derivative_evaluations",
-                  "law_evaluations", "law_reused", "guarded_law_evaluations", "sample_period_s", "samples",
-                  "law_evaluations_per_sample", "adaptation", "law_wall_s", "smallest_step_s", "largest_step_s"),
-    "invariants": ("angular_momentum_drift", "linear_momentum_drift", "momentum_scale",
-                   "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
-                   "quaternion_norm_drift", "base_attitude_drift_rad", "base_attitude_final_rad",
-                   "base_position_drift_m")}
+    "simulator": (
+        "integrator",
+        "accuracy",
+        "max_step_size",
+        "steps",
+        "step_shrinkages",
+        "derivative_evaluations",
+        "law_evaluations",
+        "law_reused",
+        "guarded_law_evaluations",
+        "sample_period_s",
+        "samples",
+        "law_evaluations_per_sample",
+        "adaptation",
+        "law_wall_s",
+        "smallest_step_s",
+        "largest_step_s",
+    ),
+    "invariants": (
+        "angular_momentum_drift",
+        "linear_momentum_drift",
+        "momentum_scale",
+        "angular_momentum_drift_rel",
+        "linear_momentum_drift_rel",
+        "com_drift_m",
+        "quaternion_norm_drift",
+        "base_attitude_drift_rad",
+        "base_attitude_final_rad",
+        "base_position_drift_m",
+    ),
+}
 #: the ``task_space`` block, in a run with a task_space trajectory only (``task_space.<key>``)
-TASK_SPACE_METRICS = ("ee_position_error_max_m", "ee_position_error_rms_m", "ee_position_error_max_after_0_5s_m",
-                   "ee_orientation_error_max_rad", "ee_orientation_error_rms_rad", "path_error_max_m",
-                   "base_attitude_change_max_rad", "planned_base_attitude_change_max_rad",
-                   "jstar_min_singular_value", "joint_motion_rad", "peak_abs_qdot_d", "planned_torque_peak",
-                   "planned_torque_integral")
-RUN_KEYS = ("schema_version", "versions", "scenario", "controller", "failure", "u_max", "model", "joints",
-            "joint_units", "model_report", "position_limits", "velocity_limits")
+TASK_SPACE_METRICS = (
+    "ee_position_error_max_m",
+    "ee_position_error_rms_m",
+    "ee_position_error_max_after_0_5s_m",
+    "ee_orientation_error_max_rad",
+    "ee_orientation_error_rms_rad",
+    "path_error_max_m",
+    "base_attitude_change_max_rad",
+    "planned_base_attitude_change_max_rad",
+    "jstar_min_singular_value",
+    "joint_motion_rad",
+    "peak_abs_qdot_d",
+    "planned_torque_peak",
+    "planned_torque_integral",
+)
+RUN_KEYS = (
+    "schema_version",
+    "versions",
+    "scenario",
+    "controller",
+    "failure",
+    "u_max",
+    "model",
+    "joints",
+    "joint_units",
+    "model_report",
+    "position_limits",
+    "velocity_limits",
+)
 
 
 def is_metric_name(name: str) -> bool:
@@ -70,8 +148,9 @@ def is_metric_name(name: str) -> bool:
     if key:
         return key in {**NESTED_METRICS, "task_space": TASK_SPACE_METRICS}.get(block, ())
     base, _, suffix = name.rpartition("_")
-    return base in PER_JOINT_METRICS and (suffix == "max" or (suffix[:1] == "j" and suffix[1:].isdigit()
-                                                              and int(suffix[1:]) >= 1))
+    return base in PER_JOINT_METRICS and (
+        suffix == "max" or (suffix[:1] == "j" and suffix[1:].isdigit() and int(suffix[1:]) >= 1)
+    )
 
 
 def _trapz(y, t):
@@ -86,10 +165,15 @@ def error_indices(t, e1, u) -> dict:
     ae, au = np.abs(e1), np.abs(u)
     iae, itae, ec = _trapz(ae, t), _trapz(t[:, None] * ae, t), _trapz(au, t)
     return {
-        "IAE": iae, "ITAE": itae, "EC": ec,
-        "IAE_paper": ae.sum(axis=0) / n, "ITAE_paper": (t[:, None] * ae).sum(axis=0) / n,
+        "IAE": iae,
+        "ITAE": itae,
+        "EC": ec,
+        "IAE_paper": ae.sum(axis=0) / n,
+        "ITAE_paper": (t[:, None] * ae).sum(axis=0) / n,
         "EC_paper": au.sum(axis=0) / n,
-        "IAE_sum1ms": iae / SAMPLE_1MS, "ITAE_sum1ms": itae / SAMPLE_1MS, "EC_sum1ms": ec / SAMPLE_1MS,
+        "IAE_sum1ms": iae / SAMPLE_1MS,
+        "ITAE_sum1ms": itae / SAMPLE_1MS,
+        "EC_sum1ms": ec / SAMPLE_1MS,
     }
 
 
@@ -107,8 +191,10 @@ def settling_times(t, e1, rho_inf) -> np.ndarray:
 
 def limit_arrays(robot) -> tuple[np.ndarray, np.ndarray]:
     """(position limits, velocity limits) of the model's joints, n×2 each ([lower, upper], ±inf: none)."""
-    return (np.array([j.position_limits for j in robot.joints], float).reshape(-1, 2),
-            np.array([j.velocity_limits for j in robot.joints], float).reshape(-1, 2))
+    return (
+        np.array([j.position_limits for j in robot.joints], float).reshape(-1, 2),
+        np.array([j.velocity_limits for j in robot.joints], float).reshape(-1, 2),
+    )
 
 
 def time_outside_limits(signal: np.ndarray, limits: np.ndarray, dt: float) -> np.ndarray:
@@ -131,8 +217,11 @@ def invariants(plant, x: np.ndarray, robot=None) -> dict:
     scale sums m_i ‖v_i‖ over the model's bodies (``robot``; every body of the plant without it)."""
     x = x[np.all(np.isfinite(x), axis=1)]
     ctx = plant.CreateDefaultContext()
-    bodies = [robot.body(plant, b.name) for b in robot.bodies] if robot is not None else \
-        [plant.get_body(i) for i in range(plant.num_bodies()) if i != plant.world_body().index()]
+    bodies = (
+        [robot.body(plant, b.name) for b in robot.bodies]
+        if robot is not None
+        else [plant.get_body(i) for i in range(plant.num_bodies()) if i != plant.world_body().index()]
+    )
     masses = [b.default_mass() for b in bodies]
     L, P, com, scale = [], [], [], []
     for xi in x:
@@ -152,7 +241,8 @@ def invariants(plant, x: np.ndarray, robot=None) -> dict:
     att = base_attitude_change(x) if len(x) else np.zeros(0)
     pos = np.linalg.norm(x[:, 4:7] - x[0, 4:7], axis=1) if len(x) else np.zeros(0)
     return {
-        "angular_momentum_drift": dL, "linear_momentum_drift": dP,
+        "angular_momentum_drift": dL,
+        "linear_momentum_drift": dP,
         "momentum_scale": peak,
         "angular_momentum_drift_rel": dL / peak if peak > 0 else None,
         "linear_momentum_drift_rel": dP / peak if peak > 0 else None,
@@ -178,13 +268,15 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
     pos_limits, vel_limits = limit_arrays(robot)
     x = logs["x"]
     from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
+
     m = {
         "schema_version": METRICS_SCHEMA_VERSION,
         "versions": run_versions(),
         "scenario": scenario.name,
         "controller": scenario.controller.kind,
-        "model": scenario.model.url if not robot.composed else " + ".join(
-            [f"bus {robot.source.bus.name}"] + [a.url for a in robot.source.arms]),
+        "model": scenario.model.url
+        if not robot.composed
+        else " + ".join([f"bus {robot.source.bus.name}"] + [a.url for a in robot.source.arms]),
         "joints": robot.joint_names,
         "joint_units": robot.units,
         # what the model's pre-pass dropped (one heading per kind), modelled and refused
@@ -210,8 +302,9 @@ def compute(scenario, logs, plant, watch, sim_stats, wall, robot) -> dict:
         "first_excursion_start_t": watch.first_crossing_t,
         "first_excursion_end_t": watch.first_excursion_end_t,
         "first_excursion_max_abs_z": watch.first_excursion_max_abs_z,
-        "max_abs_z_before_first_excursion": (watch.max_abs_z_before_first_excursion if watch.excursions
-                                             else watch.max_abs_z),
+        "max_abs_z_before_first_excursion": (
+            watch.max_abs_z_before_first_excursion if watch.excursions else watch.max_abs_z
+        ),
         "max_abs_z_after_first_excursion": watch.max_abs_z_after_first_excursion,
         "max_abs_z_after_1s": (abs_z[t > 1.0].max(axis=0) if np.any(t > 1.0) else None),
         "max_excess_rad": (np.abs(e1) - logs["rho"]).max(axis=0) if len(t) else None,  # > 0: outside (log)
@@ -259,8 +352,9 @@ def task_space_metrics(logs) -> dict:
         "ee_position_error_max_after_0_5s_m": float(late.max()) if late.size else None,
         "ee_orientation_error_max_rad": float(eo.max(initial=0.0)),
         "ee_orientation_error_rms_rad": _rms(eo),
-        "path_error_max_m": float(np.linalg.norm((planned - logs["ee_path"]).reshape(len(t), k, 3), axis=2).max(
-            initial=0.0)),
+        "path_error_max_m": float(
+            np.linalg.norm((planned - logs["ee_path"]).reshape(len(t), k, 3), axis=2).max(initial=0.0)
+        ),
         "base_attitude_change_max_rad": float(base_attitude_change(logs["x"]).max(initial=0.0)) if len(t) else 0.0,
         "planned_base_attitude_change_max_rad": float(base_attitude_change(base).max(initial=0.0)) if len(t) else 0.0,
         "jstar_min_singular_value": float(logs["jstar_sigma_min"].min(initial=np.inf)) if len(t) else None,

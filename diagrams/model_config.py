@@ -13,34 +13,37 @@ from ffsm.systems.params import ParameterError
 @dc.dataclass
 class EndEffector:
     """A point of a body, drawn with its path in the replay."""
-    body: str = ""     # the body's name in the model
-    point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the body's frame
+
+    body: str = ""  # the body's name in the model
+    point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, in the body's frame
 
 
 @dc.dataclass
 class BusConfig:
     """The spacecraft's bus (ffsm.models.compose): a rigid body at the root of the robot."""
-    name: str = "bus"                   # the bus body's name (the robot's base)
-    mass: float = 0.0                   # kg
+
+    name: str = "bus"  # the bus body's name (the robot's base)
+    mass: float = 0.0  # kg
     # about its centre of mass, in its frame: 3 principal moments or [ixx, iyy, izz, ixy, ixz, iyz]
     # (kg m^2); empty: a box of `size` with uniform density
     inertia: list[float] = dc.field(default_factory=list)
-    size: list[float] = dc.field(default_factory=list)          # m, the box of uniform density
-    visual_size: list[float] = dc.field(default_factory=list)   # m, the box the replay draws (default size)
+    size: list[float] = dc.field(default_factory=list)  # m, the box of uniform density
+    visual_size: list[float] = dc.field(default_factory=list)  # m, the box the replay draws (default size)
 
 
 @dc.dataclass
 class MountConfig:
-    xyz: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the bus's frame
-    rpy: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # rad (roll, pitch, yaw)
+    xyz: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, in the bus's frame
+    rpy: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])  # rad (roll, pitch, yaw)
 
 
 @dc.dataclass
 class ArmConfig:
     """A fixed-base arm file as published, its root welded to the bus at ``mount``."""
-    url: str = ""            # URDF, SDFormat or MJCF: a path (relative to the scenario file) or a URI
+
+    url: str = ""  # URDF, SDFormat or MJCF: a path (relative to the scenario file) or a URI
     mount: MountConfig = dc.field(default_factory=MountConfig)
-    prefix: str = ""         # before its joint and body names (two copies of one file coexist)
+    prefix: str = ""  # before its joint and body names (two copies of one file coexist)
 
 
 @dc.dataclass
@@ -68,15 +71,27 @@ class ModelConfig:
         """What the robot is built from (``ffsm.models.robot.ModelSource``)."""
         composed = bool(self.arms)
         if not composed and self.bus != BusConfig():
-            raise ParameterError("model.bus", "is the bus of a spacecraft composed by ffsm: give model.arms too (or "
-                                 "leave model.bus out for model.url's robot)")
+            raise ParameterError(
+                "model.bus",
+                "is the bus of a spacecraft composed by ffsm: give model.arms too (or "
+                "leave model.bus out for model.url's robot)",
+            )
         if composed and self.url not in ("", MODEL_URL):
-            raise ParameterError("model.url", "is for a robot that is free-floating already; with model.bus and "
-                                 "model.arms leave it out", self.url)
+            raise ParameterError(
+                "model.url",
+                "is for a robot that is free-floating already; with model.bus and model.arms leave it out",
+                self.url,
+            )
         if not composed and (not isinstance(self.url, str) or not self.url):
             raise ParameterError("model.url", "must name a model file or a package:// or file:// URI", self.url)
-        bus = BusSpec(self.bus.name, self.bus.mass, tuple(self.bus.inertia), tuple(self.bus.size),
-                      tuple(self.bus.visual_size)) if composed else None
+        bus = (
+            BusSpec(
+                self.bus.name, self.bus.mass, tuple(self.bus.inertia), tuple(self.bus.size), tuple(self.bus.visual_size)
+            )
+            if composed
+            else None
+        )
         arms = [ArmSpec(a.url, tuple(a.mount.xyz), tuple(a.mount.rpy), a.prefix) for a in self.arms]
-        return model_source("" if composed else self.url, self.packages, strict=self.strict, lock=self.lock,
-                            bus=bus, arms=arms)
+        return model_source(
+            "" if composed else self.url, self.packages, strict=self.strict, lock=self.lock, bus=bus, arms=arms
+        )

@@ -45,8 +45,10 @@ PAPER_FILE = MODEL_DIR / "space_manipulator.urdf"
 #: per-joint fields a robot other than the paper's arm may leave out, and the value they then take (the
 #: module docstring argues each; initial.q, the trajectory's start, is resolved after loading)
 OTHER_MODEL_DEFAULTS = {"initial.v": 0.0, "controller.proposed.Omega_init": 0.0}
-REQUIRED_UNLESS = {"trajectory.offset": ("trajectory.kind", "exponential"),
-                   "trajectory.amplitude": ("trajectory.kind", "exponential")}
+REQUIRED_UNLESS = {
+    "trajectory.offset": ("trajectory.kind", "exponential"),
+    "trajectory.amplitude": ("trajectory.kind", "exponential"),
+}
 
 
 def _get(raw: dict, key: str):
@@ -117,7 +119,7 @@ def fields(schema, prefix: str = "") -> dict[str, str]:
 def _fields(schema, prefix: str) -> dict[str, str]:
     """``fields``, computed once per dataclass (its fields and their types do not change)."""
     out = {prefix + name: form for name, form in per_joint_fields(schema).items()}
-    hints = dataclass_fields(schema)   # the type hints, cached per class
+    hints = dataclass_fields(schema)  # the type hints, cached per class
     for f in dc.fields(schema):
         t = hints.get(f.name)
         if isinstance(t, type) and dc.is_dataclass(t):
@@ -133,8 +135,9 @@ def _default(schema, key: str):
     return obj
 
 
-def prepare(raw: dict, schema, n: int, kind: str, kind_params=None, *, paper: bool | None = None,
-            model: str = "") -> bool:
+def prepare(
+    raw: dict, schema, n: int, kind: str, kind_params=None, *, paper: bool | None = None, model: str = ""
+) -> bool:
     """Makes every per-joint field of ``raw`` (a scenario mapping, changed in place) n entries,
     with the paper's defaults for the paper's arm (``paper``; default: n == 7) and the rules of
     the module docstring for any other robot; the missing required fields are one
@@ -149,7 +152,7 @@ def prepare(raw: dict, schema, n: int, kind: str, kind_params=None, *, paper: bo
     other = not (n == PAPER_N if paper is None else paper)
     start_on_trajectory = other and _get(raw, "initial.q") is _MISSING
     missing = []
-    if other:   # the disturbance: off unless given; given or enabled, both its per-joint fields are needed
+    if other:  # the disturbance: off unless given; given or enabled, both its per-joint fields are needed
         absent = [k for k in ("disturbance.amplitude", "disturbance.frequency") if _get(raw, k) is _MISSING]
         enabled = _get(raw, "disturbance.enabled")
         if len(absent) == 2 and enabled is not True:
@@ -160,38 +163,53 @@ def prepare(raw: dict, schema, n: int, kind: str, kind_params=None, *, paper: bo
             missing.extend(absent)
     for key, form in per.items():
         value = _get(raw, key)
-        if value is _MISSING and (key == "initial.q" and start_on_trajectory
-                                  or key not in active and not key.startswith("controller.params.")):
-            continue   # resolved after loading; or another controller kind's gain (not used)
+        if value is _MISSING and (
+            key == "initial.q" and start_on_trajectory or key not in active and not key.startswith("controller.params.")
+        ):
+            continue  # resolved after loading; or another controller kind's gain (not used)
         if value is _MISSING:
             default = _schema_default(schema, kind_params, key)
             if default is None or not isinstance(default, list):
                 continue
-            if len(default) == 1:                            # one for every joint
+            if len(default) == 1:  # one for every joint
                 _set(raw, key, expand(default, form, n))
                 continue
-            if not other and len(default) == n:              # the paper's arm: the paper's values
+            if not other and len(default) == n:  # the paper's arm: the paper's values
                 continue
             if key in OTHER_MODEL_DEFAULTS:
                 _set(raw, key, expand(OTHER_MODEL_DEFAULTS[key], form, n))
                 continue
-            if key == "trajectory.positions" or key.startswith("disturbance.") or key in REQUIRED_UNLESS and \
-                    _get(raw, REQUIRED_UNLESS[key][0]) not in (_MISSING, REQUIRED_UNLESS[key][1]):
-                continue   # waypoints: given with the kind; the disturbance: handled above; another kind
+            if (
+                key == "trajectory.positions"
+                or key.startswith("disturbance.")
+                or key in REQUIRED_UNLESS
+                and _get(raw, REQUIRED_UNLESS[key][0]) not in (_MISSING, REQUIRED_UNLESS[key][1])
+            ):
+                continue  # waypoints: given with the kind; the disturbance: handled above; another kind
             missing.append(key)
         elif value is not None:
             _set(raw, key, expand(value, form, n))
     if missing:
-        raise missing_fields_error(missing, {**per, "disturbance.amplitude": "rows", "disturbance.frequency": "rows"},
-                                   raw, n, schema, kind_params, model, paper=not other)
+        raise missing_fields_error(
+            missing,
+            {**per, "disturbance.amplitude": "rows", "disturbance.frequency": "rows"},
+            raw,
+            n,
+            schema,
+            kind_params,
+            model,
+            paper=not other,
+        )
     return start_on_trajectory
 
 
 #: what one entry of a field is, in the snippet's comment
-_WHAT = {"trajectory.offset": "q_d's limit per joint, rad (m on a prismatic joint)",
-         "trajectory.amplitude": "per joint one amplitude per trajectory.rate, rad (m)",
-         "disturbance.amplitude": "per joint the amplitudes of its sine terms, N·m (N)",
-         "disturbance.frequency": "per joint the frequencies of those terms, rad/s"}
+_WHAT = {
+    "trajectory.offset": "q_d's limit per joint, rad (m on a prismatic joint)",
+    "trajectory.amplitude": "per joint one amplitude per trajectory.rate, rad (m)",
+    "disturbance.amplitude": "per joint the amplitudes of its sine terms, N·m (N)",
+    "disturbance.frequency": "per joint the frequencies of those terms, rad/s",
+}
 
 
 def _hint(form: str, n: int) -> str:
@@ -218,16 +236,22 @@ def _sample(key: str, form: str, raw: dict, n: int, schema, kind_params):
     return [0.0 if key.startswith("trajectory.") else float(first)] * n
 
 
-def missing_fields_error(missing, forms: dict, raw: dict, n: int, schema, kind_params=None, model: str = "",
-                         *, paper: bool = False) -> ParameterError:
+def missing_fields_error(
+    missing, forms: dict, raw: dict, n: int, schema, kind_params=None, model: str = "", *, paper: bool = False
+) -> ParameterError:
     """One ParameterError naming every field of ``missing`` (dotted keys): the first line says
     why they are needed, the lines after it are a YAML snippet to add to the scenario, each
     field under a comment line that says what its entries are and how it may be written short."""
-    who = (f"the paper's arm, but their defaults do not have {n} entries" if paper
-           else "not the paper's arm (whose defaults they are)")
+    who = (
+        f"the paper's arm, but their defaults do not have {n} entries"
+        if paper
+        else "not the paper's arm (whose defaults they are)"
+    )
     where = f" {model}" if model else ""
-    head = (f"must be given: the model{where} ({n} joint{'s' if n != 1 else ''}) is {who}; add to the scenario, "
-            "e.g. (the values only show the shape):")
+    head = (
+        f"must be given: the model{where} ({n} joint{'s' if n != 1 else ''}) is {who}; add to the scenario, "
+        "e.g. (the values only show the shape):"
+    )
     lines, opened = [], []
     for key in missing:
         *path, last = key.split(".")
@@ -240,8 +264,9 @@ def missing_fields_error(missing, forms: dict, raw: dict, n: int, schema, kind_p
         form = forms.get(key, "vector")
         value = _sample(key, form, raw, n, schema, kind_params)
         indent = "  " * (len(path) + 1)
-        what = _WHAT.get(key, "a gain per joint (here the paper's joint-1 value)" if key.startswith("controller.")
-                         else "per joint")
+        what = _WHAT.get(
+            key, "a gain per joint (here the paper's joint-1 value)" if key.startswith("controller.") else "per joint"
+        )
         lines.append(f"{indent}# {what}: {_hint(form, n)}")
         lines.append(f"{indent}{last}: {_flow(value)}")
     return ParameterError(", ".join(missing), head + "\n" + "\n".join(lines))
@@ -255,5 +280,5 @@ def _flow(value) -> str:
 
 def _schema_default(schema, kind_params, key):
     if key.startswith("controller.params."):
-        return _default(kind_params, key[len("controller.params."):]) if kind_params is not None else None
+        return _default(kind_params, key[len("controller.params.") :]) if kind_params is not None else None
     return _default(schema, key)

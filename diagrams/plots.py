@@ -19,6 +19,7 @@ from ffsm.diagrams.metrics import base_attitude_change
 def subplots(nrows: int = 1, ncols: int = 1, *, figsize, **kwargs):
     """(figure, axes) as ``pyplot.subplots`` gives them, on a pyplot-free ``Figure``."""
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=figsize)
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
@@ -26,6 +27,7 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize, **kwargs):
 def joint_color(i: int):
     """The colour of joint i in every plot (tab10, then tab20's lighter shades, then cycling)."""
     from matplotlib import colormaps
+
     if i < 10:
         return colormaps["tab10"](i)
     return colormaps["tab20"]((2 * (i - 10) + 1) % 20)
@@ -96,8 +98,10 @@ def _crossing_title(logs, names) -> str:
     t, z = logs["t"], np.abs(logs["e1"]) / logs["rho"]
     first = min(found, key=lambda c: c[1])
     joints = ", ".join(dict.fromkeys(names[i] for i, _, _ in found))
-    return (f"bound crossed (red) on {joints}: first at t = {t[first[1]]:.4g} s, {len(found)} crossing(s), "
-            f"max |z| {z.max():.6g}")
+    return (
+        f"bound crossed (red) on {joints}: first at t = {t[first[1]]:.4g} s, {len(found)} crossing(s), "
+        f"max |z| {z.max():.6g}"
+    )
 
 
 def _position_errors(scenario, logs):
@@ -115,9 +119,9 @@ def _position_errors(scenario, logs):
         ax.semilogy(t, logs["rho"][:, i], "k--", lw=0.7)
         ax.set_ylabel(f"|e1 {names[i]}|")
     marked = set()
-    for i, a, b in crossings(logs):   # each crossing's samples in red; a joint's first, a red line too
-        for ax, y in ((axes[i, 0], logs["e1"][a:b + 1, i]), (axes[i, 1], np.abs(logs["e1"][a:b + 1, i]))):
-            ax.plot(t[a:b + 1], y, "o", color="r", ms=3, zorder=5)
+    for i, a, b in crossings(logs):  # each crossing's samples in red; a joint's first, a red line too
+        for ax, y in ((axes[i, 0], logs["e1"][a : b + 1, i]), (axes[i, 1], np.abs(logs["e1"][a : b + 1, i]))):
+            ax.plot(t[a : b + 1], y, "o", color="r", ms=3, zorder=5)
             if i not in marked:
                 ax.axvline(t[a], color="r", lw=0.8, alpha=0.6)
         marked.add(i)
@@ -144,8 +148,17 @@ def _limit_lines(ax, y, limits) -> None:
         else:
             off.append(f"{v:.4g}")
     if off:
-        ax.text(0.99, 0.03, "limit " + ", ".join(off) + " (off scale)", transform=ax.transAxes, ha="right",
-                va="bottom", fontsize=6, color="r", bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1})
+        ax.text(
+            0.99,
+            0.03,
+            "limit " + ", ".join(off) + " (off scale)",
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=6,
+            color="r",
+            bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1},
+        )
 
 
 def _joint_motion(scenario, logs):
@@ -283,9 +296,16 @@ def _base_attitude(scenario, logs):
 
 #: each figure of a run and the function that draws it, in the order ``plot_run`` draws them
 #: (file ``<name>.png``)
-_DRAW = {"position_errors": _position_errors, "joint_motion": _joint_motion, "velocity_errors": _velocity_errors,
-         "torques": _torques, "controller_states": _controller_states, "base_drift": _base_drift,
-         "end_effector_path": _end_effector_path, "base_attitude": _base_attitude}
+_DRAW = {
+    "position_errors": _position_errors,
+    "joint_motion": _joint_motion,
+    "velocity_errors": _velocity_errors,
+    "torques": _torques,
+    "controller_states": _controller_states,
+    "base_drift": _base_drift,
+    "end_effector_path": _end_effector_path,
+    "base_attitude": _base_attitude,
+}
 #: the names of a run's figures (``plot_run``'s ``figures``)
 FIGURES = tuple(_DRAW)
 
@@ -299,9 +319,10 @@ def _state_outputs(scenario) -> list[str]:
     """The logged continuous states of the scenario's controller kind (its STATE_OUTPUTS:
     ĉm and Ω, ANFTSMC's ĉ, a user kind's own); none when the kind cannot be resolved."""
     from ffsm.systems.registry import resolve_kind
+
     try:
         return list(resolve_kind(scenario.controller.kind).cls.STATE_OUTPUTS)
-    except Exception:   # e.g. a user kind no longer importable: the other plots still come
+    except Exception:  # e.g. a user kind no longer importable: the other plots still come
         return []
 
 
@@ -309,12 +330,13 @@ def fixed_margins(fig, left=1.05, right=0.2, bottom=0.55, top=0.75, hspace=0.3, 
     """Margins in inches (titles and tick labels fit at the figure sizes used here): the
     tight_layout they replace measured ~45 % of the drawing time of the 7-row figures."""
     w, h = fig.get_figwidth(), fig.get_figheight()
-    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
-                        hspace=hspace, wspace=wspace)
+    fig.subplots_adjust(
+        left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h, hspace=hspace, wspace=wspace
+    )
 
 
 def _save(fig, path: Path) -> Path:
     longest = max((len(ax.get_ylabel()) for ax in fig.axes), default=0)
-    fixed_margins(fig, left=max(1.05, 0.3 + 0.075 * longest))   # room for long joint names
-    fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})   # zlib's fastest: ~4 % larger, ~10 % less time
+    fixed_margins(fig, left=max(1.05, 0.3 + 0.075 * longest))  # room for long joint names
+    fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})  # zlib's fastest: ~4 % larger, ~10 % less time
     return path

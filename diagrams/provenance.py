@@ -23,8 +23,7 @@ def git_commit():
     """HEAD of the checkout ffsm runs from (None for an installed copy outside git)."""
     here = Path(__file__).resolve().parent
     try:
-        out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True,
-                             timeout=5)
+        out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
     except (OSError, subprocess.SubprocessError):
         return None
     return out.stdout.strip() or None if out.returncode == 0 else None
@@ -33,12 +32,17 @@ def git_commit():
 @functools.lru_cache(maxsize=1)
 def versions() -> dict:
     """ffsm, git commit (when run from a checkout), drake and Python versions."""
-    return {"ffsm": _version("ffsm"), "git_commit": git_commit(), "drake": _version("drake"),
-            "python": platform.python_version()}
+    return {
+        "ffsm": _version("ffsm"),
+        "git_commit": git_commit(),
+        "drake": _version("drake"),
+        "python": platform.python_version(),
+    }
 
 
 def run_versions() -> dict:
     """``versions()`` and how the law ran (``law``: ``"numba <version>"`` compiled, ``"numpy"``
     not; ``ffsm.models.jit.MODE``): what a run's ``metrics.json`` records."""
     from ffsm.models.jit import MODE
+
     return {**versions(), "law": MODE}

@@ -35,14 +35,14 @@ import numpy as np
 
 from ffsm.diagrams.files import UMASK, check_writable
 from ffsm.diagrams.per_joint import is_paper_arm
-from ffsm.diagrams.yamlio import yaml_dump, yaml_load_typed
 from ffsm.diagrams.scenario import EndEffector, ModelConfig, load_raw
+from ffsm.diagrams.yamlio import yaml_dump, yaml_load_typed
 from ffsm.models.plant import MODEL_URL, PAPER_END_EFFECTOR
 from ffsm.models.robot import load_robot
 from ffsm.systems.params import ParameterError
 
 DEFAULT_FPS = 30.0
-MAX_PATH_POINTS = 4000   # the end-effector line: at most this many log samples (evenly strided)
+MAX_PATH_POINTS = 4000  # the end-effector line: at most this many log samples (evenly strided)
 
 
 def _load(run) -> tuple[dict, ModelConfig, str, Path | None]:
@@ -50,7 +50,7 @@ def _load(run) -> tuple[dict, ModelConfig, str, Path | None]:
     (field ``RUN_DIR``) for what cannot be replayed. Only the model block and the name are
     read from the folder's scenario.yaml (raw), so that a run replays even where its
     controller kind or trajectory file cannot be loaded any more."""
-    if not isinstance(run, (str, os.PathLike)):   # a RunResult (ffsm.diagrams.simulate)
+    if not isinstance(run, (str, os.PathLike)):  # a RunResult (ffsm.diagrams.simulate)
         if run.logs is None or "x" not in run.logs or len(run.logs.get("t", [])) < 1:
             raise ParameterError("RUN_DIR", "the run has no log of the plant state")
         return run.logs, run.scenario.model, run.scenario.name, run.out
@@ -58,14 +58,19 @@ def _load(run) -> tuple[dict, ModelConfig, str, Path | None]:
     if not folder.is_dir() or not (folder / "scenario.yaml").is_file() or not (folder / "metrics.json").is_file():
         raise ParameterError("RUN_DIR", "is not a run folder (it needs scenario.yaml and metrics.json)", str(run))
     if not (folder / "log.npz").is_file():
-        raise ParameterError("RUN_DIR", "has no log.npz (a sweep case run with --no-logs keeps metrics only)",
-                             str(run))
+        raise ParameterError("RUN_DIR", "has no log.npz (a sweep case run with --no-logs keeps metrics only)", str(run))
     try:
         logs = dict(np.load(folder / "log.npz"))
     except Exception as err:
         raise ParameterError("RUN_DIR", f"log.npz cannot be read ({type(err).__name__})", str(run)) from None
-    if "x" not in logs or "t" not in logs or logs["x"].ndim != 2 or logs["x"].shape[1] < 15 \
-            or (logs["x"].shape[1] - 13) % 2 or not len(logs["t"]):
+    if (
+        "x" not in logs
+        or "t" not in logs
+        or logs["x"].ndim != 2
+        or logs["x"].shape[1] < 15
+        or (logs["x"].shape[1] - 13) % 2
+        or not len(logs["t"])
+    ):
         raise ParameterError("RUN_DIR", "log.npz holds no plant state x (13 + 2n per sample)", str(run))
     raw = load_raw(folder / "scenario.yaml")
     model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
@@ -73,12 +78,16 @@ def _load(run) -> tuple[dict, ModelConfig, str, Path | None]:
     if not isinstance(url, str):
         raise ParameterError("model.url", "must be a string", url)
     packages = model.get("packages") or {}
-    effectors = [EndEffector(e.get("body", ""), list(e.get("point", [0.0, 0.0, 0.0])))
-                 for e in model.get("end_effectors") or [] if isinstance(e, dict)]
+    effectors = [
+        EndEffector(e.get("body", ""), list(e.get("point", [0.0, 0.0, 0.0])))
+        for e in model.get("end_effectors") or []
+        if isinstance(e, dict)
+    ]
     config = ModelConfig(url=url, packages=dict(packages), end_effectors=effectors)
-    if any(k in model for k in ("bus", "arms", "lock", "strict")):   # a composed robot, locked joints
-        typed = yaml_load_typed(schema=ModelConfig, data=yaml_dump({k: model[k] for k in ("bus", "arms", "lock",
-                                                                                       "strict") if k in model}))
+    if any(k in model for k in ("bus", "arms", "lock", "strict")):  # a composed robot, locked joints
+        typed = yaml_load_typed(
+            schema=ModelConfig, data=yaml_dump({k: model[k] for k in ("bus", "arms", "lock", "strict") if k in model})
+        )
         config.bus, config.arms, config.lock, config.strict = typed.bus, typed.arms, typed.lock, typed.strict
     return logs, config, str(raw.get("name", folder.name)), folder
 
@@ -94,8 +103,7 @@ def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
 
 
 def check_fps(fps) -> float:
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not math.isfinite(fps) \
-            or not 0.0 < fps <= 1000.0:
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not math.isfinite(fps) or not 0.0 < fps <= 1000.0:
         raise ParameterError("--fps", "must be a number in (0, 1000] (frames per simulated second)", fps)
     return float(fps)
 
@@ -105,6 +113,7 @@ def magnified_positions(q: np.ndarray, k: float) -> np.ndarray:
     displacement and rotation about the first sample magnified k times."""
     from pydrake.common.eigen_geometry import AngleAxis, Quaternion
     from pydrake.math import RotationMatrix
+
     if k == 1.0:
         return np.array(q, float)
     out = np.array(q, float)
@@ -151,14 +160,16 @@ def _diagram(model: ModelConfig, meshcat):
     instances, prefixes, _ = add_robot(plant, dc.replace(model.source(), strict=False))
     plant.Finalize()
     # long enough to reach out of the base body, whose centre starts at the World origin
-    AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6,
-                              radius=0.012)
+    AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6, radius=0.012)
     to_pose = builder.AddNamedSystem("positions_to_poses", MultibodyPositionToGeometryPose(plant))
     builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
     builder.ExportInput(to_pose.get_input_port(), "positions")
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
-    bodies = {prefixes[inst] + plant.get_body(b).name(): plant.get_body(b)
-              for inst in instances for b in plant.GetBodyIndices(inst)}   # by the robot's names
+    bodies = {
+        prefixes[inst] + plant.get_body(b).name(): plant.get_body(b)
+        for inst in instances
+        for b in plant.GetBodyIndices(inst)
+    }  # by the robot's names
     return builder.Build(), plant, bodies
 
 
@@ -173,8 +184,12 @@ def body_points(plant, bodies, q: np.ndarray, point=(0.0, 0.0, 0.0)) -> np.ndarr
 
 
 def check_base_scale(base_scale) -> float:
-    if isinstance(base_scale, bool) or not isinstance(base_scale, (int, float)) or not math.isfinite(base_scale) \
-            or base_scale < 1.0:
+    if (
+        isinstance(base_scale, bool)
+        or not isinstance(base_scale, (int, float))
+        or not math.isfinite(base_scale)
+        or base_scale < 1.0
+    ):
         raise ParameterError("--base-scale", "must be a number >= 1 (1: true scale)", base_scale)
     return float(base_scale)
 
@@ -190,14 +205,18 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
     robot = load_robot(source=model.source())
     t = np.asarray(logs["t"], float)
     if logs["x"].shape[1] != robot.nq + robot.nv:
-        raise ParameterError("RUN_DIR", f"log.npz's plant state has {logs['x'].shape[1]} entries per sample, but "
-                             f"the model {model.url} has {robot.nq + robot.nv}")
-    q = magnified_positions(np.asarray(logs["x"], float)[:, :robot.nq], float(base_scale))
+        raise ParameterError(
+            "RUN_DIR",
+            f"log.npz's plant state has {logs['x'].shape[1]} entries per sample, but "
+            f"the model {model.url} has {robot.nq + robot.nv}",
+        )
+    q = magnified_positions(np.asarray(logs["x"], float)[:, : robot.nq], float(base_scale))
     if meshcat is None:
         import logging
+
         drake_log = logging.getLogger("drake")
         level = drake_log.level
-        drake_log.setLevel(logging.WARNING)   # no "listening at" line for a file that needs no server
+        drake_log.setLevel(logging.WARNING)  # no "listening at" line for a file that needs no server
         try:
             meshcat = Meshcat()
         finally:
@@ -214,20 +233,24 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
             raise ParameterError("model.end_effectors", f"body {body!r} is not a body of the model", body)
         path = body_points(plant, [known[body]], q[idx], point)[:, 0]
         # the first one's name is the replay's since it had one end effector; the others numbered
-        meshcat.SetLine("/ffsm/end_effector_path" + ("" if k == 0 else f"_{k + 1}"), path.T, line_width=3.0,
-                        rgba=Rgba(0.9, 0.35, 0.05, 1.0) if k == 0 else Rgba(0.05, 0.45, 0.9, 1.0))
+        meshcat.SetLine(
+            "/ffsm/end_effector_path" + ("" if k == 0 else f"_{k + 1}"),
+            path.T,
+            line_width=3.0,
+            rgba=Rgba(0.9, 0.35, 0.05, 1.0) if k == 0 else Rgba(0.05, 0.45, 0.9, 1.0),
+        )
         paths.append(path)
     planned = np.asarray(logs["ee_planned"], float) if "ee_planned" in logs else np.zeros((len(t), 0))
-    for k in range(planned.shape[1] // 6):   # a task_space run: each path as planned (the base at true scale)
-        path = planned[idx, 6 * k:6 * k + 3]
+    for k in range(planned.shape[1] // 6):  # a task_space run: each path as planned (the base at true scale)
+        path = planned[idx, 6 * k : 6 * k + 3]
         meshcat.SetLine(f"/ffsm/planned_path_{k + 1}", path.T, line_width=2.0, rgba=Rgba(0.1, 0.7, 0.2, 1.0))
         paths.append(path)
     pts = np.vstack([body_points(plant, bodies, qf[:: max(1, len(qf) // 50)]).reshape(-1, 3), *paths])
     lo, hi = pts.min(0), pts.max(0)
     target = 0.5 * (lo + hi)
     radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.3)
-    direction = np.array([1.2, 1.0, 0.7]) / np.linalg.norm([1.2, 1.0, 0.7])   # x and y axes in view
-    meshcat.SetCameraPose(target + direction * (2.1 * radius + 0.8), target)   # the base body reaches ~0.75 m below B0
+    direction = np.array([1.2, 1.0, 0.7]) / np.linalg.norm([1.2, 1.0, 0.7])  # x and y axes in view
+    meshcat.SetCameraPose(target + direction * (2.1 * radius + 0.8), target)  # the base body reaches ~0.75 m below B0
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
     port = diagram.get_input_port(0)
     for k, qk in enumerate(qf):
@@ -238,18 +261,30 @@ def record(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, meshcat=No
         diagram.ForcedPublish(ctx)
     meshcat.StopRecording()
     meshcat.PublishRecording()
-    info = {"name": name, "frames": len(times), "t_start": float(t[0]), "t_end": float(t[-1]),
-            "base_scale": float(base_scale), "fps": fps, "end_effectors": effectors,
-            "planned_paths": planned.shape[1] // 6}
+    info = {
+        "name": name,
+        "frames": len(times),
+        "t_start": float(t[0]),
+        "t_end": float(t[-1]),
+        "base_scale": float(base_scale),
+        "fps": fps,
+        "end_effectors": effectors,
+        "planned_paths": planned.shape[1] // 6,
+    }
     return meshcat, info
 
 
 def title(info: dict) -> str:
     scale = info["base_scale"]
-    base = ("base at true scale" if scale == 1.0 else
-            f"base displacement and rotation magnified {scale:g}x about the start (joints true)")
-    return (f"ffsm replay: {info['name']}, {info['t_start']:.4g}-{info['t_end']:.4g} s, {info['frames']} frames at "
-            f"{info['fps']:g} fps; {base}")
+    base = (
+        "base at true scale"
+        if scale == 1.0
+        else f"base displacement and rotation magnified {scale:g}x about the start (joints true)"
+    )
+    return (
+        f"ffsm replay: {info['name']}, {info['t_start']:.4g}-{info['t_end']:.4g} s, {info['frames']} frames at "
+        f"{info['fps']:g} fps; {base}"
+    )
 
 
 def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0) -> Path:
@@ -274,7 +309,7 @@ def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base
         The file written.
     """
     fps, base_scale = check_fps(fps), check_base_scale(base_scale)
-    loaded = _load(run)   # bad input before anything is written
+    loaded = _load(run)  # bad input before anything is written
     folder = loaded[3]
     if out is None:
         if folder is None:
@@ -294,7 +329,7 @@ def replay(run, out: str | Path | None = None, *, fps: float = DEFAULT_FPS, base
     try:
         with os.fdopen(fd, "w") as f:
             f.write(html)
-        os.chmod(tmp, 0o666 & ~UMASK)   # mkstemp's 0600 otherwise
+        os.chmod(tmp, 0o666 & ~UMASK)  # mkstemp's 0600 otherwise
         os.replace(tmp, out)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -308,9 +343,10 @@ def serve(run, *, fps: float = DEFAULT_FPS, base_scale: float = 1.0, stream=None
     import time
 
     from pydrake.geometry import Meshcat
+
     stream = stream or sys.stdout
     fps, base_scale = check_fps(fps), check_base_scale(base_scale)
-    loaded = _load(run)   # bad input before a server starts
+    loaded = _load(run)  # bad input before a server starts
     meshcat, info = record(run, fps=fps, base_scale=base_scale, meshcat=Meshcat(), loaded=loaded)
     print(f"{title(info)}\nopen {meshcat.web_url()} (Ctrl-C to stop)", file=stream, flush=True)
     try:
@@ -328,9 +364,11 @@ def _release() -> None:
     thread: Drake's Meshcat aborts the process when it is destroyed on another thread, which
     is where a later garbage collection may run (e.g. a Dask client's thread)."""
     import gc
+
     gc.collect()
 
 
 def _escape(text: str) -> str:
     import html
+
     return html.escape(text, quote=False)

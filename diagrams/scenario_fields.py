@@ -14,13 +14,13 @@ import math
 import sys
 import tokenize
 import typing
-from functools import lru_cache
+from functools import cache
 
 from pydrake.systems.analysis import SimulatorConfig
 
 from ffsm.diagrams.markdown import row, table
 from ffsm.diagrams.scenario import Scenario
-from ffsm.systems.params import PER_JOINT
+from ffsm.systems.params import is_optional
 
 #: the meaning of Drake's SimulatorConfig fields (a Drake class: no comments of ours)
 SIMULATOR_CONFIG = {
@@ -34,10 +34,10 @@ SIMULATOR_CONFIG = {
 }
 
 
-@lru_cache(maxsize=None)
+@cache
 def _comments(cls) -> dict[str, str]:
-    """field name -> its comment: the trailing ``#`` comment of its line, else the comment
-    lines right above it, in the class body's source."""
+    """field name -> its comment: the trailing ``#`` comment of its statement's lines, else the
+    comment lines right above it, in the class body's source."""
     try:
         src = inspect.getsource(cls)
     except (OSError, TypeError):
@@ -55,7 +55,9 @@ def _comments(cls) -> dict[str, str]:
             continue
         head = stripped.split(":", 1)[0]
         if head.isidentifier() and ":" in stripped and not stripped.startswith(("def ", "class ", "@")):
-            trailing = [t.string for t in toks if t.type == tokenize.COMMENT and t.start[0] == i + 1]
+            # the statement may span lines (a formatted dc.field(...)): its comment is on any of them
+            end = next((t.start[0] for t in toks if t.type == tokenize.NEWLINE and t.start[0] >= i + 1), i + 1)
+            trailing = [t.string for t in toks if t.type == tokenize.COMMENT and i + 1 <= t.start[0] <= end]
             text = trailing[0].lstrip("#").strip() if trailing else " ".join(pending)
             out.setdefault(head, text)
         pending = []
@@ -64,7 +66,7 @@ def _comments(cls) -> dict[str, str]:
 
 def _type_name(t) -> str:
     origin = typing.get_origin(t)
-    if origin is typing.Union:
+    if is_optional(t):
         args = [a for a in typing.get_args(t) if a is not type(None)]
         return f"{_type_name(args[0])} or null" if len(args) == 1 else " | ".join(map(_type_name, args))
     if origin in (list, tuple):
@@ -97,9 +99,11 @@ def _value(v) -> str:
 
 
 #: what a per-joint field's short form is, by its form (``ffsm.diagrams.per_joint.expand``)
-SHORT_FORM = {"vector": "per joint (one number for every joint)",
-              "rows": "one row per joint (one row for every joint; one number is no row)",
-              "columns": "per joint in each position (one number for every joint)"}
+SHORT_FORM = {
+    "vector": "per joint (one number for every joint)",
+    "rows": "one row per joint (one row for every joint; one number is no row)",
+    "columns": "per joint in each position (one number for every joint)",
+}
 
 
 def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
@@ -110,8 +114,9 @@ def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
     out = []
     if isinstance(obj, SimulatorConfig):
         for f in obj.__fields__:
-            out.append((prefix + f.name, f.type.__name__, _value(getattr(obj, f.name)),
-                        SIMULATOR_CONFIG.get(f.name, "")))
+            out.append(
+                (prefix + f.name, f.type.__name__, _value(getattr(obj, f.name)), SIMULATOR_CONFIG.get(f.name, ""))
+            )
         return out
     hints = typing.get_type_hints(type(obj))
     notes = {}
@@ -128,7 +133,7 @@ def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
         item = (typing.get_args(hints.get(f.name)) or (None,))[0]
         if typing.get_origin(hints.get(f.name)) is list and dc.is_dataclass(item):
             out.append((key, f"list of {item.__name__}", _value(value), meaning))
-            out.extend(rows(item(), key + "[]."))   # the fields of each entry
+            out.extend(rows(item(), key + "[]."))  # the fields of each entry
             continue
         if f.metadata.get("per_joint"):
             meaning = (meaning + "; " if meaning else "") + SHORT_FORM[f.metadata["per_joint"]]
@@ -138,11 +143,16 @@ def rows(obj=None, prefix: str = "") -> list[tuple[str, str, str, str]]:
 
 #: The parameter dataclasses whose fields the API page lists (docs/reference/api.md), each with
 #: the same meanings as this page: ``field_list_rst`` from the same comments.
-PARAMETER_CLASSES = ("ffsm.systems.params.BoundParams", "ffsm.systems.params.SurfaceParams",
-                     "ffsm.systems.params.PPCParams", "ffsm.systems.params.DisturbanceParams",
-                     "ffsm.systems.params.ActuatorParams", "ffsm.systems.baselines.FTSMCParams",
-                     "ffsm.systems.baselines.ANFTSMCParams",
-                     "ffsm.systems.examples.computed_torque.ComputedTorqueParams")
+PARAMETER_CLASSES = (
+    "ffsm.systems.params.BoundParams",
+    "ffsm.systems.params.SurfaceParams",
+    "ffsm.systems.params.PPCParams",
+    "ffsm.systems.params.DisturbanceParams",
+    "ffsm.systems.params.ActuatorParams",
+    "ffsm.systems.baselines.FTSMCParams",
+    "ffsm.systems.baselines.ANFTSMCParams",
+    "ffsm.systems.examples.computed_torque.ComputedTorqueParams",
+)
 
 
 def _rst_inline(text: str) -> str:
@@ -162,27 +172,43 @@ def field_list_rst(cls) -> list[str]:
     """The reST lines of a table of ``cls``'s fields (field, type, default, meaning), the rows
     of ``rows(cls())``: what the Sphinx build appends to the class's docstring on the API page
     (docs/conf.py)."""
-    lines = ["", ".. list-table:: Fields (the scenario's dotted keys: *Scenario fields*)",
-             "   :header-rows: 1", "   :widths: 15 15 20 50", "",
-             "   * - field", "     - type", "     - default", "     - meaning"]
+    lines = [
+        "",
+        ".. list-table:: Fields (the scenario's dotted keys: *Scenario fields*)",
+        "   :header-rows: 1",
+        "   :widths: 15 15 20 50",
+        "",
+        "   * - field",
+        "     - type",
+        "     - default",
+        "     - meaning",
+    ]
     for key, typ, default, meaning in rows(cls()):
-        lines += [f"   * - ``{key}``", f"     - {_rst_inline(typ)}", f"     - ``{default}``",
-                  f"     - {_rst_inline(meaning) or '—'}"]
+        lines += [
+            f"   * - ``{key}``",
+            f"     - {_rst_inline(typ)}",
+            f"     - ``{default}``",
+            f"     - {_rst_inline(meaning) or '—'}",
+        ]
     return lines + [""]
 
 
 def markdown() -> str:
     """The page: one table per top-level block, every leaf field once."""
-    L = ["# Scenario fields", "",
-         "Every field of a scenario, with its default (the paper's) and meaning, generated from the dataclasses "
-         "(`python -m ffsm.diagrams.scenario_fields`; a test keeps this page equal to that output). A scenario "
-         "file sets any subset; `--set KEY=VALUE` overrides one by its dotted key. A per-joint field is a list of "
-         "n numbers (or n rows) for a model of n joints, or one number (one row) for every joint; the paper's "
-         "defaults apply to the paper's arm only (*Your own robot*). `actuators.u_max` may also be `model`: the "
-         "model file's effort limits.", ""]
+    L = [
+        "# Scenario fields",
+        "",
+        "Every field of a scenario, with its default (the paper's) and meaning, generated from the dataclasses "
+        "(`python -m ffsm.diagrams.scenario_fields`; a test keeps this page equal to that output). A scenario "
+        "file sets any subset; `--set KEY=VALUE` overrides one by its dotted key. A per-joint field is a list of "
+        "n numbers (or n rows) for a model of n joints, or one number (one row) for every joint; the paper's "
+        "defaults apply to the paper's arm only (*Your own robot*). `actuators.u_max` may also be `model`: the "
+        "model file's effort limits.",
+        "",
+    ]
     block = None
     every = rows()
-    every = [r for r in every if "." not in r[0]] + [r for r in every if "." in r[0]]   # top level first
+    every = [r for r in every if "." not in r[0]] + [r for r in every if "." in r[0]]  # top level first
     for key, typ, default, meaning in every:
         top = key.split(".")[0] if "." in key else "(top level)"
         if top != block:

@@ -18,8 +18,8 @@ import tempfile
 import threading
 import time
 import traceback
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, Optional
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
@@ -33,7 +33,6 @@ from ffsm.diagrams.replay import replay as write_replay
 from ffsm.diagrams.scenario import Scenario
 from ffsm.models.dynamics import all_finite
 from ffsm.models.jit import check_env
-from ffsm.models.plant import initial_state
 from ffsm.systems.task_space import plan_logs
 
 
@@ -41,12 +40,13 @@ from ffsm.systems.task_space import plan_logs
 class RunResult:
     """What ``simulate`` returns: the scenario, the logs, the metrics and the failure (None
     when the run reached its horizon), and the folder it was written to."""
+
     scenario: Scenario
-    logs: dict            # name -> time-major array; "t" is (N,)
+    logs: dict  # name -> time-major array; "t" is (N,)
     metrics: dict
-    failure: Optional[dict]   # None, or {"cause": ..., "t": ..., "last_state": [...]}
-    out: Optional[Path] = None
-    replay_error: Optional[str] = None   # why replay.html was not written, when it was asked for
+    failure: dict | None  # None, or {"cause": ..., "t": ..., "last_state": [...]}
+    out: Path | None = None
+    replay_error: str | None = None  # why replay.html was not written, when it was asked for
 
     @property
     def ok(self) -> bool:
@@ -83,7 +83,7 @@ class _Watch:
         self._guard = scenario.stall_guard
         self._window_t0 = float(scenario.simulator_config.start_time)
         self._initialize_call = True
-        self._contexts = None   # (root, plant context, controller context), found on the first call
+        self._contexts = None  # (root, plant context, controller context), found on the first call
         self._x_port = handles.plant.get_state_output_port()
         #: sampled: the values are checked in the sample's update (``check``), not per step
         self.at_samples = handles.controller.sampled is not None
@@ -97,12 +97,15 @@ class _Watch:
         else:
             self.steps += 1
         t = root.get_time()
-        if self.at_samples:   # the values are checked at each sample (check): here only the step's
+        if self.at_samples:  # the values are checked at each sample (check): here only the step's
             return self._step_checks(root, t)
         # one Simulator per _Watch (simulate()): the same root context at every step
         if self._contexts is None or self._contexts[0] is not root:
-            self._contexts = (root, self.h.plant.GetMyContextFromRoot(root),
-                              self.h.controller.GetMyContextFromRoot(root))
+            self._contexts = (
+                root,
+                self.h.plant.GetMyContextFromRoot(root),
+                self.h.controller.GetMyContextFromRoot(root),
+            )
         x = self._x_port.Eval(self._contexts[1])
         u_c, z, guarded = self.h.controller.monitor_values(self._contexts[2])
         cause = self.check(t, x, u_c, z, guarded)
@@ -117,8 +120,12 @@ class _Watch:
         if not all_finite(x):
             return self._fail("non-finite plant state (NaN or inf)", t, x)
         if guarded:
-            return self._fail("non-finite torque command u_c (NaN or inf) at an accepted "
-                              + ("sample" if self.at_samples else "step"), t, x)
+            return self._fail(
+                "non-finite torque command u_c (NaN or inf) at an accepted "
+                + ("sample" if self.at_samples else "step"),
+                t,
+                x,
+            )
         np.maximum(self.peak_abs_u_c, np.abs(u_c), out=self.peak_abs_u_c)
         mz = float(np.maximum.reduce(np.abs(z)))
         prior = self.max_abs_z
@@ -141,8 +148,12 @@ class _Watch:
             return self._terminate(root, "interrupted (SIGINT)", t)
         if self._guard.steps and self.steps and self.steps % self._guard.steps == 0:
             if t - self._window_t0 < self._guard.min_advance_s:
-                return self._terminate(root, f"integrator stalled: {self._guard.steps} steps advanced only "
-                                       f"{t - self._window_t0:.3g} s (stall_guard)", t)
+                return self._terminate(
+                    root,
+                    f"integrator stalled: {self._guard.steps} steps advanced only "
+                    f"{t - self._window_t0:.3g} s (stall_guard)",
+                    t,
+                )
             self._window_t0 = t
         if self.progress is not None:
             wall = time.perf_counter() - self.wall0
@@ -175,9 +186,15 @@ class _Watch:
         return cause
 
 
-
-def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
-             plots: bool = True, handle_sigint: bool = True, replay: bool = False) -> RunResult:
+def simulate(
+    scenario: Scenario,
+    out=None,
+    *,
+    progress: Callable | None = None,
+    plots: bool = True,
+    handle_sigint: bool = True,
+    replay: bool = False,
+) -> RunResult:
     """Runs ``scenario`` to its horizon, or to its failure (integrator failure, a non-finite
     value, the stall guard, ``on_bound_violation: stop``, Ctrl-C), keeping what it computed.
 
@@ -205,7 +222,7 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
         ``logs`` (name → time-major array), ``metrics`` (as ``metrics.json``), ``failure``
         (None, or when and why), ``ok``.
     """
-    check_env()   # a value of FFSM_JIT other than 0 and 1: bad input, not a silent default
+    check_env()  # a value of FFSM_JIT other than 0 and 1: bad input, not a silent default
     scenario.validate()
     if out is not None:
         check_writable(Path(out))
@@ -215,15 +232,17 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     root = simulator.get_mutable_context()
     plant_ctx = handles.plant.GetMyMutableContextFromRoot(root)
     handles.plant.SetPositionsAndVelocities(plant_ctx, scenario.initial_state())
-    plan = handles.plan   # a task_space path that cannot be followed: no closed loop, its plan is the result
+    plan = handles.plan  # a task_space path that cannot be followed: no closed loop, its plan is the result
     end = scenario.horizon if plan is None or plan.failure is None else float(scenario.simulator_config.start_time)
     watch = _Watch(diagram, handles, scenario, progress)
     simulator.set_monitor(watch)
 
     old_handler = None
     if handle_sigint and threading.current_thread() is threading.main_thread():
+
         def on_sigint(signum, frame):
             watch.interrupted = True
+
         old_handler = signal.signal(signal.SIGINT, on_sigint)
     wall0 = time.perf_counter()
     # Wild trial stages of an error-controlled integrator overflow; they are rejected by
@@ -238,10 +257,16 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     except Exception as err:  # integrator failure (minimum step, ...) or an error inside a system
         x = handles.plant.GetPositionsAndVelocities(handles.plant.GetMyContextFromRoot(root))
         text = str(err)
-        kind = ("integrator failed" if "step" in text.lower() else "simulation error") \
-            if isinstance(err, RuntimeError) else type(err).__name__
-        watch.failure = {"cause": f"{kind}: " + " ".join(text.split())[:300],
-                         "t": float(root.get_time()), "last_state": [float(v) for v in x]}
+        kind = (
+            ("integrator failed" if "step" in text.lower() else "simulation error")
+            if isinstance(err, RuntimeError)
+            else type(err).__name__
+        )
+        watch.failure = {
+            "cause": f"{kind}: " + " ".join(text.split())[:300],
+            "t": float(root.get_time()),
+            "last_state": [float(v) for v in x],
+        }
         inner = traceback.extract_tb(err.__traceback__)[-1:]
         if inner and Path(inner[0].filename).resolve() != Path(__file__).resolve():
             # raised in a system's Python (a controller's compute, ...): where, and the traceback
@@ -260,28 +285,36 @@ def simulate(scenario: Scenario, out=None, *, progress: Callable | None = None,
     logs = collect_logs(handles, root)
     if plan is not None:
         logs.update(plan_logs(plan, handles.plant, logs["t"], logs["x"]))
-        logs.update(plan_t=plan.t, plan_q=plan.q, plan_qdot=plan.qdot, plan_sigma_min=plan.sigma_min,
-                    plan_path_error=plan.path_error)
+        logs.update(
+            plan_t=plan.t,
+            plan_q=plan.q,
+            plan_qdot=plan.qdot,
+            plan_sigma_min=plan.sigma_min,
+            plan_path_error=plan.path_error,
+        )
     integ = simulator.get_integrator()
     sim_stats = {
         "integrator": scenario.simulator_config.integration_scheme,
         "accuracy": scenario.simulator_config.accuracy,
         "max_step_size": scenario.simulator_config.max_step_size,
         "steps": int(integ.get_num_steps_taken()),
-        "step_shrinkages": int(integ.get_num_step_shrinkages_from_error_control()
-                               + integ.get_num_step_shrinkages_from_substep_failures()),
+        "step_shrinkages": int(
+            integ.get_num_step_shrinkages_from_error_control() + integ.get_num_step_shrinkages_from_substep_failures()
+        ),
         "derivative_evaluations": int(integ.get_num_derivative_evaluations()),
         "law_evaluations": int(handles.controller.evaluations),
         "law_reused": int(handles.controller.reused),
         "guarded_law_evaluations": int(handles.controller.guarded),
         "sample_period_s": handles.controller.sample_period,
         "samples": int(handles.controller.samples) if handles.controller.sample_period else None,
-        "law_evaluations_per_sample": (handles.controller.evaluations / handles.controller.samples
-                                       if handles.controller.sample_period and handles.controller.samples else None),
+        "law_evaluations_per_sample": (
+            handles.controller.evaluations / handles.controller.samples
+            if handles.controller.sample_period and handles.controller.samples
+            else None
+        ),
         "adaptation": handles.controller.adaptation,
         "law_wall_s": float(handles.controller.law_wall_s) if handles.controller.sample_period else None,
-        "smallest_step_s": float(integ.get_smallest_adapted_step_size_taken())
-        if integ.get_num_steps_taken() else None,
+        "smallest_step_s": float(integ.get_smallest_adapted_step_size_taken()) if integ.get_num_steps_taken() else None,
         "largest_step_s": float(integ.get_largest_step_size_taken()) if integ.get_num_steps_taken() else None,
     }
     metrics = metrics_mod.compute(scenario, logs, handles.plant, watch, sim_stats, wall, handles.robot)
@@ -299,7 +332,7 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
-    os.chmod(tmp, 0o777 & ~UMASK)   # as a folder made by mkdir (mkdtemp's 0700 hid it from others)
+    os.chmod(tmp, 0o777 & ~UMASK)  # as a folder made by mkdir (mkdtemp's 0700 hid it from others)
     aside = None  # holder folder of the previous run while the new one is renamed in
     try:
         if log:  # a sweep with --no-logs keeps scenario and metrics only
@@ -332,8 +365,6 @@ def write_run(result: RunResult, out: Path, *, plots: bool = True, log: bool = T
     return out
 
 
-
-
 def restart_overrides(run_dir, t: float) -> dict:
     """Dotted overrides that restart a run from its logged state at the log sample nearest
     ``t``: start time, plant state and (proposed controller) ĉm and Ω. The integrator's own
@@ -357,9 +388,13 @@ def restart_overrides(run_dir, t: float) -> dict:
     n = (len(x) - 13) // 2
     nq = 7 + n
     x[0:4] /= np.linalg.norm(x[0:4])
-    out = {"simulator_config.start_time": float(logs["t"][i]),
-           "initial.base_pose": x[0:7].tolist(), "initial.q": x[7:nq].tolist(),
-           "initial.base_velocity": x[nq:nq + 6].tolist(), "initial.v": x[nq + 6:].tolist()}
+    out = {
+        "simulator_config.start_time": float(logs["t"][i]),
+        "initial.base_pose": x[0:7].tolist(),
+        "initial.q": x[7:nq].tolist(),
+        "initial.base_velocity": x[nq : nq + 6].tolist(),
+        "initial.v": x[nq + 6 :].tolist(),
+    }
     if "chat" in logs:
         out["controller.proposed.chat_init"] = np.maximum(logs["chat"][i], 0.0).tolist()
         out["controller.proposed.Omega_init"] = logs["Omega"][i].tolist()

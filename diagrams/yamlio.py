@@ -42,6 +42,7 @@ FAST = bool(getattr(yaml, "__with_libyaml__", False))
 
 
 if FAST:
+
     class _Loader(yaml.CSafeLoader):
         """CSafeLoader with pydrake's handling of tags (``_SchemaLoader``)."""
 
@@ -67,7 +68,8 @@ if FAST:
         def _represent_undefined(self, data):
             if getattr(type(data), "__module__", "").startswith("pydrake"):
                 raise yaml.representer.RepresenterError(
-                    "yaml_dump does not operate on pydrake objects; use yaml_dump_typed instead", data)
+                    "yaml_dump does not operate on pydrake objects; use yaml_dump_typed instead", data
+                )
             return self.represent_undefined(data)
 
         def _represent_explicit(self, data):
@@ -128,7 +130,7 @@ def yaml_load(*, data=None, filename=None, private: bool = False):
     result = yaml.load(data, Loader=_Loader)
     if not private and isinstance(result, dict):
         for key in list(result):
-            if key.startswith("_"):   # a key that is no string raises, as in pydrake
+            if key.startswith("_"):  # a key that is no string raises, as in pydrake
                 del result[key]
     return result
 
@@ -136,8 +138,13 @@ def yaml_load(*, data=None, filename=None, private: bool = False):
 #: pydrake's typed merge of parsed YAML into a dataclass, and the options of pydrake's
 #: ``yaml_load_typed`` defaults (private to pydrake: without them, ``yaml_load_typed`` is pydrake's own)
 _merge = getattr(drake_yaml, "_merge_yaml_dict_into_target", None)
-_OPTIONS = drake_yaml._LoadYamlOptions(allow_yaml_with_no_schema=False, allow_schema_with_no_yaml=True,
-                                       retain_map_defaults=True) if hasattr(drake_yaml, "_LoadYamlOptions") else None
+_OPTIONS = (
+    drake_yaml._LoadYamlOptions(
+        allow_yaml_with_no_schema=False, allow_schema_with_no_yaml=True, retain_map_defaults=True
+    )
+    if hasattr(drake_yaml, "_LoadYamlOptions")
+    else None
+)
 
 
 def yaml_load_typed(*, schema=None, data: str, defaults=None):
@@ -158,7 +165,7 @@ def yaml_load_typed(*, schema=None, data: str, defaults=None):
 
 def yaml_dump(data) -> str:
     """``pydrake.common.yaml.yaml_dump(data)``: plain dicts, lists and scalars as YAML text."""
-    if FAST and isinstance(data, (dict, list)) and _emitters_agree(data):   # a root scalar ends with '...'
+    if FAST and isinstance(data, (dict, list)) and _emitters_agree(data):  # a root scalar ends with '...'
         try:
             return yaml.dump(data, Dumper=_Dumper, default_flow_style=None)
         except _Explicit:

@@ -10,11 +10,11 @@ release = _version("ffsm")
 version = ".".join(release.split(".")[:2])
 
 extensions = [
-    "myst_nb",                  # Markdown pages (MyST) and the MyST-notebook tutorials
+    "myst_nb",  # Markdown pages (MyST) and the MyST-notebook tutorials
     "sphinx.ext.autodoc",
-    "sphinx.ext.napoleon",      # Parameters/Returns sections in the docstrings
+    "sphinx.ext.napoleon",  # Parameters/Returns sections in the docstrings
     "sphinx.ext.mathjax",
-    "sphinxarg.ext",            # the CLI reference from the argparse parser
+    "sphinxarg.ext",  # the CLI reference from the argparse parser
 ]
 source_suffix = {".md": "myst-nb", ".rst": "restructuredtext"}
 exclude_patterns = ["_build", "**/.ipynb_checkpoints", "performance-rule.md"]
@@ -43,6 +43,7 @@ def _field_table(app, what, name, obj, options, lines):
     """Each shipped parameter dataclass's fields with their meanings, from the comments the
     scenario-fields page is generated from (ffsm.diagrams.scenario_fields.field_list_rst)."""
     from ffsm.diagrams.scenario_fields import PARAMETER_CLASSES, field_list_rst
+
     if what == "class" and f"{obj.__module__}.{obj.__qualname__}" in PARAMETER_CLASSES:
         lines.extend(field_list_rst(obj))
 

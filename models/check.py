@@ -67,29 +67,61 @@ def random_state(robot: RobotModel, rng, *, rates: bool = True) -> np.ndarray:
     x[:4] = quat / np.linalg.norm(quat)
     x[4:7] = rng.normal(size=3)
     span = np.array([math.pi if u == "rad" else 0.3 for u in robot.units])
-    x[7:7 + n] = rng.uniform(-1.0, 1.0, n) * span
+    x[7 : 7 + n] = rng.uniform(-1.0, 1.0, n) * span
     if rates:
-        x[robot.nq:robot.nq + 3] = 0.3 * rng.normal(size=3)
-        x[robot.nq + 3:robot.nq + 6] = 0.5 * rng.normal(size=3)
-        x[robot.nq + 6:] = rng.normal(size=n)
+        x[robot.nq : robot.nq + 3] = 0.3 * rng.normal(size=3)
+        x[robot.nq + 3 : robot.nq + 6] = 0.5 * rng.normal(size=3)
+        x[robot.nq + 6 :] = rng.normal(size=n)
     return x
 
 
 def describe(robot: RobotModel) -> dict:
     source = robot.source
     return {
-        "url": robot.url, "base": robot.base, "n": robot.n, "added_actuators": robot.added_actuators,
-        **({"bus": source.bus.name, "arms": [{"url": a.url, "xyz": list(a.xyz), "rpy": list(a.rpy),
-                                              "prefix": a.prefix} for a in source.arms]} if robot.composed else {}),
+        "url": robot.url,
+        "base": robot.base,
+        "n": robot.n,
+        "added_actuators": robot.added_actuators,
+        **(
+            {
+                "bus": source.bus.name,
+                "arms": [
+                    {"url": a.url, "xyz": list(a.xyz), "rpy": list(a.rpy), "prefix": a.prefix} for a in source.arms
+                ],
+            }
+            if robot.composed
+            else {}
+        ),
         "strict": bool(source.strict) if source is not None else True,
         "lock": dict(source.lock) if source is not None else {},
-        "joints": [{"name": j.name, "type": j.type, "axis": list(j.axis), "parent": j.parent, "child": j.child,
-                    "actuator": j.actuator, "units": j.units, "damping": j.damping,
-                    "reflected_inertia": j.reflected_inertia, **limits(j)} for j in robot.joints],
-        "bodies": [{"name": b.name, "mass": b.mass, "com": list(b.com), "inertia": [list(r) for r in b.inertia],
-                    "principal_moments": sorted(np.linalg.eigvalsh(np.array(b.inertia)).tolist()),
-                    "welded": b.welded} for b in robot.bodies],
-        "end_of_arms": list(robot.leaves), "state_layout": robot.state_layout(),
+        "joints": [
+            {
+                "name": j.name,
+                "type": j.type,
+                "axis": list(j.axis),
+                "parent": j.parent,
+                "child": j.child,
+                "actuator": j.actuator,
+                "units": j.units,
+                "damping": j.damping,
+                "reflected_inertia": j.reflected_inertia,
+                **limits(j),
+            }
+            for j in robot.joints
+        ],
+        "bodies": [
+            {
+                "name": b.name,
+                "mass": b.mass,
+                "com": list(b.com),
+                "inertia": [list(r) for r in b.inertia],
+                "principal_moments": sorted(np.linalg.eigvalsh(np.array(b.inertia)).tolist()),
+                "welded": b.welded,
+            }
+            for b in robot.bodies
+        ],
+        "end_of_arms": list(robot.leaves),
+        "state_layout": robot.state_layout(),
         "model_report": robot.report,
     }
 
@@ -97,23 +129,34 @@ def describe(robot: RobotModel) -> dict:
 def limits(joint) -> dict:
     """A joint's limits from the file (``ffsm.models.limits``), null where there is none
     (JSON has no inf): position and velocity [lower, upper], effort (N·m, N)."""
+
     def finite(v):
         return float(v) if math.isfinite(v) else None
-    return {"position_limits": [finite(v) for v in joint.position_limits],
-            "velocity_limits": [finite(v) for v in joint.velocity_limits],
-            "effort_limit": finite(joint.effort_limit)}
+
+    return {
+        "position_limits": [finite(v) for v in joint.position_limits],
+        "velocity_limits": [finite(v) for v in joint.velocity_limits],
+        "effort_limit": finite(joint.effort_limit),
+    }
 
 
 def _limits_text(j: dict) -> str:
     """'position [-1, 1] rad, velocity [-3, 3] rad/s, effort 12 N·m', 'none' for an absent one."""
+
     def pair(p, units):
         if p[0] is None and p[1] is None:
             return "none"
-        return "[" + ", ".join("-inf" if v is None and k == 0 else "inf" if v is None else f"{v:.6g}"
-                               for k, v in enumerate(p)) + f"] {units}"
+        return (
+            "["
+            + ", ".join("-inf" if v is None and k == 0 else "inf" if v is None else f"{v:.6g}" for k, v in enumerate(p))
+            + f"] {units}"
+        )
+
     effort = "none" if j["effort_limit"] is None else f"{j['effort_limit']:.6g} {'N·m' if j['units'] == 'rad' else 'N'}"
-    return (f"position {pair(j['position_limits'], j['units'])}, velocity "
-            f"{pair(j['velocity_limits'], j['units'] + '/s')}, effort {effort}")
+    return (
+        f"position {pair(j['position_limits'], j['units'])}, velocity "
+        f"{pair(j['velocity_limits'], j['units'] + '/s')}, effort {effort}"
+    )
 
 
 def check_spd(plant, robot, rng, samples: int) -> dict:
@@ -126,18 +169,33 @@ def check_spd(plant, robot, rng, samples: int) -> dict:
         ev = np.linalg.eigvalsh(0.5 * (H + H.T))
         worst = min(worst, float(ev.min() / ev.max()) if ev.max() > 0 else -math.inf)
     ok = asym < 1e-12 and worst > SPD_RTOL
-    return {"status": "pass" if ok else "fail", "samples": samples, "min_eigenvalue_ratio": worst,
-            "max_asymmetry": asym, "tolerance": SPD_RTOL,
-            **({} if ok else {"why": "H* is singular or indefinite at a configuration (a body with no inertia "
-                              "about its own joint axis?)"})}
+    return {
+        "status": "pass" if ok else "fail",
+        "samples": samples,
+        "min_eigenvalue_ratio": worst,
+        "max_asymmetry": asym,
+        "tolerance": SPD_RTOL,
+        **(
+            {}
+            if ok
+            else {
+                "why": "H* is singular or indefinite at a configuration (a body with no inertia "
+                "about its own joint axis?)"
+            }
+        ),
+    }
 
 
 def _pin_file(path, free_flyer: bool):
     import pinocchio as pin
+
     suffix = path.suffix.lower()
     if suffix == ".urdf":
-        return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer()) if free_flyer else \
-            pin.buildModelFromUrdf(str(path))
+        return (
+            pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+            if free_flyer
+            else pin.buildModelFromUrdf(str(path))
+        )
     if suffix in (".xml", ".mjcf"):
         return pin.buildModelFromMJCF(str(path))
     return None
@@ -165,16 +223,20 @@ def _pin_composed(robot: RobotModel, plant):
     model = pin.Model()
     root = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "bus_root")
     M = bus.spatial_inertia()
-    model.appendBodyToJoint(root, pin.Inertia(M.get_mass(), np.zeros(3), M.CalcRotationalInertia().CopyToFullMatrix3()),
-                            pin.SE3.Identity())
+    model.appendBodyToJoint(
+        root, pin.Inertia(M.get_mass(), np.zeros(3), M.CalcRotationalInertia().CopyToFullMatrix3()), pin.SE3.Identity()
+    )
     frame = model.addBodyFrame(bus.name, root, pin.SE3.Identity(), 0)
     for arm in source.arms:
         path = model_file(arm.url, source.packages)
         arm_model = _pin_file(path, False) if path is not None and path.is_file() else None
         if arm_model is None:
             return None, f"Pinocchio reads URDF and MJCF arms, not {arm.url}"
-        mount = next(plant.get_joint(i) for i in plant.GetJointIndices()
-                     if plant.get_joint(i).name() == f"{arm.prefix}mount" and plant.get_joint(i).num_velocities() == 0)
+        mount = next(
+            plant.get_joint(i)
+            for i in plant.GetJointIndices()
+            if plant.get_joint(i).name() == f"{arm.prefix}mount" and plant.get_joint(i).num_velocities() == 0
+        )
         arm_root = mount.child_body().name()
         data = arm_model.createData()
         pin.framesForwardKinematics(arm_model, data, pin.neutral(arm_model))
@@ -185,9 +247,9 @@ def _pin_composed(robot: RobotModel, plant):
         aMb = pin.SE3(X.rotation().matrix(), X.translation()) * oMr.inverse()
         arm_model = _pin_prefixed(arm_model, arm.prefix)
         model = pin.appendModel(model, arm_model, frame, aMb)
-        for j in range(1, arm_model.njoints):   # appendModel leaves the armature out
+        for j in range(1, arm_model.njoints):  # appendModel leaves the armature out
             a, b = arm_model.joints[j], model.joints[model.getJointId(arm_model.names[j])]
-            model.armature[b.idx_v:b.idx_v + b.nv] = arm_model.armature[a.idx_v:a.idx_v + a.nv]
+            model.armature[b.idx_v : b.idx_v + b.nv] = arm_model.armature[a.idx_v : a.idx_v + a.nv]
     return model, None
 
 
@@ -217,7 +279,7 @@ def _pinocchio_model(robot: RobotModel, plant=None):
         q_ref = pin.neutral(model)
         for name, value in lock.items():
             j = model.joints[model.getJointId(name)]
-            q_ref[j.idx_q:j.idx_q + j.nq] = value if j.nq == 1 else (math.cos(value), math.sin(value))
+            q_ref[j.idx_q : j.idx_q + j.nq] = value if j.nq == 1 else (math.cos(value), math.sin(value))
         model = pin.buildReducedModel(model, [model.getJointId(name) for name in lock], q_ref)
     model.gravity.linear = np.zeros(3)
     return model, None
@@ -234,20 +296,25 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
     if model is None:
         return {"status": "skipped", "why": why}
     import pinocchio as pin
+
     data = model.createData()
-    order = []   # Pinocchio's velocity index of each of Drake's joints, by name
+    order = []  # Pinocchio's velocity index of each of Drake's joints, by name
     for name in robot.joint_names:
         if not model.existJointName(name):
             return {"status": "fail", "why": f"Pinocchio has no joint {name!r}"}
         order.append(model.joints[model.getJointId(name)].idx_v)
-    continuous = sum(model.joints[model.getJointId(name)].nq == 2 for name in robot.joint_names)   # (cos, sin)
+    continuous = sum(model.joints[model.getJointId(name)].nq == 2 for name in robot.joint_names)  # (cos, sin)
     if model.nq != robot.nq + continuous or model.nv != robot.nv:
-        return {"status": "fail", "why": f"Pinocchio reads nq = {model.nq}, nv = {model.nv}; Drake {robot.nq}, "
-                f"{robot.nv}" + (f" ({continuous} continuous joints: 2 entries each in Pinocchio)" if continuous
-                                 else "")}
+        return {
+            "status": "fail",
+            "why": f"Pinocchio reads nq = {model.nq}, nv = {model.nv}; Drake {robot.nq}, "
+            f"{robot.nv}" + (f" ({continuous} continuous joints: 2 entries each in Pinocchio)" if continuous else ""),
+        }
     order = np.array(order)
-    qslots = [(model.joints[model.getJointId(name)].idx_q, model.joints[model.getJointId(name)].nq)
-              for name in robot.joint_names]   # a continuous joint is (cos, sin) in Pinocchio
+    qslots = [
+        (model.joints[model.getJointId(name)].idx_q, model.joints[model.getJointId(name)].nq)
+        for name in robot.joint_names
+    ]  # a continuous joint is (cos, sin) in Pinocchio
     armature = np.asarray(model.armature)[order]
     damping = np.asarray(model.damping)
     ctx = plant.CreateDefaultContext()
@@ -262,25 +329,31 @@ def check_pinocchio(plant, robot, rng, samples: int, accelerations: bool = True)
         qp = np.zeros(model.nq)
         qp[:3], qp[3:6], qp[6] = x[4:7], x[1:4], x[0]
         for (iq, k), value in zip(qslots, x[7:nq]):
-            qp[iq:iq + k] = value if k == 1 else (math.cos(value), math.sin(value))
+            qp[iq : iq + k] = value if k == 1 else (math.cos(value), math.sin(value))
         vp = np.zeros(model.nv)
-        vp[:3], vp[3:6] = R.T @ x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]   # base velocity in its own frame
-        vp[order] = x[nq + 6:]
+        vp[:3], vp[3:6] = R.T @ x[nq + 3 : nq + 6], R.T @ x[nq : nq + 3]  # base velocity in its own frame
+        vp[order] = x[nq + 6 :]
         M = pin.crba(model, data, qp)
         M = np.triu(M) + np.triu(M, 1).T
         Mb, Mbm = M[:6, :6], M[:6][:, order]
         Hp = M[np.ix_(order, order)] - Mbm.T @ np.linalg.solve(Mb, Mbm)
         u = np.zeros(model.nv)
         u[order] = tau
-        a = pin.aba(model, data, qp, vp, u - damping * vp)[order]   # viscous damping: a force -D v
+        a = pin.aba(model, data, qp, vp, u - damping * vp)[order]  # viscous damping: a force -D v
         worst_H = max(worst_H, float(np.abs(H - Hp).max() / np.abs(Hp).max()))
         if accelerations:
             qdd = np.linalg.solve(H, tau - c)
             worst_a = max(worst_a, float(np.abs(qdd - a).max() / max(np.abs(a).max(), 1e-12)))
     ok = worst_H < PIN_RTOL and (worst_a < PIN_RTOL if accelerations else True)
-    return {"status": "pass" if ok else "fail", "samples": samples, "max_rel_diff_H_star": worst_H,
-            "max_rel_diff_joint_accelerations": worst_a if accelerations else None, "tolerance": PIN_RTOL,
-            "armature": armature.tolist(), "damping": damping[order].tolist()}
+    return {
+        "status": "pass" if ok else "fail",
+        "samples": samples,
+        "max_rel_diff_H_star": worst_H,
+        "max_rel_diff_joint_accelerations": worst_a if accelerations else None,
+        "tolerance": PIN_RTOL,
+        "armature": armature.tolist(),
+        "damping": damping[order].tolist(),
+    }
 
 
 def _momenta(plant, ctx, bodies):
@@ -294,8 +367,11 @@ def _momenta(plant, ctx, bodies):
         m = M.get_mass()
         com = X.multiply(M.get_com())
         v_com = V.translational() + np.cross(V.rotational(), com - X.translation())
-        I_W = X.rotation().matrix() @ M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3() \
+        I_W = (
+            X.rotation().matrix()
+            @ M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
             @ X.rotation().matrix().T
+        )
         lin_scale += m * np.linalg.norm(v_com)
         ang_scale += np.linalg.norm(np.cross(com - p_c, m * v_com)) + np.linalg.norm(I_W @ V.rotational())
     return h.rotational(), h.translational(), ang_scale, lin_scale
@@ -305,14 +381,15 @@ def check_momentum(plant, robot, rng) -> dict:
     from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 
     sim = Simulator(plant)
-    ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", accuracy=MOMENTUM_ACCURACY,
-                                         max_step_size=0.01), sim)
+    ApplySimulatorConfig(
+        SimulatorConfig(integration_scheme="runge_kutta3", accuracy=MOMENTUM_ACCURACY, max_step_size=0.01), sim
+    )
     ctx = sim.get_mutable_context()
     x0 = random_state(robot, rng, rates=False)
     x0[4:7] = 0.0
     plant.SetPositionsAndVelocities(ctx, x0)
     H, _ = reduced_dynamics(plant, ctx)
-    tau = rng.uniform(-1.0, 1.0, robot.n) * np.diag(H)    # about 1 rad/s² (m/s²) per joint
+    tau = rng.uniform(-1.0, 1.0, robot.n) * np.diag(H)  # about 1 rad/s² (m/s²) per joint
     plant.get_actuation_input_port().FixValue(ctx, robot.actuation_from_joints() @ tau)
     bodies = [robot.body(plant, b.name) for b in robot.bodies]
     L0, P0, _, _ = _momenta(plant, ctx, bodies)
@@ -322,12 +399,21 @@ def check_momentum(plant, robot, rng) -> dict:
         L, P, a, s = _momenta(plant, ctx, bodies)
         dL, dP = max(dL, float(np.linalg.norm(L - L0))), max(dP, float(np.linalg.norm(P - P0)))
         ang, lin = max(ang, a), max(lin, s)
-    moved = float(np.abs(plant.GetPositions(ctx)[7:] - x0[7:robot.nq]).max())
+    moved = float(np.abs(plant.GetPositions(ctx)[7:] - x0[7 : robot.nq]).max())
     rel_L, rel_P = dL / ang if ang > 0 else math.inf, dP / lin if lin > 0 else math.inf
     ok = rel_L < MOMENTUM_RTOL and rel_P < MOMENTUM_RTOL
-    return {"status": "pass" if ok else "fail", "integrator": "runge_kutta3", "accuracy": MOMENTUM_ACCURACY,
-            "horizon_s": MOMENTUM_T, "joint_motion": moved, "angular_drift": dL, "linear_drift": dP,
-            "angular_drift_rel": rel_L, "linear_drift_rel": rel_P, "tolerance": MOMENTUM_RTOL}
+    return {
+        "status": "pass" if ok else "fail",
+        "integrator": "runge_kutta3",
+        "accuracy": MOMENTUM_ACCURACY,
+        "horizon_s": MOMENTUM_T,
+        "joint_motion": moved,
+        "angular_drift": dL,
+        "linear_drift": dP,
+        "angular_drift_rel": rel_L,
+        "linear_drift_rel": rel_P,
+        "tolerance": MOMENTUM_RTOL,
+    }
 
 
 def check_geometry(robot: RobotModel) -> dict:
@@ -347,8 +433,11 @@ def check_geometry(robot: RobotModel) -> dict:
         return {"status": "fail", "why": why}
     inspector = scene_graph.model_inspector()
     shapes = [inspector.GetShape(g) for g in inspector.GetAllGeometryIds()]
-    return {"status": "pass", "geometries": len(shapes),
-            "meshes": sum(type(s).__name__ in ("Mesh", "Convex") for s in shapes)}
+    return {
+        "status": "pass",
+        "geometries": len(shapes),
+        "meshes": sum(type(s).__name__ in ("Mesh", "Convex") for s in shapes),
+    }
 
 
 def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, source=None) -> dict:
@@ -384,17 +473,18 @@ def check_model(url: str = "", packages=(), *, samples: int = 5, seed: int = 0, 
     plant, robot = build_plant(url, packages, source=source)
     rng = np.random.default_rng(seed)
     checks = {}
-    for name, fn in (("geometry", lambda: check_geometry(robot)),
-                     ("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
-                     ("pinocchio", lambda: check_pinocchio(plant, robot, rng, samples,
-                                                           checks["H_star_spd"]["status"] == "pass")),
-                     ("momentum", lambda: check_momentum(plant, robot, rng))):
+    for name, fn in (
+        ("geometry", lambda: check_geometry(robot)),
+        ("H_star_spd", lambda: check_spd(plant, robot, rng, samples)),
+        ("pinocchio", lambda: check_pinocchio(plant, robot, rng, samples, checks["H_star_spd"]["status"] == "pass")),
+        ("momentum", lambda: check_momentum(plant, robot, rng)),
+    ):
         if name == "momentum" and checks["H_star_spd"]["status"] == "fail":
             checks[name] = {"status": "skipped", "why": "H* is singular: no forward dynamics to integrate"}
             continue
         try:
             checks[name] = fn()
-        except RuntimeError as err:   # e.g. Drake's articulated-body algorithm refusing a singular model
+        except RuntimeError as err:  # e.g. Drake's articulated-body algorithm refusing a singular model
             checks[name] = {"status": "fail", "why": " ".join(str(err).split())}
     status = "fail" if any(c["status"] == "fail" for c in checks.values()) else "pass"
     return {"status": status, "model": describe(robot), "checks": checks}
@@ -416,32 +506,45 @@ def format_model_report(model_report: dict, *, strict: bool = False) -> list[str
 def format_report(report: dict) -> str:
     """The report as the lines ``ffsm check-model`` prints."""
     m = report["model"]
-    what = f"model {m['url']}" if "arms" not in m else \
-        f"spacecraft: bus {m['bus']}, arms " + ", ".join(f"{a['url']} (prefix {a['prefix']!r})" for a in m["arms"])
-    L = [f"{what}: base {m['base']}, n = {m['n']} joints"
-         + (" (no actuators declared: one added per joint, in joint order)" if m["added_actuators"] else "")]
+    what = (
+        f"model {m['url']}"
+        if "arms" not in m
+        else f"spacecraft: bus {m['bus']}, arms " + ", ".join(f"{a['url']} (prefix {a['prefix']!r})" for a in m["arms"])
+    )
+    L = [
+        f"{what}: base {m['base']}, n = {m['n']} joints"
+        + (" (no actuators declared: one added per joint, in joint order)" if m["added_actuators"] else "")
+    ]
     for j in m["joints"]:
         extra = "".join(f", {k} {j[k]:g}" for k in ("damping", "reflected_inertia") if j.get(k))
-        L.append(f"  joint {j['name']}: {j['type']} about {j['axis']} ({j['units']}), {j['parent']} -> {j['child']}, "
-                 f"actuator {j['actuator']}{extra}; limits: {_limits_text(j)}")
+        L.append(
+            f"  joint {j['name']}: {j['type']} about {j['axis']} ({j['units']}), {j['parent']} -> {j['child']}, "
+            f"actuator {j['actuator']}{extra}; limits: {_limits_text(j)}"
+        )
     for b in m["bodies"]:
         pm = ", ".join(f"{v:.4g}" for v in b["principal_moments"])
-        L.append(f"  body {b['name']}: {b['mass']:.6g} kg, centre of mass {[round(v, 6) for v in b['com']]} m, "
-                 f"principal moments {pm} kg m^2" + (" (welded)" if b["welded"] else ""))
-    L.append(f"  masses > 0 (welded bodies may be massless) and inertias valid (triangle inequality): pass")
+        L.append(
+            f"  body {b['name']}: {b['mass']:.6g} kg, centre of mass {[round(v, 6) for v in b['com']]} m, "
+            f"principal moments {pm} kg m^2" + (" (welded)" if b["welded"] else "")
+        )
+    L.append("  masses > 0 (welded bodies may be massless) and inertias valid (triangle inequality): pass")
     L.append(f"  state: {m['state_layout']}")
     L.extend(format_model_report(m.get("model_report") or {}, strict=m.get("strict", False)))
     c = report["checks"]
     g = c.get("geometry")
     if g is not None:
-        L.append(f"geometry (every mesh resolves, as the replay draws it): {g['status']} "
-                 + (f"({g['why']})" if "why" in g else f"({g['geometries']} geometries, {g['meshes']} meshes)"))
+        L.append(
+            f"geometry (every mesh resolves, as the replay draws it): {g['status']} "
+            + (f"({g['why']})" if "why" in g else f"({g['geometries']} geometries, {g['meshes']} meshes)")
+        )
     s = c["H_star_spd"]
     if "samples" not in s:
         s = {**s, "samples": 0, "min_eigenvalue_ratio": float("nan"), "tolerance": SPD_RTOL}
-    L.append(f"H* symmetric positive definite at {s['samples']} random configurations: {s['status']} "
-             f"(smallest eigenvalue / largest {s['min_eigenvalue_ratio']:.3g}, tolerance {s['tolerance']:g})"
-             + (f"; {s['why']}" if "why" in s else ""))
+    L.append(
+        f"H* symmetric positive definite at {s['samples']} random configurations: {s['status']} "
+        f"(smallest eigenvalue / largest {s['min_eigenvalue_ratio']:.3g}, tolerance {s['tolerance']:g})"
+        + (f"; {s['why']}" if "why" in s else "")
+    )
     p = c["pinocchio"]
     if p["status"] == "skipped":
         L.append(f"H*, c* against Pinocchio: skipped ({p['why']})")
@@ -450,18 +553,23 @@ def format_report(report: dict) -> str:
     else:
         acc = p["max_rel_diff_joint_accelerations"]
         acc = "not compared (H* singular)" if acc is None else f"{acc:.2g}"
-        physics = [f"{k} {v}" for k, v in (("armature", p.get("armature")), ("damping", p.get("damping")))
-                   if v and any(v)]
-        L.append(f"H*, c* against Pinocchio at {p['samples']} random states: {p['status']} (largest relative "
-                 f"difference: H* {p['max_rel_diff_H_star']:.2g}, joint accelerations {acc}; tolerance "
-                 f"{p['tolerance']:g})" + (f"; with Pinocchio's {', '.join(physics)}" if physics else ""))
+        physics = [
+            f"{k} {v}" for k, v in (("armature", p.get("armature")), ("damping", p.get("damping"))) if v and any(v)
+        ]
+        L.append(
+            f"H*, c* against Pinocchio at {p['samples']} random states: {p['status']} (largest relative "
+            f"difference: H* {p['max_rel_diff_H_star']:.2g}, joint accelerations {acc}; tolerance "
+            f"{p['tolerance']:g})" + (f"; with Pinocchio's {', '.join(physics)}" if physics else "")
+        )
     q = c["momentum"]
     if "why" in q:
         L.append(f"momentum under random joint torques: {q['status']} ({q['why']})")
         L.append(f"check-model: {report['status']}")
         return "\n".join(L)
-    L.append(f"momentum over {q['horizon_s']:g} s under random joint torques ({q['integrator']}, accuracy "
-             f"{q['accuracy']:g}; joints moved up to {q['joint_motion']:.3g}): {q['status']} (relative drift: "
-             f"linear {q['linear_drift_rel']:.2g}, angular {q['angular_drift_rel']:.2g}; tolerance {q['tolerance']:g})")
+    L.append(
+        f"momentum over {q['horizon_s']:g} s under random joint torques ({q['integrator']}, accuracy "
+        f"{q['accuracy']:g}; joints moved up to {q['joint_motion']:.3g}): {q['status']} (relative drift: "
+        f"linear {q['linear_drift_rel']:.2g}, angular {q['angular_drift_rel']:.2g}; tolerance {q['tolerance']:g})"
+    )
     L.append(f"check-model: {report['status']}")
     return "\n".join(L)

@@ -17,9 +17,9 @@ import dataclasses as dc
 import math
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.geometry import Box
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
-from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.multibody.tree import FixedOffsetFrame, RotationalInertia, SpatialInertia, WeldJoint
 
 from ffsm.models.errors import ParameterError
@@ -32,6 +32,7 @@ class BusSpec:
     """The bus: ``mass`` (kg) and either ``inertia`` (kg m², about its centre of mass, in its
     frame: 3 principal moments or [ixx, iyy, izz, ixy, ixz, iyz]) or ``size`` (a box of
     uniform density, m); ``visual_size`` (m) is the box the replay draws (default ``size``)."""
+
     name: str = "bus"
     mass: float = 0.0
     inertia: tuple = ()
@@ -47,17 +48,23 @@ class BusSpec:
             if len(I) == 3:
                 I += [0.0, 0.0, 0.0]
             if len(I) != 6:
-                raise ParameterError(f"{field}.inertia", "must be 3 principal moments or [ixx, iyy, izz, ixy, ixz, "
-                                     "iyz] (kg m^2)", list(self.inertia))
+                raise ParameterError(
+                    f"{field}.inertia",
+                    "must be 3 principal moments or [ixx, iyy, izz, ixy, ixz, iyz] (kg m^2)",
+                    list(self.inertia),
+                )
             inertia = RotationalInertia(*I)
         elif len(self.size) == 3 and all(v > 0 for v in self.size):
             a, b, c = map(float, self.size)
             m = float(self.mass)
             inertia = RotationalInertia(m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12)
         else:
-            raise ParameterError(field, "needs an inertia (3 or 6 numbers, kg m^2) or a size (a box of 3 positive "
-                                 "lengths, m, of uniform density)", {"inertia": list(self.inertia),
-                                                                   "size": list(self.size)})
+            raise ParameterError(
+                field,
+                "needs an inertia (3 or 6 numbers, kg m^2) or a size (a box of 3 positive "
+                "lengths, m, of uniform density)",
+                {"inertia": list(self.inertia), "size": list(self.size)},
+            )
         if not inertia.CouldBePhysicallyValid():
             raise ParameterError(f"{field}.inertia", "violates the triangle inequality", list(self.inertia))
         return SpatialInertia.MakeFromCentralInertia(float(self.mass), np.zeros(3), inertia)
@@ -67,6 +74,7 @@ class BusSpec:
 class ArmSpec:
     """One arm: its file, where its root sits on the bus (``xyz`` m, ``rpy`` rad, in the bus's
     frame) and the prefix of its joint and body names."""
+
     url: str
     xyz: tuple = (0.0, 0.0, 0.0)
     rpy: tuple = (0.0, 0.0, 0.0)
@@ -105,9 +113,13 @@ def mount_arm(plant, instances, bus_body, arm: ArmSpec, field: str, report) -> N
     if to_world:
         joint = to_world[0]
         if joint.num_velocities() > 0:
-            raise ParameterError(field, f"joint {joint.name()!r} ({joint.type_name()}) joins "
-                                 f"{joint.child_body().name()!r} to the world: a mounted arm is fixed-base (welded "
-                                 "to the world) or has a free root", arm.url)
+            raise ParameterError(
+                field,
+                f"joint {joint.name()!r} ({joint.type_name()}) joins "
+                f"{joint.child_body().name()!r} to the world: a mounted arm is fixed-base (welded "
+                "to the world) or has a free root",
+                arm.url,
+            )
         root = joint.child_body()
         report.drop("welds to the world (replaced by the mount)", f"{arm.prefix}{joint.name()}")
         plant.RemoveJoint(joint)
@@ -115,8 +127,9 @@ def mount_arm(plant, instances, bus_body, arm: ArmSpec, field: str, report) -> N
         inboard = {j.child_body().index() for j in joints}
         roots = [plant.get_body(b) for i in instances for b in plant.GetBodyIndices(i) if b not in inboard]
         if len(roots) != 1:
-            raise ParameterError(field, f"has {len(roots)} root bodies ({', '.join(b.name() for b in roots)}): an "
-                                 "arm has one", arm.url)
+            raise ParameterError(
+                field, f"has {len(roots)} root bodies ({', '.join(b.name() for b in roots)}): an arm has one", arm.url
+            )
         root = roots[0]
     frame = plant.AddFrame(FixedOffsetFrame(f"{arm.prefix}mount", bus_body.body_frame(), _pose(arm, field)))
     plant.AddJoint(WeldJoint(f"{arm.prefix}mount", frame, root.body_frame(), RigidTransform()))
@@ -133,13 +146,17 @@ def lock_joints(plant, joints: dict, lock: dict, report) -> None:
     that position; its actuator, if any, is removed."""
     unknown = [name for name in lock if name not in joints]
     if unknown:
-        raise ParameterError("model.lock", f"must name movable joints of the robot: {', '.join(sorted(joints))}",
-                             unknown[0] if len(unknown) == 1 else unknown)
+        raise ParameterError(
+            "model.lock",
+            f"must name movable joints of the robot: {', '.join(sorted(joints))}",
+            unknown[0] if len(unknown) == 1 else unknown,
+        )
     for name, value in lock.items():
         joint = joints[name]
         if joint.type_name() not in ("revolute", "prismatic"):
-            raise ParameterError(f"model.lock.{name}", f"locks revolute and prismatic joints (this one is a "
-                                 f"{joint.type_name()} joint)")
+            raise ParameterError(
+                f"model.lock.{name}", f"locks revolute and prismatic joints (this one is a {joint.type_name()} joint)"
+            )
         if not (isinstance(value, (int, float)) and math.isfinite(value)):
             raise ParameterError(f"model.lock.{name}", "must be a finite position (rad or m)", value)
         for a in list(plant.GetJointActuatorIndices()):

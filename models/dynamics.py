@@ -46,7 +46,7 @@ def damping_vector(plant: MultibodyPlant) -> np.ndarray | None:
     for i in plant.GetJointIndices():
         j = plant.get_joint(i)
         if j.num_velocities():
-            d[j.velocity_start():j.velocity_start() + j.num_velocities()] = j.default_damping_vector()
+            d[j.velocity_start() : j.velocity_start() + j.num_velocities()] = j.default_damping_vector()
     return d if d.any() else None
 
 
@@ -91,7 +91,7 @@ class ReducedDynamics:
         self.plant.SetPositionsAndVelocities(self.context, x)
         bias = self.plant.CalcBiasTerm(self.context)
         if self._damping is not None:
-            bias = bias + self._damping * x[self.plant.num_positions():]
+            bias = bias + self._damping * x[self.plant.num_positions() :]
         return schur_complement(self.plant.CalcMassMatrix(self.context), bias)
 
 

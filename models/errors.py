@@ -21,5 +21,3 @@ class ParameterError(ValueError):
 def _short(value) -> str:
     text = repr(value.tolist() if isinstance(value, np.ndarray) else value)
     return text if len(text) <= 80 else text[:77] + "..."
-
-

@@ -36,8 +36,14 @@ def point_jacobian(plant, context, body, point=(0.0, 0.0, 0.0)) -> np.ndarray:
     """J = [J_b J_m] (6 × (6 + n)): the spatial velocity of the point ``point`` (m, body frame)
     of ``body`` in World, angular rows first, with respect to v (Drake's
     ``CalcJacobianSpatialVelocity``)."""
-    return plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kV, _frame(plant, body),
-                                             np.asarray(point, float), plant.world_frame(), plant.world_frame())
+    return plant.CalcJacobianSpatialVelocity(
+        context,
+        JacobianWrtVariable.kV,
+        _frame(plant, body),
+        np.asarray(point, float),
+        plant.world_frame(),
+        plant.world_frame(),
+    )
 
 
 def base_response(plant, context) -> np.ndarray:

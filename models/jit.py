@@ -42,9 +42,15 @@ from ffsm.models.errors import ParameterError
 #: the values of ``FFSM_JIT`` (unset: "1")
 JIT_VALUES = {"0": "the kernels run as numpy", "1": "the kernels are compiled when numba is installed"}
 _ENV = os.environ.get("FFSM_JIT", "1")
-ENV_ERROR = None if _ENV in JIT_VALUES else ParameterError(
-    "FFSM_JIT", "must be 0 (the law as numpy) or 1 (compiled when numba is installed), or unset (the same as 1)",
-    _ENV)
+ENV_ERROR = (
+    None
+    if _ENV in JIT_VALUES
+    else ParameterError(
+        "FFSM_JIT",
+        "must be 0 (the law as numpy) or 1 (compiled when numba is installed), or unset (the same as 1)",
+        _ENV,
+    )
+)
 
 
 def check_env() -> None:
@@ -57,6 +63,7 @@ try:
     if _ENV != "1":
         raise ImportError(f"FFSM_JIT={_ENV}")
     import numba
+
     ENABLED = not numba.config.DISABLE_JIT
 except ImportError:
     numba = None
@@ -86,6 +93,7 @@ def _tolerant(dispatcher):
             save(sig, data)
         except OSError as err:
             _warn_once(f"numba cache not writable ({err}); compiling in memory")
+
     cache.save_overload = save_overload
     return dispatcher
 
@@ -97,7 +105,7 @@ def kernel(fn):
     opts = dict(error_model="numpy", fastmath=False)
     try:
         return _tolerant(numba.njit(cache=True, **opts)(fn))
-    except RuntimeError as err:   # no writable cache folder for this source file
+    except RuntimeError as err:  # no writable cache folder for this source file
         _warn_once(f"numba cache not available ({' '.join(str(err).split())[:160]}); compiling in memory")
         return numba.njit(cache=False, **opts)(fn)
 
@@ -106,6 +114,7 @@ _primitive = kernel
 
 
 if ENABLED:
+
     @_primitive
     def vmax(x):
         """max of x, NaN if any entry is NaN (numpy's ``np.maximum.reduce``)."""
@@ -267,7 +276,7 @@ else:
     def padded(v, n):
         """The vector v followed by zeros, n entries in all."""
         out = np.zeros(n)
-        out[:v.shape[0]] = v
+        out[: v.shape[0]] = v
         return out
 
     def matvec(A, x):

@@ -29,12 +29,16 @@ from ffsm.models.errors import ParameterError
 def joint_limits(joint, effort: float = math.inf) -> tuple[tuple, tuple, float]:
     """(position (lower, upper), velocity (lower, upper), effort) of a one-degree-of-freedom
     Drake joint; ``effort`` is its actuator's (N·m, N), inf or ≤ 0 meaning none."""
+
     def pair(lo, hi):
         return float(lo[0]), float(hi[0])
+
     effort = float(effort)
-    return (pair(joint.position_lower_limits(), joint.position_upper_limits()),
-            pair(joint.velocity_lower_limits(), joint.velocity_upper_limits()),
-            effort if math.isfinite(effort) and effort > 0 else math.inf)
+    return (
+        pair(joint.position_lower_limits(), joint.position_upper_limits()),
+        pair(joint.velocity_lower_limits(), joint.velocity_upper_limits()),
+        effort if math.isfinite(effort) and effort > 0 else math.inf,
+    )
 
 
 def urdf_effort_limits(path: Path | None) -> dict[str, float]:
@@ -64,8 +68,14 @@ def model_effort_limits(robot, field: str = "actuators.u_max") -> list[float]:
     none = [j.name for j in robot.joints if not (math.isfinite(j.effort_limit) and j.effort_limit > 0)]
     if none:
         many = len(none) > 1
-        raise ParameterError(field, "model: takes the file's effort limits, but joint" + ("s " if many else " ")
-                             + ", ".join(repr(j) for j in none) + " of the model " + ("have" if many else "has")
-                             + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
-                             "as numbers (N·m, N; one per joint, or one for every joint)")
+        raise ParameterError(
+            field,
+            "model: takes the file's effort limits, but joint"
+            + ("s " if many else " ")
+            + ", ".join(repr(j) for j in none)
+            + " of the model "
+            + ("have" if many else "has")
+            + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
+            "as numbers (N·m, N; one per joint, or one for every joint)",
+        )
     return [float(j.effort_limit) for j in robot.joints]

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-_MESHES: list = []   # the process's folder of converted meshes (removed at exit)
+_MESHES: list = []  # the process's folder of converted meshes (removed at exit)
 
 
 def stl_as_obj(path: Path) -> Path | None:
@@ -31,17 +31,23 @@ def stl_as_obj(path: Path) -> Path | None:
     if out.is_file():
         return out
     count = struct.unpack("<I", data[80:84])[0] if len(data) >= 84 else -1
-    if len(data) == 84 + 50 * count:   # binary: 80-byte header, count, 50 bytes per triangle
-        rows = np.frombuffer(data, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]),
-                             count=count, offset=84)
+    if len(data) == 84 + 50 * count:  # binary: 80-byte header, count, 50 bytes per triangle
+        rows = np.frombuffer(
+            data, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), count=count, offset=84
+        )
         corners = rows["v"].reshape(-1, 3).astype(float)
     else:
         try:
             words = data.decode("ascii").split()
         except UnicodeDecodeError:
             return None
-        corners = np.array([[float(words[i + 1]), float(words[i + 2]), float(words[i + 3])]
-                            for i, w in enumerate(words) if w == "vertex"]).reshape(-1, 3)
+        corners = np.array(
+            [
+                [float(words[i + 1]), float(words[i + 2]), float(words[i + 3])]
+                for i, w in enumerate(words)
+                if w == "vertex"
+            ]
+        ).reshape(-1, 3)
     if len(corners) == 0 or len(corners) % 3:
         return None
     vertices, index = np.unique(corners, axis=0, return_inverse=True)

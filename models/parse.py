@@ -33,20 +33,51 @@ from ffsm.models.meshes import stl_as_obj
 ET.register_namespace("drake", "http://drake.mit.edu")
 
 #: the headings of dropped elements, in the order the report lists them
-DROPPED = ("collision geometry", "safety controllers", "calibrations", "zero joint friction",
-           "transmission hardware details", "Gazebo extensions", "MJCF simulator options", "lights", "cameras",
-           "sites", "keyframes", "sensors", "contact settings", "meshes Drake's MJCF parser cannot read",
-           "world geometry", "textures", "mimic joints (held by model.lock)",
-           "equality constraints (their joints held by model.lock)", "tendons (their joints held by model.lock)",
-           "actuators of held joints",
-           "welds to the world (replaced by the mount)", "other elements")
+DROPPED = (
+    "collision geometry",
+    "safety controllers",
+    "calibrations",
+    "zero joint friction",
+    "transmission hardware details",
+    "Gazebo extensions",
+    "MJCF simulator options",
+    "lights",
+    "cameras",
+    "sites",
+    "keyframes",
+    "sensors",
+    "contact settings",
+    "meshes Drake's MJCF parser cannot read",
+    "world geometry",
+    "textures",
+    "mimic joints (held by model.lock)",
+    "equality constraints (their joints held by model.lock)",
+    "tendons (their joints held by model.lock)",
+    "actuators of held joints",
+    "welds to the world (replaced by the mount)",
+    "other elements",
+)
 #: the headings of modelled elements
-MODELLED = ("joint damping", "armature (reflected rotor inertia)", "servo actuators as torque actuators",
-            "actuators added by ffsm", "locked joints", "STL meshes read as OBJ")
+MODELLED = (
+    "joint damping",
+    "armature (reflected rotor inertia)",
+    "servo actuators as torque actuators",
+    "actuators added by ffsm",
+    "locked joints",
+    "STL meshes read as OBJ",
+)
 
-MJCF_DROP = {"option": "MJCF simulator options", "size": "MJCF simulator options", "visual": "other elements",
-             "statistic": "other elements", "keyframe": "keyframes", "sensor": "sensors",
-             "contact": "contact settings", "custom": "other elements", "extension": "other elements"}
+MJCF_DROP = {
+    "option": "MJCF simulator options",
+    "size": "MJCF simulator options",
+    "visual": "other elements",
+    "statistic": "other elements",
+    "keyframe": "keyframes",
+    "sensor": "sensors",
+    "contact": "contact settings",
+    "custom": "other elements",
+    "extension": "other elements",
+}
 MJCF_SERVOS = ("general", "position", "velocity", "intvelocity")
 MJCF_REFUSED_ACTUATORS = ("damper", "cylinder", "muscle", "adhesion", "plugin")
 MJCF_MESH_FORMATS = (".obj",)
@@ -56,6 +87,7 @@ MJCF_MESH_FORMATS = (".obj",)
 class ModelReport:
     """What the pre-pass did with a model's elements: ``dropped`` and ``modelled`` map a
     heading to its entries, ``refused`` lists the problems (a model with any is refused)."""
+
     dropped: dict = dc.field(default_factory=dict)
     modelled: dict = dc.field(default_factory=dict)
     refused: list = dc.field(default_factory=list)
@@ -69,7 +101,7 @@ class ModelReport:
     def entries(self) -> int:
         return sum(map(len, self.dropped.values())) + sum(map(len, self.modelled.values())) + len(self.refused)
 
-    def merge(self, other: "ModelReport") -> None:
+    def merge(self, other: ModelReport) -> None:
         for k, v in other.dropped.items():
             self.dropped.setdefault(k, []).extend(v)
         for k, v in other.modelled.items():
@@ -78,8 +110,10 @@ class ModelReport:
 
     def as_dict(self) -> dict:
         order = {h: i for i, h in enumerate(DROPPED + MODELLED)}
+
         def ordered(d):
             return {k: list(d[k]) for k in sorted(d, key=lambda k: order.get(k, len(order)))}
+
         return {"dropped": ordered(self.dropped), "modelled": ordered(self.modelled), "refused": list(self.refused)}
 
     def raise_refused(self, field: str, url: str) -> None:
@@ -120,7 +154,7 @@ class _Cleaner:
     def __init__(self, workdir: Path, locked, report: ModelReport):
         self.workdir, self.locked, self.report = workdir, set(locked), report
         self.count = 0
-        self.origin = {}       # cleaned copy -> (the file, whether the pre-pass changed it)
+        self.origin = {}  # cleaned copy -> (the file, whether the pre-pass changed it)
 
     def out_path(self, path: Path) -> Path:
         self.count += 1
@@ -128,16 +162,16 @@ class _Cleaner:
 
     # ------------------------------------------------------------------ files
     def clean(self, path: Path, prefix: str = "", included: bool = False) -> Path:
-        try:   # comments kept, so that the copy's line numbers are the file's where nothing was removed
+        try:  # comments kept, so that the copy's line numbers are the file's where nothing was removed
             tree = ET.parse(path, ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
         except (ET.ParseError, OSError):
-            return path          # Drake's parser says what is wrong with it
+            return path  # Drake's parser says what is wrong with it
         root = tree.getroot()
         handler = {"robot": self.urdf, "sdf": self.sdf, "mujoco": self.mjcf}.get(root.tag)
         if handler is None:
             return path
         before = self.report.entries()
-        if included and root.tag == "robot":   # the including model welds it: its own weld to the world goes
+        if included and root.tag == "robot":  # the including model welds it: its own weld to the world goes
             self.unweld_urdf(root, prefix)
         handler(root, path.parent, prefix, path)
         out = self.out_path(path)
@@ -153,8 +187,10 @@ class _Cleaner:
             parent = joint.find("parent")
             if parent is not None and parent.get("link") == "world":
                 if joint.get("type") != "fixed":
-                    self.report.refused.append(f"joint {prefix + joint.get('name', '')!r} ({joint.get('type')}) "
-                                               "joins the arm to the world: an included arm is fixed-base")
+                    self.report.refused.append(
+                        f"joint {prefix + joint.get('name', '')!r} ({joint.get('type')}) "
+                        "joins the arm to the world: an included arm is fixed-base"
+                    )
                     continue
                 self.report.drop("welds to the world (replaced by the mount)", prefix + joint.get("name", ""))
                 root.remove(joint)
@@ -168,15 +204,22 @@ class _Cleaner:
             if child.tag == "gazebo":
                 r.drop("Gazebo extensions", prefix + (child.get("reference") or root.get("name", "robot")))
                 root.remove(child)
-            elif isinstance(child.tag, str) and child.tag not in ("link", "joint", "transmission", "material") \
-                    and not child.tag.startswith("{"):
+            elif (
+                isinstance(child.tag, str)
+                and child.tag not in ("link", "joint", "transmission", "material")
+                and not child.tag.startswith("{")
+            ):
                 r.drop("other elements", f"<{child.tag}> in {path.name}")
                 root.remove(child)
         for link in root.iter("link"):
             for col in link.findall("collision"):
                 mesh = col.find("geometry/mesh")
-                r.drop("collision geometry", prefix + link.get("name", "") + (
-                    f" (mesh {Path(mesh.get('filename', '')).name})" if mesh is not None else ""))
+                r.drop(
+                    "collision geometry",
+                    prefix
+                    + link.get("name", "")
+                    + (f" (mesh {Path(mesh.get('filename', '')).name})" if mesh is not None else ""),
+                )
                 link.remove(col)
             for mesh in link.iter("mesh"):
                 mesh.set("filename", _absolute(mesh.get("filename", ""), folder))
@@ -191,14 +234,18 @@ class _Cleaner:
                 if "friction" in dyn.attrib:
                     friction = _num(dyn.get("friction"))
                     if friction != 0.0:
-                        r.refused.append(f"joint {name!r} has Coulomb friction {friction:g} (the continuous plant "
-                                         "models no friction: set it to 0 in a copy of the file, or model.strict)")
+                        r.refused.append(
+                            f"joint {name!r} has Coulomb friction {friction:g} (the continuous plant "
+                            "models no friction: set it to 0 in a copy of the file, or model.strict)"
+                        )
                     else:
                         r.drop("zero joint friction", name)
                     del dyn.attrib["friction"]
                 if _num(dyn.get("damping")) != 0.0:
-                    r.model("joint damping", f"{name}: {_num(dyn.get('damping')):g} "
-                            + _units(joint.get("type") == "prismatic")[0])
+                    r.model(
+                        "joint damping",
+                        f"{name}: {_num(dyn.get('damping')):g} " + _units(joint.get("type") == "prismatic")[0],
+                    )
             mimic = joint.find("mimic")
             if mimic is not None:
                 leader = prefix + mimic.get("joint", "")
@@ -206,15 +253,21 @@ class _Cleaner:
                     r.drop("mimic joints (held by model.lock)", f"{name} (mimics {leader})")
                     joint.remove(mimic)
                 else:
-                    r.refused.append(f"joint {name!r} mimics {leader!r}: the continuous plant cannot couple joints; "
-                                     f"hold it still with model.lock: {{{name}: <position>}}")
+                    r.refused.append(
+                        f"joint {name!r} mimics {leader!r}: the continuous plant cannot couple joints; "
+                        f"hold it still with model.lock: {{{name}: <position>}}"
+                    )
         for tr in root.iter("transmission"):
-            details = []   # what Drake would warn about or ignore and a reader might take as modelled
+            details = []  # what Drake would warn about or ignore and a reader might take as modelled
             for el in list(tr.iter()):
                 for sub in list(el):
                     text = (sub.text or "").strip()
-                    if sub.tag == "mechanicalReduction" and _num(text, 1.0) != 1.0 or \
-                            sub.tag == "hardwareInterface" and "Effort" not in text:
+                    if (
+                        sub.tag == "mechanicalReduction"
+                        and _num(text, 1.0) != 1.0
+                        or sub.tag == "hardwareInterface"
+                        and "Effort" not in text
+                    ):
                         details.append(f"{sub.tag} {text}")
                         el.remove(sub)
             if details:
@@ -225,8 +278,12 @@ class _Cleaner:
         r = self.report
         for parent in list(root.iter()):
             for child in list(parent):
-                kind = {"collision": "collision geometry", "light": "lights", "sensor": "sensors",
-                        "plugin": "other elements"}.get(child.tag)
+                kind = {
+                    "collision": "collision geometry",
+                    "light": "lights",
+                    "sensor": "sensors",
+                    "plugin": "other elements",
+                }.get(child.tag)
                 if kind is not None:
                     r.drop(kind, prefix + f"{parent.get('name', parent.tag)}: {child.get('name', child.tag)}")
                     parent.remove(child)
@@ -242,21 +299,29 @@ class _Cleaner:
                     if el is None:
                         continue
                     if _num(el.text) != 0.0:
-                        r.refused.append(f"joint {name!r} has {what} {_num(el.text):g} (not modelled by ffsm's "
-                                         "continuous plant)")
+                        r.refused.append(
+                            f"joint {name!r} has {what} {_num(el.text):g} (not modelled by ffsm's continuous plant)"
+                        )
                     elif tag == "friction":
                         r.drop("zero joint friction", name)
                     dyn.remove(el)
                 if _num(dyn.findtext("damping")) != 0.0:
-                    r.model("joint damping", f"{name}: {_num(dyn.findtext('damping')):g} "
-                            + _units(joint.get("type") == "prismatic")[0])
+                    r.model(
+                        "joint damping",
+                        f"{name}: {_num(dyn.findtext('damping')):g} " + _units(joint.get("type") == "prismatic")[0],
+                    )
         for inc in root.iter("include"):
             uri = inc.find("uri")
             if uri is None or not uri.text:
                 continue
             ref = uri.text.strip()
-            local = Path(ref[len("file://"):]) if ref.startswith("file://") else \
-                None if "://" in ref else Path(_absolute(ref, folder))
+            local = (
+                Path(ref[len("file://") :])
+                if ref.startswith("file://")
+                else None
+                if "://" in ref
+                else Path(_absolute(ref, folder))
+            )
             if local is None or not local.is_file():
                 continue
             name = inc.findtext("name") or ""
@@ -289,13 +354,15 @@ class _Cleaner:
         for parent in list(root.iter()):
             for child in list(parent):
                 kind = {"light": "lights", "camera": "cameras", "site": "sites"}.get(child.tag)
-                if kind is not None and parent.tag != "default":   # defaults: _strip_default
+                if kind is not None and parent.tag != "default":  # defaults: _strip_default
                     where = parent.get("name", parent.tag)
                     r.drop(kind, prefix + (child.get("name") or f"unnamed {child.tag} in {where}"))
                     parent.remove(child)
         for attach in root.iter("attach"):
-            r.refused.append(f"<attach model={attach.get('model')!r}>: Drake's MJCF parser does not read it (the "
-                             "attached model would be lost); mount the arm with model.arms instead")
+            r.refused.append(
+                f"<attach model={attach.get('model')!r}>: Drake's MJCF parser does not read it (the "
+                "attached model would be lost); mount the arm with model.arms instead"
+            )
         # assets: meshes Drake cannot read, textures
         dropped_meshes = set()
         asset = root.find("asset")
@@ -324,8 +391,10 @@ class _Cleaner:
             for geom in list(parent.findall("geom")):
                 if geom.get("mesh") in dropped_meshes:
                     if parent.tag == "body" and parent.find("inertial") is None:
-                        r.refused.append(f"body {prefix + parent.get('name', '')!r} takes its inertia from a mesh "
-                                         "Drake's MJCF parser cannot read (give it an <inertial>)")
+                        r.refused.append(
+                            f"body {prefix + parent.get('name', '')!r} takes its inertia from a mesh "
+                            "Drake's MJCF parser cannot read (give it an <inertial>)"
+                        )
                     parent.remove(geom)
         if world is not None:
             for geom in list(world.findall("geom")):
@@ -339,19 +408,23 @@ class _Cleaner:
                 joints[joint.get("name") or ""] = joint
                 a = defaults.attrs(joint, "joint")
                 if _num(a.get("frictionloss")) != 0.0:
-                    r.refused.append(f"joint {name!r} has frictionloss {_num(a.get('frictionloss')):g} (the "
-                                     "continuous plant models no friction)")
+                    r.refused.append(
+                        f"joint {name!r} has frictionloss {_num(a.get('frictionloss')):g} (the "
+                        "continuous plant models no friction)"
+                    )
                 elif "frictionloss" in a:
                     r.drop("zero joint friction", name)
                 if _num(a.get("stiffness")) != 0.0:
-                    r.refused.append(f"joint {name!r} has a spring (stiffness {_num(a.get('stiffness')):g}), not "
-                                     "modelled by ffsm")
+                    r.refused.append(
+                        f"joint {name!r} has a spring (stiffness {_num(a.get('stiffness')):g}), not modelled by ffsm"
+                    )
                 slide = a.get("type") == "slide"
                 if _num(a.get("damping")) != 0.0:
                     r.model("joint damping", f"{name}: {_num(a.get('damping')):g} {_units(slide)[0]}")
                 if _num(a.get("armature")) != 0.0:
-                    r.model("armature (reflected rotor inertia)", f"{name}: {_num(a.get('armature')):g} "
-                            f"{_units(slide)[1]}")
+                    r.model(
+                        "armature (reflected rotor inertia)", f"{name}: {_num(a.get('armature')):g} {_units(slide)[1]}"
+                    )
         for el in root.iter():
             if el.tag == "joint":
                 el.attrib.pop("frictionloss", None)
@@ -362,20 +435,32 @@ class _Cleaner:
             if block is None:
                 continue
             for el in list(block):
-                names = [prefix + el.get(k) for k in ("joint1", "joint2") if el.get(k)] + \
-                    [prefix + j.get("joint") for j in el.findall("joint") if j.get("joint")]
+                names = [prefix + el.get(k) for k in ("joint1", "joint2") if el.get(k)] + [
+                    prefix + j.get("joint") for j in el.findall("joint") if j.get("joint")
+                ]
                 label = f"{el.tag} {el.get('name') or '(unnamed)'}"
                 if names and all(n in self.locked for n in names):
                     if tag == "tendon" and el.get("name"):
                         held_tendons.add(el.get("name"))
-                    r.drop(f"{'equality constraints' if tag == 'equality' else 'tendons'} (their joints held by "
-                           "model.lock)", f"{prefix}{label} ({', '.join(names)})")
+                    r.drop(
+                        f"{'equality constraints' if tag == 'equality' else 'tendons'} (their joints held by "
+                        "model.lock)",
+                        f"{prefix}{label} ({', '.join(names)})",
+                    )
                 else:
                     free = [n for n in names if n not in self.locked]
-                    r.refused.append(f"<{tag}> {label} couples " + (", ".join(free) if free else "bodies or sites")
-                                     + (": the continuous plant cannot couple joints; hold them still with model.lock: "
-                                        + "{" + ", ".join(f"{n}: <position>" for n in free) + "}" if free else
-                                        ": not modelled by ffsm"))
+                    r.refused.append(
+                        f"<{tag}> {label} couples "
+                        + (", ".join(free) if free else "bodies or sites")
+                        + (
+                            ": the continuous plant cannot couple joints; hold them still with model.lock: "
+                            + "{"
+                            + ", ".join(f"{n}: <position>" for n in free)
+                            + "}"
+                            if free
+                            else ": not modelled by ffsm"
+                        )
+                    )
             root.remove(block)
         # actuators: servos as torque actuators on their joint, with their gear
         block = root.find("actuator")
@@ -383,31 +468,38 @@ class _Cleaner:
         if block is not None:
             for act in list(block):
                 label = prefix + (act.get("name") or f"unnamed {act.tag}")
-                if act.get("tendon") in held_tendons:   # a gripper's tendon, its joints locked
+                if act.get("tendon") in held_tendons:  # a gripper's tendon, its joints locked
                     r.drop("actuators of held joints", f"{label} (on tendon {act.get('tendon')})")
                     block.remove(act)
                     continue
                 if act.tag in MJCF_REFUSED_ACTUATORS or not act.get("joint"):
                     target = next((k for k in ("tendon", "site", "body", "jointinparent") if act.get(k)), None)
-                    r.refused.append(f"actuator {label!r} ({act.tag}" + (f" on {target} {act.get(target)!r}" if target
-                                     else "") + "): ffsm drives joints by torque actuators only")
+                    r.refused.append(
+                        f"actuator {label!r} ({act.tag}"
+                        + (f" on {target} {act.get(target)!r}" if target else "")
+                        + "): ffsm drives joints by torque actuators only"
+                    )
                     continue
                 actuated.add(act.get("joint"))
                 if act.tag in MJCF_SERVOS:
                     a = defaults.attrs(act, act.tag, also="general")
                     gear = _nums(a.get("gear", "1"))[:1] or [1.0]
-                    gains = ", ".join(f"{k} {a[k]}" for k in ("kp", "kv", "gainprm", "biasprm", "biastype",
-                                                                "gaintype", "dyntype", "ctrlrange")
-                                      if k in a)
+                    gains = ", ".join(
+                        f"{k} {a[k]}"
+                        for k in ("kp", "kv", "gainprm", "biasprm", "biastype", "gaintype", "dyntype", "ctrlrange")
+                        if k in a
+                    )
                     motor = ET.Element("motor", {"joint": act.get("joint"), "gear": f"{gear[0]:.17g}"})
                     if act.get("name"):
                         motor.set("name", act.get("name"))
                     for k in ("forcerange", "forcelimited"):
                         if k in a:
                             motor.set(k, a[k])
-                    r.model("servo actuators as torque actuators",
-                            f"{label} ({act.tag}): a torque actuator on {prefix + act.get('joint')}, gear {gear[0]:g}"
-                            + (f"; its servo settings dropped ({gains})" if gains else ""))
+                    r.model(
+                        "servo actuators as torque actuators",
+                        f"{label} ({act.tag}): a torque actuator on {prefix + act.get('joint')}, gear {gear[0]:g}"
+                        + (f"; its servo settings dropped ({gains})" if gains else ""),
+                    )
                     block.insert(list(block).index(act), motor)
                     block.remove(act)
         unactuated = [j for j in joints if j and j not in actuated]
@@ -417,8 +509,10 @@ class _Cleaner:
             block = block if block is not None else ET.SubElement(root, "actuator")
             for j in unactuated:
                 ET.SubElement(block, "motor", {"name": f"{j}_actuator", "joint": j})
-            r.model("actuators added by ffsm", f"one torque actuator per joint ({len(unactuated)}), "
-                    "with the joint's armature")
+            r.model(
+                "actuators added by ffsm",
+                f"one torque actuator per joint ({len(unactuated)}), with the joint's armature",
+            )
         for el in list(root.iter()):
             for child in list(el):
                 if child.tag == "default":
@@ -443,9 +537,10 @@ def _head(path: Path, tag: str) -> str:
     """The file's text before its root element (declaration, comments), so that the copy's
     lines are the file's."""
     import re
+
     text = path.read_text(encoding="utf-8", errors="replace")
     for m in re.finditer(rf"<{re.escape(tag)}[\s>/]", text):
-        before = text[:m.start()]
+        before = text[: m.start()]
         if before.count("<!--") == before.count("-->"):
             return re.sub(r"<\?xml[^>]*\?>", '<?xml version="1.0" encoding="utf-8"?>', before)
     return ""
@@ -500,7 +595,7 @@ class _Defaults:
             cls = self.parent[cls]
         out = {}
         for c in reversed(chain):
-            for t in ((also, tag) if also and also != tag else (tag,)):
+            for t in (also, tag) if also and also != tag else (tag,):
                 d = self.classes[c].find(t)
                 if d is not None:
                     out.update(d.attrib)
@@ -522,6 +617,7 @@ def original_names(message: str, origin: dict) -> str:
     """Drake's message about a cleaned copy, naming the file itself (without a line number
     when the pre-pass changed that file: its lines moved)."""
     import re
+
     for copy, (path, changed) in origin.items():
         message = re.sub(re.escape(copy) + (r"(:\d+)?" if changed else ""), path, message)
     return message

@@ -71,8 +71,11 @@ def set_mass_scale(plant: MultibodyPlant, context, scale: float, robot: RobotMod
     """Scales every body's mass by ``scale`` in ``context``; centre of mass and central
     rotational inertia are kept (``RigidBody.SetMass`` would also scale the inertia).
     Massless (welded) bodies stay massless."""
-    names = [b.name for b in robot.bodies] if robot is not None else \
-        [plant.get_body(i).name() for i in range(plant.num_bodies()) if i != plant.world_body().index()]
+    names = (
+        [b.name for b in robot.bodies]
+        if robot is not None
+        else [plant.get_body(i).name() for i in range(plant.num_bodies()) if i != plant.world_body().index()]
+    )
     for name in names:
         body = robot.body(plant, name) if robot is not None else plant.GetBodyByName(name)
         M = body.default_spatial_inertia()
@@ -81,7 +84,8 @@ def set_mass_scale(plant: MultibodyPlant, context, scale: float, robot: RobotMod
         p_BoBcm = M.get_com()
         I_Bcm = M.Shift(p_BoBcm).CalcRotationalInertia()
         body.SetSpatialInertiaInBodyFrame(
-            context, SpatialInertia.MakeFromCentralInertia(scale * M.get_mass(), p_BoBcm, I_Bcm))
+            context, SpatialInertia.MakeFromCentralInertia(scale * M.get_mass(), p_BoBcm, I_Bcm)
+        )
 
 
 def make_nominal_plant(mass_scale: float = 0.9, url: str = MODEL_URL, packages=()):
@@ -105,8 +109,8 @@ def initial_state(q_joints=PAPER_Q0, v_joints=None, base_pose=BASE_POSE0, base_v
     x = np.zeros(nq + 6 + n)
     x[:7] = base_pose
     x[7:nq] = q_joints
-    x[nq:nq + 6] = base_velocity
-    x[nq + 6:] = v_joints
+    x[nq : nq + 6] = base_velocity
+    x[nq + 6 :] = v_joints
     return x
 
 

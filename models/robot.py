@@ -60,16 +60,16 @@ BASE_V_NAMES = ("wx", "wy", "wz", "vx", "vy", "vz")
 @dc.dataclass(frozen=True)
 class JointInfo:
     name: str
-    type: str                 # revolute | prismatic
-    axis: tuple               # in the joint's frame
-    parent: str               # body names
+    type: str  # revolute | prismatic
+    axis: tuple  # in the joint's frame
+    parent: str  # body names
     child: str
-    actuator: str             # the actuator that drives it
-    units: str                # rad (revolute) or m (prismatic): its position, error and bound
-    instance: str = ""        # its Drake model instance (the robot's name may carry a prefix)
-    local: str = ""           # its name in the plant, inside that instance
-    damping: float = 0.0      # viscous damping, N m s/rad (N s/m)
-    reflected_inertia: float = 0.0   # armature: rotor inertia × gear ratio², kg m² (kg)
+    actuator: str  # the actuator that drives it
+    units: str  # rad (revolute) or m (prismatic): its position, error and bound
+    instance: str = ""  # its Drake model instance (the robot's name may carry a prefix)
+    local: str = ""  # its name in the plant, inside that instance
+    damping: float = 0.0  # viscous damping, N m s/rad (N s/m)
+    reflected_inertia: float = 0.0  # armature: rotor inertia × gear ratio², kg m² (kg)
     # the file's limits (ffsm.models.limits; ±inf: none): position (rad, m), velocity (rad/s, m/s), effort (N·m, N)
     position_limits: tuple = (-math.inf, math.inf)
     velocity_limits: tuple = (-math.inf, math.inf)
@@ -79,28 +79,29 @@ class JointInfo:
 @dc.dataclass(frozen=True)
 class BodyInfo:
     name: str
-    mass: float               # kg
-    com: tuple                # m, in the body frame
-    inertia: tuple            # central rotational inertia (3x3, kg m^2, body axes)
-    welded: bool              # joined to its parent by a weld (it may be massless)
-    instance: str = ""        # its Drake model instance
-    local: str = ""           # its name in the plant, inside that instance
+    mass: float  # kg
+    com: tuple  # m, in the body frame
+    inertia: tuple  # central rotational inertia (3x3, kg m^2, body axes)
+    welded: bool  # joined to its parent by a weld (it may be massless)
+    instance: str = ""  # its Drake model instance
+    local: str = ""  # its name in the plant, inside that instance
 
 
 @dc.dataclass(frozen=True)
 class RobotModel:
     """What ffsm needs to know of a model: its base, joints (velocity order), bodies and
     actuators. Built by :func:`load_robot`; immutable, shared by every plant of that model."""
+
     url: str
-    packages: tuple           # ((name, folder), ...)
+    packages: tuple  # ((name, folder), ...)
     base: str
-    joints: tuple             # JointInfo, velocity order
-    bodies: tuple             # BodyInfo, the base first
-    actuator_of: tuple        # actuator_of[k]: the index (declaration order) of joint k's actuator
+    joints: tuple  # JointInfo, velocity order
+    bodies: tuple  # BodyInfo, the base first
+    actuator_of: tuple  # actuator_of[k]: the index (declaration order) of joint k's actuator
     added_actuators: bool
-    leaves: tuple             # bodies with no child body: the end of each arm
-    file_sha256: str | None   # of the model file (None when it cannot be read as one file)
-    source: "ModelSource" = None   # what it is built from (to build it again)
+    leaves: tuple  # bodies with no child body: the end of each arm
+    file_sha256: str | None  # of the model file (None when it cannot be read as one file)
+    source: ModelSource = None  # what it is built from (to build it again)
     #: what the pre-pass dropped, modelled and refused (``ffsm.models.parse.ModelReport.as_dict``)
     report: dict = dc.field(default_factory=dict, compare=False, hash=False)
 
@@ -111,8 +112,11 @@ class RobotModel:
     def body(self, plant, name: str):
         """The plant's body of the robot's body ``name``."""
         b = next(b for b in self.bodies if b.name == name)
-        return plant.GetBodyByName(b.local or b.name, plant.GetModelInstanceByName(b.instance)) if b.instance \
+        return (
+            plant.GetBodyByName(b.local or b.name, plant.GetModelInstanceByName(b.instance))
+            if b.instance
             else plant.GetBodyByName(b.name)
+        )
 
     @property
     def n(self) -> int:
@@ -157,8 +161,12 @@ class RobotModel:
 
     def state_layout(self) -> list[str]:
         """Names of the entries of x = [q, v] (documents ``log.npz['x']``)."""
-        return ([*BASE_Q_NAMES] + [f"q_{j}" for j in self.joint_names] + [*BASE_V_NAMES]
-                + [f"qdot_{j}" for j in self.joint_names])
+        return (
+            [*BASE_Q_NAMES]
+            + [f"q_{j}" for j in self.joint_names]
+            + [*BASE_V_NAMES]
+            + [f"qdot_{j}" for j in self.joint_names]
+        )
 
 
 @dc.dataclass(frozen=True)
@@ -166,6 +174,7 @@ class ModelSource:
     """What a robot is built from: one file (``url``), or a bus with arms mounted on it
     (``ffsm.models.compose``); joints held still (``lock``: (name, position) pairs); the
     pre-pass skipped when ``strict`` (``ffsm.models.parse``)."""
+
     url: str = ""
     packages: tuple = ()
     strict: bool = False
@@ -185,6 +194,7 @@ def model_source(url: str = "", packages=(), *, strict: bool = False, lock=(), b
 
 
 # ---------------------------------------------------------------------------- parsing
+
 
 def is_url(url: str) -> bool:
     return url.startswith(("package://", "file://"))
@@ -206,16 +216,16 @@ def _package_map(parser: Parser, url: str, packages) -> None:
         try:
             pm.AddPackageXml(str(beside))
         except RuntimeError:
-            pass   # a package of that name is already mapped (model.packages names it)
+            pass  # a package of that name is already mapped (model.packages names it)
 
 
 def model_file(url: str, packages=()) -> Path | None:
     """The model's file on disk (a package:// URI resolved through ffsm_models and
     ``packages``), or None when it cannot be found."""
     if url.startswith("file://"):
-        return Path(url[len("file://"):])
+        return Path(url[len("file://") :])
     if url.startswith("package://"):
-        name, _, rel = url[len("package://"):].partition("/")
+        name, _, rel = url[len("package://") :].partition("/")
         roots = dict(packages)
         root = MODEL_DIR if name == PACKAGE_NAME else Path(roots[name]) if name in roots else None
         return None if root is None else root / rel
@@ -229,13 +239,25 @@ def _one_line(err) -> str:
     if any("triangle inequality" in ln for ln in lines):
         where = text.split(": error:")[0] if ": error:" in text else "the file"
         moments = next((lines[i + 1] for i, ln in enumerate(lines[:-1]) if "principal moments" in ln), "")
-        text = (f"{where}: an inertia violates the triangle inequality (principal moments {' '.join(moments.split())} "
-                "kg m^2)")
+        text = (
+            f"{where}: an inertia violates the triangle inequality (principal moments {' '.join(moments.split())} "
+            "kg m^2)"
+        )
     return " ".join(text.split())
 
 
-def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = True, field: str = FIELD,
-              scope: str = "", locked=(), prefix: str = "", report: ModelReport | None = None) -> list:
+def add_model(
+    plant: MultibodyPlant,
+    url: str,
+    packages=(),
+    *,
+    strict: bool = True,
+    field: str = FIELD,
+    scope: str = "",
+    locked=(),
+    prefix: str = "",
+    report: ModelReport | None = None,
+) -> list:
     """Parses the model into ``plant`` (not finalised); returns every model instance it adds
     (an SDFormat ``<include>`` adds one per included model), the file's own first.
 
@@ -252,8 +274,9 @@ def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = Tr
     try:
         path = model_file(url, packages)
         if not is_url(url) and (path is None or not path.is_file()):
-            raise ParameterError(field, "no such model file (a URDF, SDFormat or MJCF path, or a package:// "
-                                 "or file:// URI)", url)
+            raise ParameterError(
+                field, "no such model file (a URDF, SDFormat or MJCF path, or a package:// or file:// URI)", url
+            )
         with tempfile.TemporaryDirectory(prefix="ffsm-model-") as workdir:
             if report is not None and path is not None and path.is_file():
                 cleaned, found, origin = clean_file(path, Path(workdir), locked=locked, prefix=prefix)
@@ -266,9 +289,10 @@ def add_model(plant: MultibodyPlant, url: str, packages=(), *, strict: bool = Tr
                 instances = parser.AddModels(str(path))
     except ParameterError:
         raise
-    except Exception as err:   # parse errors, unknown packages, strict warnings
-        raise ParameterError(field, f"cannot load the model: {_one_line(original_names(str(err), origin))}",
-                             url) from None
+    except Exception as err:  # parse errors, unknown packages, strict warnings
+        raise ParameterError(
+            field, f"cannot load the model: {_one_line(original_names(str(err), origin))}", url
+        ) from None
     if not instances:
         raise ParameterError(field, "the file holds no model", url)
     top = list(instances)
@@ -287,8 +311,9 @@ def _movable(joint) -> bool:
     return joint.num_velocities() > 0 and not joint.is_ephemeral()
 
 
-def build_plant(url: str = "", packages=(), *, gravity=(0.0, 0.0, 0.0), source: ModelSource | None = None,
-                **options) -> tuple[MultibodyPlant, RobotModel]:
+def build_plant(
+    url: str = "", packages=(), *, gravity=(0.0, 0.0, 0.0), source: ModelSource | None = None, **options
+) -> tuple[MultibodyPlant, RobotModel]:
     """A finalised continuous plant of the model (time step 0, effort limits removed) and its
     description; ParameterError (``model.url``, ``model.arms``, ``model.lock``) when the model
     breaks a rule. ``source`` (or ``options``: strict, lock, bus, arms of :func:`model_source`)
@@ -302,6 +327,7 @@ def build_plant(url: str = "", packages=(), *, gravity=(0.0, 0.0, 0.0), source: 
         if "cannot load the model" not in str(strict_error):
             raise
         import logging
+
         drake_log = logging.getLogger("drake")
         level = drake_log.level
         drake_log.setLevel(logging.CRITICAL)
@@ -322,21 +348,29 @@ def _prefixes(plant, instances, prefix: str) -> dict:
     out = {}
     for i in instances:
         name = plant.GetModelInstanceName(i)
-        out[i] = prefix if i == instances[0] else \
-            prefix + (name[len(top) + 2:] if name.startswith(top + "::") else name) + "::"
+        out[i] = (
+            prefix
+            if i == instances[0]
+            else prefix + (name[len(top) + 2 :] if name.startswith(top + "::") else name) + "::"
+        )
     return out
 
 
 def _no_couplings(plant, field: str, url: str) -> None:
     """Drake's coupler constraints (a mimic joint, an equality) need a discrete plant: refused."""
     if plant.num_constraints():
-        raise ParameterError(field, f"couples joints ({plant.num_constraints()} constraint(s): a mimic joint or an "
-                             "equality): ffsm's continuous plant cannot; hold the coupled joints still with "
-                             "model.lock (and leave model.strict off, so that the pre-pass drops their coupling)", url)
+        raise ParameterError(
+            field,
+            f"couples joints ({plant.num_constraints()} constraint(s): a mimic joint or an "
+            "equality): ffsm's continuous plant cannot; hold the coupled joints still with "
+            "model.lock (and leave model.strict off, so that the pre-pass drops their coupling)",
+            url,
+        )
 
 
-def add_robot(plant: MultibodyPlant, source: ModelSource, *, drake_strict: bool = True) \
-        -> tuple[list, dict, ModelReport]:
+def add_robot(
+    plant: MultibodyPlant, source: ModelSource, *, drake_strict: bool = True
+) -> tuple[list, dict, ModelReport]:
     """The robot of ``source`` parsed (and composed, and its locked joints welded) into
     ``plant``, not finalised: (its model instances, the name prefix of each, the pre-pass's
     report). ``drake_strict``: Drake's parser turns warnings into errors."""
@@ -346,32 +380,50 @@ def add_robot(plant: MultibodyPlant, source: ModelSource, *, drake_strict: bool 
     lenient = not source.strict
     if source.arms or source.bus is not None:
         if source.url:
-            raise ParameterError("model.url", "is for a robot that is free-floating already; with model.bus and "
-                                 "model.arms leave it out", source.url)
+            raise ParameterError(
+                "model.url",
+                "is for a robot that is free-floating already; with model.bus and model.arms leave it out",
+                source.url,
+            )
         if source.bus is None or not source.arms:
-            raise ParameterError("model.bus" if source.bus is None else "model.arms",
-                                 "a composed spacecraft needs a bus (model.bus) and at least one arm (model.arms)")
+            raise ParameterError(
+                "model.bus" if source.bus is None else "model.arms",
+                "a composed spacecraft needs a bus (model.bus) and at least one arm (model.arms)",
+            )
         bus_instance, bus_body = add_bus(plant, source.bus)
         prefixes[bus_instance] = ""
         for k, arm in enumerate(source.arms):
             field = f"model.arms[{k}].url"
             if not isinstance(arm.url, str) or not arm.url:
                 raise ParameterError(field, "must name an arm's model file", arm.url)
-            instances = add_model(plant, arm.url, source.packages, strict=drake_strict, field=field,
-                                  scope=f"arm{k}", locked=locked,
-                                  prefix=arm.prefix, report=report if lenient else None)
+            instances = add_model(
+                plant,
+                arm.url,
+                source.packages,
+                strict=drake_strict,
+                field=field,
+                scope=f"arm{k}",
+                locked=locked,
+                prefix=arm.prefix,
+                report=report if lenient else None,
+            )
             prefixes.update(_prefixes(plant, instances, arm.prefix))
             _no_couplings(plant, field, arm.url)
             mount_arm(plant, instances, bus_body, arm, f"model.arms[{k}]", report)
     else:
-        instances = add_model(plant, source.url, source.packages, strict=drake_strict, locked=locked,
-                              report=report if lenient else None)
+        instances = add_model(
+            plant, source.url, source.packages, strict=drake_strict, locked=locked, report=report if lenient else None
+        )
         prefixes.update(_prefixes(plant, instances, ""))
         _no_couplings(plant, FIELD, source.url)
     if source.lock:
-        joints = {prefixes[plant.get_joint(i).model_instance()] + plant.get_joint(i).name(): plant.get_joint(i)
-                  for i in plant.GetJointIndices() if plant.get_joint(i).model_instance() in prefixes
-                  and _movable(plant.get_joint(i)) and plant.get_joint(i).num_velocities() < 6}
+        joints = {
+            prefixes[plant.get_joint(i).model_instance()] + plant.get_joint(i).name(): plant.get_joint(i)
+            for i in plant.GetJointIndices()
+            if plant.get_joint(i).model_instance() in prefixes
+            and _movable(plant.get_joint(i))
+            and plant.get_joint(i).num_velocities() < 6
+        }
         lock_joints(plant, joints, dict(source.lock), report)
     return list(prefixes), prefixes, report
 
@@ -385,37 +437,65 @@ def _build(source: ModelSource, gravity, *, drake_strict: bool):
 
     def name(element) -> str:
         return prefixes.get(element.model_instance(), "") + element.name()
+
     problems = []
     for j in joints:
         if j.parent_body().index() == plant.world_body().index() and j.num_velocities() < 6:
-            problems.append(f"joint {name(j)!r} ({j.type_name()}) joins {name(j.child_body())!r} to the world: a "
-                            "free-floating model has no joint to the world (its base is the one body without a "
-                            "parent; mount a fixed-base arm on a bus with model.bus and model.arms)")
+            problems.append(
+                f"joint {name(j)!r} ({j.type_name()}) joins {name(j.child_body())!r} to the world: a "
+                "free-floating model has no joint to the world (its base is the one body without a "
+                "parent; mount a fixed-base arm on a bus with model.bus and model.arms)"
+            )
     movable = [j for j in joints if 0 < j.num_velocities() < 6]
     for j in movable:
         if j.type_name() not in JOINT_TYPES:
-            problems.append(f"joint {name(j)!r} is a {j.type_name()} joint: only revolute and prismatic joints (one "
-                            "degree of freedom) and welds are allowed")
+            problems.append(
+                f"joint {name(j)!r} is a {j.type_name()} joint: only revolute and prismatic joints (one "
+                "degree of freedom) and welds are allowed"
+            )
     raise_problems(field, problems, url)
     declared = plant.num_actuators()
     if declared == 0:
         # the files' <limit effort>, which Drake keeps on declared actuators only (by the robot's names)
         arms = [(a.prefix, a.url) for a in source.arms] if source.arms else [("", url)]
-        efforts = {prefix + joint: e for prefix, u in arms
-                   for joint, e in urdf_effort_limits(model_file(u, source.packages)).items()}
+        efforts = {
+            prefix + joint: e
+            for prefix, u in arms
+            for joint, e in urdf_effort_limits(model_file(u, source.packages)).items()
+        }
         for j in movable:
             plant.AddJointActuator(f"{j.name()}_actuator", j, efforts.get(name(j), math.inf))
     plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, float))
     plant.Finalize()
     efforts = [plant.get_joint_actuator(a).effort_limit() for a in plant.GetJointActuatorIndices()]
-    plant.RemoveAllJointActuatorEffortLimits()   # read first: RobotModel keeps them (actuators.u_max: model)
+    plant.RemoveAllJointActuatorEffortLimits()  # read first: RobotModel keeps them (actuators.u_max: model)
     added = declared == 0 or "actuators added by ffsm" in report.modelled
-    return plant, describe(plant, instances, url, source.packages, added_actuators=added, prefixes=prefixes,
-                           source=source, report=report, field=field, efforts=efforts)
+    return plant, describe(
+        plant,
+        instances,
+        url,
+        source.packages,
+        added_actuators=added,
+        prefixes=prefixes,
+        source=source,
+        report=report,
+        field=field,
+        efforts=efforts,
+    )
 
 
-def describe(plant, instances, url, packages, added_actuators: bool, prefixes=None, source=None,
-             report: ModelReport | None = None, field: str = FIELD, efforts=None) -> RobotModel:
+def describe(
+    plant,
+    instances,
+    url,
+    packages,
+    added_actuators: bool,
+    prefixes=None,
+    source=None,
+    report: ModelReport | None = None,
+    field: str = FIELD,
+    efforts=None,
+) -> RobotModel:
     """Checks the finalised plant against the rules (module docstring); its RobotModel. Every
     model instance of ``instances`` is part of the robot, its names prefixed by ``prefixes``;
     a broken rule is a ParameterError naming ``field``; ``efforts``: each actuator's effort
@@ -427,27 +507,45 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
 
     floating = sorted(plant.GetFloatingBaseBodies())
     if not floating:
-        raise ParameterError(field, "has no floating base body: its root is welded or joined to the world (ffsm "
-                             "simulates a free-floating system; in MJCF give the base a <freejoint>; or mount a "
-                             "fixed-base arm on a bus with model.bus and model.arms)", url)
+        raise ParameterError(
+            field,
+            "has no floating base body: its root is welded or joined to the world (ffsm "
+            "simulates a free-floating system; in MJCF give the base a <freejoint>; or mount a "
+            "fixed-base arm on a bus with model.bus and model.arms)",
+            url,
+        )
     if len(floating) > 1:
         names = ", ".join(name(plant.get_body(b)) for b in floating)
-        raise ParameterError(field, f"has {len(floating)} floating bodies ({names}): one base, every other body "
-                             "joined to it", url)
+        raise ParameterError(
+            field, f"has {len(floating)} floating bodies ({names}): one base, every other body joined to it", url
+        )
     base = plant.get_body(floating[0])
-    base_joint = next(plant.get_joint(i) for i in plant.GetJointIndices()
-                      if plant.get_joint(i).child_body().index() == base.index())
-    if base_joint.type_name() != "quaternion_floating" or base_joint.position_start() != 0 \
-            or base_joint.velocity_start() != 0:
-        raise ParameterError(field, f"the base {name(base)!r} must be a quaternion floating body whose state "
-                             f"comes first (got a {base_joint.type_name()} joint)", url)
-    joints = sorted((plant.get_joint(i) for i in plant.GetJointIndices() if _movable(plant.get_joint(i))),
-                    key=lambda j: j.velocity_start())
+    base_joint = next(
+        plant.get_joint(i) for i in plant.GetJointIndices() if plant.get_joint(i).child_body().index() == base.index()
+    )
+    if (
+        base_joint.type_name() != "quaternion_floating"
+        or base_joint.position_start() != 0
+        or base_joint.velocity_start() != 0
+    ):
+        raise ParameterError(
+            field,
+            f"the base {name(base)!r} must be a quaternion floating body whose state "
+            f"comes first (got a {base_joint.type_name()} joint)",
+            url,
+        )
+    joints = sorted(
+        (plant.get_joint(i) for i in plant.GetJointIndices() if _movable(plant.get_joint(i))),
+        key=lambda j: j.velocity_start(),
+    )
     if not joints:
         raise ParameterError(field, "has no movable joint (n >= 1 revolute or prismatic joints needed)", url)
     n = len(joints)
-    if plant.num_positions() != 7 + n or plant.num_velocities() != 6 + n or \
-            [j.velocity_start() for j in joints] != list(range(6, 6 + n)):
+    if (
+        plant.num_positions() != 7 + n
+        or plant.num_velocities() != 6 + n
+        or [j.velocity_start() for j in joints] != list(range(6, 6 + n))
+    ):
         raise ParameterError(field, "its state is not [base (7 + 6), one entry per joint]", url)
     B = plant.MakeActuationMatrix()[6:, :]
     actuators = [plant.get_joint_actuator(a) for a in plant.GetJointActuatorIndices()]
@@ -455,16 +553,19 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
     for k, j in enumerate(joints):
         cols = np.flatnonzero(B[k] != 0.0)
         if len(cols) == 0:
-            problems.append(f"joint {name(j)!r} has no actuator (declare one for every movable joint, or none and "
-                            "ffsm adds them; or hold it still with model.lock)")
+            problems.append(
+                f"joint {name(j)!r} has no actuator (declare one for every movable joint, or none and "
+                "ffsm adds them; or hold it still with model.lock)"
+            )
         elif len(cols) > 1 or B[k, cols[0]] != 1.0:
             problems.append(f"joint {name(j)!r} must be driven by exactly one actuator")
         else:
             actuator_of.append(int(cols[0]))
     raise_problems(field, problems, url)
     if len(actuators) != n or len(set(actuator_of)) != n:
-        raise ParameterError(field, f"has {len(actuators)} actuators for {n} joints: one actuator per movable joint",
-                             url)
+        raise ParameterError(
+            field, f"has {len(actuators)} actuators for {n} joints: one actuator per movable joint", url
+        )
     bodies, children = [], {}
     mobilizer = {plant.get_joint(i).child_body().index(): plant.get_joint(i) for i in plant.GetJointIndices()}
     for inst in instances:
@@ -477,31 +578,55 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
             com = M.get_com()
             central = M.Shift(com).CalcRotationalInertia()
             if not math.isfinite(mass) or mass < 0 or (mass <= 0 and not welded):
-                problems.append(f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded body may be "
-                                "massless)")
+                problems.append(
+                    f"body {name(body)!r} has no positive mass ({mass:g} kg; only a welded body may be massless)"
+                )
             elif mass > 0 and not central.CouldBePhysicallyValid():
                 moments = np.linalg.eigvalsh(central.CopyToFullMatrix3())
-                problems.append(f"body {name(body)!r} has an inertia that violates the triangle inequality "
-                                f"(principal moments {', '.join(f'{m:.4g}' for m in moments)} kg m^2)")
-            bodies.append(BodyInfo(name(body), mass, tuple(map(float, com)),
-                                   tuple(map(tuple, central.CopyToFullMatrix3().tolist())), welded,
-                                   plant.GetModelInstanceName(body.model_instance()), body.name()))
+                problems.append(
+                    f"body {name(body)!r} has an inertia that violates the triangle inequality "
+                    f"(principal moments {', '.join(f'{m:.4g}' for m in moments)} kg m^2)"
+                )
+            bodies.append(
+                BodyInfo(
+                    name(body),
+                    mass,
+                    tuple(map(float, com)),
+                    tuple(map(tuple, central.CopyToFullMatrix3().tolist())),
+                    welded,
+                    plant.GetModelInstanceName(body.model_instance()),
+                    body.name(),
+                )
+            )
             if joint is not None and joint.parent_body().index() != plant.world_body().index():
                 children.setdefault(name(joint.parent_body()), []).append(name(body))
     raise_problems(field, problems, url)
     for what, names in (("body", [b.name for b in bodies]), ("joint", [name(j) for j in joints])):
         twice = sorted({x for x in names if names.count(x) > 1})
         if twice:
-            raise ParameterError(field, f"two of its {what} names are {twice[0]!r}: give each arm its own prefix "
-                                 "(model.arms[i].prefix)", url)
+            raise ParameterError(
+                field,
+                f"two of its {what} names are {twice[0]!r}: give each arm its own prefix (model.arms[i].prefix)",
+                url,
+            )
     bodies.sort(key=lambda b: b.name != name(base))
-    info = [JointInfo(name(j), j.type_name(), tuple(map(float, j.revolute_axis() if j.type_name() == "revolute"
-                                                        else j.translation_axis())),
-                      name(j.parent_body()), name(j.child_body()), name(actuators[a]), JOINT_TYPES[j.type_name()],
-                      plant.GetModelInstanceName(j.model_instance()), j.name(),
-                      float(j.default_damping_vector()[0]), float(actuators[a].default_reflected_inertia()),
-                      *joint_limits(j, efforts[a] if efforts is not None else math.inf))
-            for j, a in zip(joints, actuator_of)]
+    info = [
+        JointInfo(
+            name(j),
+            j.type_name(),
+            tuple(map(float, j.revolute_axis() if j.type_name() == "revolute" else j.translation_axis())),
+            name(j.parent_body()),
+            name(j.child_body()),
+            name(actuators[a]),
+            JOINT_TYPES[j.type_name()],
+            plant.GetModelInstanceName(j.model_instance()),
+            j.name(),
+            float(j.default_damping_vector()[0]),
+            float(actuators[a].default_reflected_inertia()),
+            *joint_limits(j, efforts[a] if efforts is not None else math.inf),
+        )
+        for j, a in zip(joints, actuator_of)
+    ]
     leaves = tuple(b.name for b in bodies if b.name not in children and b.name != name(base))
     files = source.files() if source is not None else [model_file(url, packages)]
     if all(p is not None and p.is_file() for p in files):
@@ -509,8 +634,19 @@ def describe(plant, instances, url, packages, added_actuators: bool, prefixes=No
         digest = digests[0] if len(digests) == 1 else hashlib.sha256("".join(digests).encode()).hexdigest()
     else:
         digest = None
-    return RobotModel(url, packages, name(base), tuple(info), tuple(bodies), tuple(actuator_of), added_actuators,
-                      leaves, digest, source, (report or ModelReport()).as_dict())
+    return RobotModel(
+        url,
+        packages,
+        name(base),
+        tuple(info),
+        tuple(bodies),
+        tuple(actuator_of),
+        added_actuators,
+        leaves,
+        digest,
+        source,
+        (report or ModelReport()).as_dict(),
+    )
 
 
 @functools.lru_cache(maxsize=32)

@@ -75,22 +75,26 @@ ANFTSMC (eq. 58, after Zhang et al. 2018), k1 = 1 if ‖e1‖ < 1 else m1/n1 (an
     bounds the proposed controller's barrier gain; its effect is shown by the treatment study.
 """
 
-
 import dataclasses as dc
 import math
-from typing import Optional
 from types import SimpleNamespace
 
 import numpy as np
 
 from ffsm.systems.controller_base import JointSpaceController
-from ffsm.systems.registry import register
-from ffsm.systems.params import (PER_JOINT, ParameterError, n_joints, joint_vector, nonnegative, odd_ratio,
-                                 positive, vector)
 from ffsm.systems.kernels import anftsmc_law, ftsmc_law
+from ffsm.systems.params import (
+    PER_JOINT,
+    ParameterError,
+    joint_vector,
+    n_joints,
+    nonnegative,
+    odd_ratio,
+    positive,
+    vector,
+)
+from ffsm.systems.registry import register
 from ffsm.systems.sliding_surface import rho_switch_constants
-
-
 
 U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see above
 
@@ -98,22 +102,27 @@ U2_FORMS = ("fixed_time", "abs_2ma")  # readings of u2's factor in eq. (56), see
 @dc.dataclass
 class FTSMCParams:
     """FTSMC gains (Table 3) and reading choices."""
-    alpha1: list[float] = dc.field(default_factory=lambda: [0.5, 0.6, 0.5, 0.6, 1.2, 0.8, 0.8], metadata=PER_JOINT)  # σ_i = 1/(α1i |e1i|^γ + β1i)
-    beta1: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT)  # see alpha1
-    m1: int = 9          # γ = m1/n1 − p1/q1 of σ_i
-    n1: int = 5          # see m1
-    p1: int = 7          # a = q1/p1: s = e1 + sig^a(σ e2)
-    q1: int = 9          # see p1
-    m2: int = 5          # R(s) = α2 sig^(m2/n2)(s) + β2 sig^(p2/q2)(s) of u2
-    n2: int = 3          # see m2
-    p2: int = 5          # see m2
-    q2: int = 9          # see m2
+
+    alpha1: list[float] = dc.field(
+        default_factory=lambda: [0.5, 0.6, 0.5, 0.6, 1.2, 0.8, 0.8], metadata=PER_JOINT
+    )  # σ_i = 1/(α1i |e1i|^γ + β1i)
+    beta1: list[float] = dc.field(
+        default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT
+    )  # see alpha1
+    m1: int = 9  # γ = m1/n1 − p1/q1 of σ_i
+    n1: int = 5  # see m1
+    p1: int = 7  # a = q1/p1: s = e1 + sig^a(σ e2)
+    q1: int = 9  # see p1
+    m2: int = 5  # R(s) = α2 sig^(m2/n2)(s) + β2 sig^(p2/q2)(s) of u2
+    n2: int = 3  # see m2
+    p2: int = 5  # see m2
+    q2: int = 9  # see m2
     alpha2: float = 2.0  # α2 of R(s)
-    beta2: float = 2.0   # β2 of R(s)
-    c1: float = 0.2      # u3's gain c1 + c2 ‖q‖ + c3 ‖q̇‖²
-    c2: float = 0.1      # see c1
-    c3: float = 0.1      # see c1
-    tau: float = 0.3             # μ_τ threshold of eq. (57), not in Table 3 (see the ftsmc-tau study)
+    beta2: float = 2.0  # β2 of R(s)
+    c1: float = 0.2  # u3's gain c1 + c2 ‖q‖ + c3 ‖q̇‖²
+    c2: float = 0.1  # see c1
+    c3: float = 0.1  # see c1
+    tau: float = 0.3  # μ_τ threshold of eq. (57), not in Table 3 (see the ftsmc-tau study)
     boundary_layer: float = 1e-3  # u3 uses s/max(‖s‖, width); 0 = s/‖s‖ as printed
     u2_form: str = "fixed_time"  # factor of u2: |σe2|^(1−a) (fixed_time) or |σe2|^(2−a) (abs_2ma)
 
@@ -140,26 +149,31 @@ class FTSMCParams:
 @dc.dataclass
 class ANFTSMCParams:
     """ANFTSMC gains (Table 3) and reading choices."""
-    Ka: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 1.0, 0.8, 1.6, 0.8, 1.2], metadata=PER_JOINT)  # s = e2 + Ka sig^k1(e1) + Kb s_ρ(e1)
-    Kb: list[float] = dc.field(default_factory=lambda: [0.6, 0.8, 0.8, 0.6, 1.0, 0.8, 1.2], metadata=PER_JOINT)  # see Ka
-    m1: int = 9          # k1 = m1/n1 where ‖e1‖ > 1 (1 inside)
-    n1: int = 7          # see m1
-    p1: int = 11         # the exponent p1/q1 of s_ρ (eq. 14)
-    q1: int = 13         # see p1
-    m2: int = 9          # k2 = m2/n2 where ‖s‖ > 1 (1 inside), in u2
-    n2: int = 7          # see m2
-    p2: int = 9          # u2 = −H0 (α2 sig^k2(s) + β2 sig^(p2/q2)(s))
-    q2: int = 13         # see p2
+
+    Ka: list[float] = dc.field(
+        default_factory=lambda: [0.6, 0.8, 1.0, 0.8, 1.6, 0.8, 1.2], metadata=PER_JOINT
+    )  # s = e2 + Ka sig^k1(e1) + Kb s_ρ(e1)
+    Kb: list[float] = dc.field(
+        default_factory=lambda: [0.6, 0.8, 0.8, 0.6, 1.0, 0.8, 1.2], metadata=PER_JOINT
+    )  # see Ka
+    m1: int = 9  # k1 = m1/n1 where ‖e1‖ > 1 (1 inside)
+    n1: int = 7  # see m1
+    p1: int = 11  # the exponent p1/q1 of s_ρ (eq. 14)
+    q1: int = 13  # see p1
+    m2: int = 9  # k2 = m2/n2 where ‖s‖ > 1 (1 inside), in u2
+    n2: int = 7  # see m2
+    p2: int = 9  # u2 = −H0 (α2 sig^k2(s) + β2 sig^(p2/q2)(s))
+    q2: int = 13  # see p2
     alpha2: float = 0.8  # α2 of u2
-    beta2: float = 0.5   # β2 of u2
-    eta1: list[float] = dc.field(default_factory=lambda: [1.8, 1.5, 5.0])     # η11, η12, η13
+    beta2: float = 0.5  # β2 of u2
+    eta1: list[float] = dc.field(default_factory=lambda: [1.8, 1.5, 5.0])  # η11, η12, η13
     eta2: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])  # η21, η22, η23
-    epsilon: float = 0.01        # ε of u3's tanh(s/ε)
-    eps0: float = 0.001          # s_ρ switch width (not stated for ANFTSMC; Table 2's ε0)
-    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # ĉ1-ĉ3 at the start
+    epsilon: float = 0.01  # ε of u3's tanh(s/ε)
+    eps0: float = 0.001  # s_ρ switch width (not stated for ANFTSMC; Table 2's ε0)
+    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])  # ĉ1-ĉ3 at the start
     # 1/s, cap on u3's slope (ĉ·Φ)/ε at s = 0 (null = eq. 58 as printed). 1e5: the largest value
     # of the switch-gain-cap study at which every ANFTSMC run completes (1e6 and null stall at 6.02 s).
-    switch_gain_cap: Optional[float] = 1e5
+    switch_gain_cap: float | None = 1e5
 
     def validate(self, prefix: str = "controller.anftsmc.", n: int | None = None) -> "ANFTSMCParams":
         n = n_joints(n, self.Ka, self.Kb)
@@ -193,18 +207,34 @@ class FTSMCController(JointSpaceController):
         self._beta1 = joint_vector("controller.ftsmc.beta1", p.beta1, self.n)
         self._gamma = p.m1 / p.n1 - p.p1 / p.q1
         self._a = p.q1 / p.p1
-        self._neg_alpha_gamma = -self._alpha1 * self._gamma   # Φ's leading factor (−α1i γ)
+        self._neg_alpha_gamma = -self._alpha1 * self._gamma  # Φ's leading factor (−α1i γ)
         # the kernel's constants (ffsm.systems.kernels.ftsmc_law)
-        self._k = tuple(float(c) for c in (self._gamma, self._a, p.p1 / p.q1, p.m2 / p.n2, p.p2 / p.q2, p.alpha2,
-                                           p.beta2, p.c1, p.c2, p.c3, p.tau, p.boundary_layer))
+        self._k = tuple(
+            float(c)
+            for c in (
+                self._gamma,
+                self._a,
+                p.p1 / p.q1,
+                p.m2 / p.n2,
+                p.p2 / p.q2,
+                p.alpha2,
+                p.beta2,
+                p.c1,
+                p.c2,
+                p.c3,
+                p.tau,
+                p.boundary_layer,
+            )
+        )
         self._abs_2ma = p.u2_form == "abs_2ma"
         self.set_name("ftsmc_controller")
 
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
-        u_c, s, u1, u2, u3 = ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, self._alpha1, self._beta1,
-                                       self._neg_alpha_gamma, self._k, self._abs_2ma)
+        u_c, s, u1, u2, u3 = ftsmc_law(
+            q, v, e1, e2, qddot_d, H0, c0, self._alpha1, self._beta1, self._neg_alpha_gamma, self._k, self._abs_2ma
+        )
         return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3)
 
 
@@ -213,8 +243,17 @@ class ANFTSMCController(JointSpaceController):
     Outputs ``u_c``, ``s``, ``e1``, ``z``, ``u1``, ``u2``, ``u3``, ``c_hat`` (3, ĉ1-ĉ3), ``bound_crossed``."""
 
     Params = ANFTSMCParams
-    OUTPUTS = {"u_c": "n", "s": "n", "e1": "n", "z": "n", "u1": "n", "u2": "n", "u3": "n", "c_hat": 3,
-               "bound_crossed": 1}
+    OUTPUTS = {
+        "u_c": "n",
+        "s": "n",
+        "e1": "n",
+        "z": "n",
+        "u1": "n",
+        "u2": "n",
+        "u3": "n",
+        "c_hat": 3,
+        "bound_crossed": 1,
+    }
     STATE_OUTPUTS = {"c_hat": slice(0, 3)}
 
     def __init__(self, params: ANFTSMCParams | None = None, **kwargs):
@@ -223,11 +262,18 @@ class ANFTSMCController(JointSpaceController):
         self.params = p = p.validate(n=self.n)
         self._Ka = joint_vector("controller.anftsmc.Ka", p.Ka, self.n)
         self._Kb = joint_vector("controller.anftsmc.Kb", p.Kb, self.n)
-        self._rho_sw = tuple(float(c) for c in rho_switch_constants(p.p1 / p.q1, p.eps0))   # s_ρ's (a, ε0, l1, l2)
+        self._rho_sw = tuple(float(c) for c in rho_switch_constants(p.p1 / p.q1, p.eps0))  # s_ρ's (a, ε0, l1, l2)
         cap = math.inf if p.switch_gain_cap is None else float(p.switch_gain_cap)
         # the kernel's constants (ffsm.systems.kernels.anftsmc_law)
-        self._k = (0.5 * (p.m1 / p.n1 - 1.0), 0.5 * (p.m2 / p.n2 - 1.0), p.p2 / p.q2, float(p.alpha2), float(p.beta2),
-                   float(p.epsilon), cap)
+        self._k = (
+            0.5 * (p.m1 / p.n1 - 1.0),
+            0.5 * (p.m2 / p.n2 - 1.0),
+            p.p2 / p.q2,
+            float(p.alpha2),
+            float(p.beta2),
+            float(p.epsilon),
+            cap,
+        )
         self._eta1 = np.array(p.eta1, float)
         self._eta2 = np.array(p.eta2, float)
         self.set_name("anftsmc_controller")
@@ -235,8 +281,9 @@ class ANFTSMCController(JointSpaceController):
     def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
-        u_c, s, u1, u2, u3, regressor = anftsmc_law(q, v, e1, e2, qddot_d, xc, H0, c0, self._Ka, self._Kb,
-                                                    self._rho_sw, self._k)
+        u_c, s, u1, u2, u3, regressor = anftsmc_law(
+            q, v, e1, e2, qddot_d, xc, H0, c0, self._Ka, self._Kb, self._rho_sw, self._k
+        )
         return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u1=u1, u2=u2, u3=u3, c_hat=xc.copy(), regressor=regressor)
 
     def state_derivative(self, law, xc, delta_c):

@@ -24,13 +24,14 @@ def PerformanceBound(params: BoundParams | None = None, n: int | None = None) ->
     if n is None:
         n = max(len(np.atleast_1d(v)) for v in (p.rho0, p.rho_inf, p.l0))
         if n == 1:
-            raise ParameterError("n", "give the number of joints: the bound's parameters are one number for every "
-                                 "joint")
+            raise ParameterError(
+                "n", "give the number of joints: the bound's parameters are one number for every joint"
+            )
     r0, ri, l0 = p.arrays(n)
     builder = DiagramBuilder()
-    if np.all(l0 == l0[0]):   # one rate: one exponential for every joint
+    if np.all(l0 == l0[0]):  # one rate: one exponential for every joint
         source = exponential_source((r0 - ri).reshape(-1, 1), [l0[0]], ri)
-    else:                     # a rate per joint: one exponential per joint, on the diagonal
+    else:  # a rate per joint: one exponential per joint, on the diagonal
         source = exponential_source(np.diag(r0 - ri), l0, ri)
     source = builder.AddNamedSystem("exponential", source)
     builder.ExportOutput(source.get_output_port(), "rho")

@@ -4,7 +4,8 @@ For a model of n joints (``self.n``, in Drake's velocity order, named ``self.joi
 inputs ``x`` (13 + 2n, the plant state), ``q_d``, ``qdot_d``, ``qddot_d``, ``rho`` (n each),
 ``delta_c`` (n, saturation degree δc of eq. 10). Outputs: ``u_c``, ``e1``, ``z`` (n each)
 and ``bound_crossed`` (1) for every kind, plus each kind's own (the shipped three: ``s``
-and their terms); a size in ``OUTPUTS`` written ``"n"`` is the number of joints. The law is computed once per context in one cache
+and their terms); a size in ``OUTPUTS`` written ``"n"`` is the number of joints. The law is
+computed once per context in one cache
 entry that depends on every input but ``delta_c`` and on the continuous state; every
 output reads that entry, so no output feeds through from ``delta_c`` (the saturation
 feedback is no algebraic loop). Only the state derivatives read ``delta_c``. One more
@@ -40,8 +41,8 @@ _EMPTY = np.zeros(0)
 # a law's bound_crossed (read-only: every law shares one of the two)
 _CROSSED, _INSIDE = np.ones(1), np.zeros(1)
 _CROSSED.flags.writeable = _INSIDE.flags.writeable = False
-_VARIANTS = {}   # kind -> its discrete sampled variant (JointSpaceController.__new__)
-_max = np.maximum.reduce   # the ufunc's reduce: NaN-propagating max, without ndarray.max's wrappers
+_VARIANTS = {}  # kind -> its discrete sampled variant (JointSpaceController.__new__)
+_max = np.maximum.reduce  # the ufunc's reduce: NaN-propagating max, without ndarray.max's wrappers
 
 
 class JointSpaceController(LeafSystem):
@@ -92,9 +93,19 @@ class JointSpaceController(LeafSystem):
         # (same name, one per kind) that leaves Drake's own in place, so that between
         # samples nothing of the controller runs in Python.
         if sample_period is not None and adaptation in (None, "discrete"):
-            cls = _VARIANTS.get(cls) or _VARIANTS.setdefault(cls, type(cls.__name__, (cls,), {
-                "DoCalcTimeDerivatives": LeafSystem.DoCalcTimeDerivatives, "__module__": cls.__module__,
-                "__qualname__": cls.__qualname__, "__doc__": cls.__doc__}))
+            cls = _VARIANTS.get(cls) or _VARIANTS.setdefault(
+                cls,
+                type(
+                    cls.__name__,
+                    (cls,),
+                    {
+                        "DoCalcTimeDerivatives": LeafSystem.DoCalcTimeDerivatives,
+                        "__module__": cls.__module__,
+                        "__qualname__": cls.__qualname__,
+                        "__doc__": cls.__doc__,
+                    },
+                ),
+            )
         return super().__new__(cls)
 
     def __init_subclass__(cls, **kwargs):
@@ -118,9 +129,18 @@ class JointSpaceController(LeafSystem):
     #: names no kind's output may take: the stacked log port and the diagram's other logs
     RESERVED_OUTPUTS = ("log", "t", "x", "qd", "dqd", "ddqd", "rho", "u", "delta_c", "d")
 
-    def __init__(self, *, initial_state=(), nominal=None, mass_scale: float = 0.9,
-                 model_url: str | None = None, packages=(), sample_period: float | None = None,
-                 compute_delay: float = 0.0, adaptation: str | None = None):
+    def __init__(
+        self,
+        *,
+        initial_state=(),
+        nominal=None,
+        mass_scale: float = 0.9,
+        model_url: str | None = None,
+        packages=(),
+        sample_period: float | None = None,
+        compute_delay: float = 0.0,
+        adaptation: str | None = None,
+    ):
         super().__init__()
         #: "discrete" or "continuous" when sampled (discrete unless given), None when continuous
         self.adaptation = check_sampling(sample_period, compute_delay, adaptation=adaptation)
@@ -133,11 +153,13 @@ class JointSpaceController(LeafSystem):
         plant = self.nominal_plant
         #: the number of joints and their names, in Drake's velocity order
         self.n = n = plant.num_velocities() - 6
-        joints = sorted((plant.get_joint(i) for i in plant.GetJointIndices()
-                         if plant.get_joint(i).num_velocities() == 1), key=lambda j: j.velocity_start())
+        joints = sorted(
+            (plant.get_joint(i) for i in plant.GetJointIndices() if plant.get_joint(i).num_velocities() == 1),
+            key=lambda j: j.velocity_start(),
+        )
         self.joint_names = [j.name() for j in joints]
         nq = plant.num_positions()
-        self._jq, self._jv = slice(nq - n, nq), slice(nq + 6, nq + 6 + n)   # joint positions, rates in x
+        self._jq, self._jv = slice(nq - n, nq), slice(nq + 6, nq + 6 + n)  # joint positions, rates in x
         self.OUTPUTS = {name: n if size == "n" else size for name, size in type(self).OUTPUTS.items()}
 
         self._x = self.DeclareVectorInputPort("x", nq + 6 + n)
@@ -154,26 +176,31 @@ class JointSpaceController(LeafSystem):
             self.DeclareContinuousState(BasicVector(np.asarray(initial_state, float)))
         law_inputs = [self._x, self._q_d, self._qdot_d, self._qddot_d, self._rho]
         self._law = self.DeclareCacheEntry(
-            "control law", ValueProducer(allocate=lambda: AbstractValue.Make(object()),
-                                         calc=self._calc_law),
-            prerequisites_of_calc={p.ticket() for p in law_inputs} | {self.xc_ticket()})
+            "control law",
+            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._calc_law),
+            prerequisites_of_calc={p.ticket() for p in law_inputs} | {self.xc_ticket()},
+        )
         self.evaluations = 0  # number of law computations (for `ffsm bench`)
-        self.reused = 0       # cache fills served by a kept computation (see _calc_law)
-        self.guarded = 0      # evaluations whose u_c was not finite (see U_C_GUARD)
-        self.samples = 0      # periodic samples taken (sampled mode)
+        self.reused = 0  # cache fills served by a kept computation (see _calc_law)
+        self.guarded = 0  # evaluations whose u_c was not finite (see U_C_GUARD)
+        self.samples = 0  # periodic samples taken (sampled mode)
         self.law_wall_s = 0.0  # wall time in the samples' law computations (inputs, compute, checks)
-        self._last = None     # (inputs and state, law) of the last computation
-        self._anchor = None   # the same of the last reused one: the step's initial state
+        self._last = None  # (inputs and state, law) of the last computation
+        self._anchor = None  # the same of the last reused one: the step's initial state
         self._sizes_checked = False
         cls = type(self).__name__
         reserved = [n for n in self.OUTPUTS if n in self.RESERVED_OUTPUTS]
         if reserved:
-            raise ValueError(f"{cls}.OUTPUTS may not name an output {reserved[0]!r} (reserved for the "
-                             f"diagram's logs: {', '.join(self.RESERVED_OUTPUTS)})")
+            raise ValueError(
+                f"{cls}.OUTPUTS may not name an output {reserved[0]!r} (reserved for the "
+                f"diagram's logs: {', '.join(self.RESERVED_OUTPUTS)})"
+            )
         for name, sl in self.STATE_OUTPUTS.items():
             if name not in self.OUTPUTS or len(range(*sl.indices(self._nx))) != self.OUTPUTS[name]:
-                raise ValueError(f"{cls}.STATE_OUTPUTS[{name!r}] must be a slice of the {self._nx} states "
-                                 f"as long as OUTPUTS[{name!r}] ({self.OUTPUTS.get(name)})")
+                raise ValueError(
+                    f"{cls}.STATE_OUTPUTS[{name!r}] must be a slice of the {self._nx} states "
+                    f"as long as OUTPUTS[{name!r}] ({self.OUTPUTS.get(name)})"
+                )
         #: the ``log`` port: every output but bound_crossed, stacked in OUTPUTS order
         self.log_layout, start = {}, 0
         for name, size in self.OUTPUTS.items():
@@ -184,21 +211,28 @@ class JointSpaceController(LeafSystem):
         if sample_period is None:
             for name, size in self.OUTPUTS.items():
                 self.DeclareVectorOutputPort(
-                    name, size, self._output_calc(name),
-                    prerequisites_of_calc={self._law.ticket()})
-            self.DeclareVectorOutputPort("log", start, self._calc_log_continuous,
-                                         prerequisites_of_calc={self._law.ticket()})
+                    name, size, self._output_calc(name), prerequisites_of_calc={self._law.ticket()}
+                )
+            self.DeclareVectorOutputPort(
+                "log", start, self._calc_log_continuous, prerequisites_of_calc={self._law.ticket()}
+            )
             return
         #: the sampled-data block (None when continuous): ``ffsm.systems.sampled``
         self.sampled = SampledMode(self, sample_period, self.compute_delay, self.adaptation, initial_state)
-        self.log_layout = self.sampled.layout   # e1 and z: rebuilt from the logged x, q_d, ρ
+        self.log_layout = self.sampled.layout  # e1 and z: rebuilt from the logged x, q_d, ρ
 
     # ------------------------------------------------------------------ sampled mode
     def _compute_from(self, context, xc):
         """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
         t0 = _clock()
-        inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                  self._qddot_d.Eval(context), self._rho.Eval(context), xc)
+        inputs = (
+            self._x.Eval(context),
+            self._q_d.Eval(context),
+            self._qdot_d.Eval(context),
+            self._qddot_d.Eval(context),
+            self._rho.Eval(context),
+            xc,
+        )
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)
         self.law_wall_s += _clock() - t0
@@ -212,14 +246,16 @@ class JointSpaceController(LeafSystem):
         u_c = getattr(law, "u_c", None)
         if type(u_c) is not np.ndarray or u_c.shape != (self.n,):
             if np.shape(u_c) != (self.n,):
-                raise ValueError(f"{type(self).__name__}.compute must return u_c of {self.n} numbers "
-                                 f"(got {type(law).__name__} with u_c of shape {np.shape(u_c)})")
+                raise ValueError(
+                    f"{type(self).__name__}.compute must return u_c of {self.n} numbers "
+                    f"(got {type(law).__name__} with u_c of shape {np.shape(u_c)})"
+                )
             law.u_c = np.asarray(u_c, float)
         if not (hasattr(law, "e1") and hasattr(law, "z")):
             _, _, e1, _, z = self.errors(inputs[0], inputs[1], inputs[2], inputs[4])
             law.e1, law.z = getattr(law, "e1", e1), getattr(law, "z", z)
         law.bound_crossed = _CROSSED if _max(np.abs(law.z)) >= 1.0 else _INSIDE
-        law.guarded = not _max(np.abs(law.u_c)) < self.U_C_GUARD   # NaN anywhere: guarded
+        law.guarded = not _max(np.abs(law.u_c)) < self.U_C_GUARD  # NaN anywhere: guarded
         if law.guarded:
             self.guarded += 1
             law.u_c = np.clip(np.nan_to_num(law.u_c, nan=self.U_C_GUARD), -self.U_C_GUARD, self.U_C_GUARD)
@@ -230,11 +266,13 @@ class JointSpaceController(LeafSystem):
         sampled): every output the stacked log reads from the law (``parts``: (slice, name)
         pairs; all of ``log_layout`` by default) has its OUTPUTS size, so that no output's
         values land in another's columns; the state outputs' slices are checked in ``__init__``."""
-        for name in (self.log_layout if parts is None else [name for _, name in parts]):
+        for name in self.log_layout if parts is None else [name for _, name in parts]:
             got = np.shape(getattr(law, name, None))
             if got != (self.OUTPUTS[name],):
-                raise ValueError(f"{type(self).__name__}.compute must return {name} of "
-                                 f"{self.OUTPUTS[name]} numbers (OUTPUTS), got shape {got}")
+                raise ValueError(
+                    f"{type(self).__name__}.compute must return {name} of "
+                    f"{self.OUTPUTS[name]} numbers (OUTPUTS), got shape {got}"
+                )
         self._sizes_checked = True
 
     def _calc_log_continuous(self, context, out):
@@ -254,6 +292,7 @@ class JointSpaceController(LeafSystem):
     def _output_calc(self, name):
         def calc(context, out):
             out.SetFromVector(getattr(self._law.Eval(context), name))
+
         return calc
 
     def _calc_law(self, context, value):
@@ -266,9 +305,15 @@ class JointSpaceController(LeafSystem):
         one, which becomes the anchor), and after a rejected attempt the retry starts from
         the same state again (a hit on the anchor; the attempt's stages came in between)."""
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else _EMPTY
-        inputs = (self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                  self._qddot_d.Eval(context), self._rho.Eval(context), xc)
-        key = np.concatenate(inputs).tobytes()   # bit for bit (NaN equals its own bits)
+        inputs = (
+            self._x.Eval(context),
+            self._q_d.Eval(context),
+            self._qdot_d.Eval(context),
+            self._qddot_d.Eval(context),
+            self._rho.Eval(context),
+            xc,
+        )
+        key = np.concatenate(inputs).tobytes()  # bit for bit (NaN equals its own bits)
         for kept in (self._last, self._anchor):
             if kept is not None and key == kept[0]:
                 self.reused += 1
@@ -279,7 +324,7 @@ class JointSpaceController(LeafSystem):
         law = self._finish(self.compute(*inputs), inputs)
         anchor = self._anchor
         if anchor is not None and (law is anchor[1] or law.u_c is anchor[1].u_c):
-            self._anchor = None   # a kind that refills one object: the kept law was overwritten
+            self._anchor = None  # a kind that refills one object: the kept law was overwritten
         self._last = (key, law)
         value.set_value(law)
 
@@ -300,13 +345,15 @@ class JointSpaceController(LeafSystem):
             return
         xc = context.get_continuous_state_vector().CopyToVector()
         derivatives.get_mutable_vector().SetFromVector(
-            self.state_derivative(self._law.Eval(context), xc, lambda: self._delta_c.Eval(context)))
+            self.state_derivative(self._law.Eval(context), xc, lambda: self._delta_c.Eval(context))
+        )
 
     def live_errors(self, context):
         """``errors`` at the inputs of ``context`` (the sampled mode's live outputs, its log
         and the monitor: no law)."""
-        return self.errors(self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context),
-                           self._rho.Eval(context))
+        return self.errors(
+            self._x.Eval(context), self._q_d.Eval(context), self._qdot_d.Eval(context), self._rho.Eval(context)
+        )
 
     def errors(self, x, q_d, qdot_d, rho):
         """q, q̇ (joint parts of x), e1, e2 (eq. 11) and z = e1/ρ."""

@@ -16,7 +16,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from ffsm.systems.params import DisturbanceParams
 
 
-@TemplateSystem.define("Disturbance_", scope=sys.modules[__name__])   # no stack walk
+@TemplateSystem.define("Disturbance_", scope=sys.modules[__name__])  # no stack walk
 def Disturbance_(T):
 
     class Impl(LeafSystem_[T]):
@@ -31,8 +31,7 @@ def Disturbance_(T):
                 n = len(self._params.amplitude) if isinstance(self._params.amplitude[0], (list, tuple)) else 1
             self._n = n
             self._a, self._w = self._params.arrays(n)
-            self._d = self.DeclareVectorOutputPort(
-                "d", n, self._calc, prerequisites_of_calc={self.time_ticket()})
+            self._d = self.DeclareVectorOutputPort("d", n, self._calc, prerequisites_of_calc={self.time_ticket()})
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, params=other._params, n=other._n, converter=converter)

@@ -21,8 +21,8 @@ import numpy as np
 
 from ffsm.models.jit import dot, kernel, matvec, padded, solve_spd, vfmin, vmax, vmin, where, where_as, where_sa
 
-
 # ---------------------------------------------------------------- the NFTSS, eqs. (13)-(15), (25)
+
 
 @kernel
 def switch_power(norm, half_exponent):
@@ -40,12 +40,12 @@ def s_rho_terms(e1, abs_e, sig_a, e2, s_bar, a, eps0, l1, l2):
     """(s_ρ of eq. 14, ṡ_ρ of eq. 25, on_sig) given |e1|, sig^a(e1) (a = p/q) and s̄ (eq. 14's
     switch): l1 e + l2 e² sgn(e) where s̄_i ≠ 0 and |e1i| < ε0, and at e1i = 0 (the sig
     branch's derivative is singular there); ``on_sig`` when every joint is on the sig branch."""
-    if not vfmin(abs_e) < eps0:       # every joint on the sig branch (far from e1 = 0)
+    if not vfmin(abs_e) < eps0:  # every joint on the sig branch (far from e1 = 0)
         return sig_a, a * (sig_a / e1) * e2, True
-    if vmax(abs_e) < eps0 and vmin(np.abs(s_bar)) > 0.0:   # every joint on the linear one
+    if vmax(abs_e) < eps0 and vmin(np.abs(s_bar)) > 0.0:  # every joint on the linear one
         return l1 * e1 + l2 * e1 * abs_e, (l1 + 2.0 * l2 * abs_e) * e2, False
     near = (abs_e < eps0) & ((s_bar != 0.0) | (abs_e == 0.0))
-    safe = where_sa(near, 1.0, abs_e)   # keeps the unused branch finite at e1i = 0
+    safe = where_sa(near, 1.0, abs_e)  # keeps the unused branch finite at e1i = 0
     s_rho = where(near, l1 * e1 + l2 * e1 * abs_e, sig_a)
     s_rho_dot = where(near, (l1 + 2.0 * l2 * abs_e) * e2, a * safe ** (a - 1.0) * e2)
     return s_rho, s_rho_dot, False
@@ -58,26 +58,26 @@ def nftss(e1, e2, K1, K2, c):
     ``c`` = (σ1's half exponent m1/2n1, a = p/q, ε0, l1, l2, s_m, s_n, s_r).
     Ṅ = (2 s_m/π) s_n s_r r^(s_r−2) (e1·e2) / (1 + (s_n r^s_r)²), r = ‖e1‖, is 0 at r = 0."""
     half_m, a, eps0, l1, l2, s_m, s_n, s_r = c
-    r = np.sqrt(dot(e1, e1))   # numpy scalar uncompiled: an overflow gives inf, not an exception
+    r = np.sqrt(dot(e1, e1))  # numpy scalar uncompiled: an overflow gives inf, not an exception
     sigma1 = switch_power(r, half_m)
-    u = s_n * r ** s_r
+    u = s_n * r**s_r
     N = 1.0 + (2.0 * s_m / math.pi) * math.atan(u)
     if r > 0.0:
         Ndot = (2.0 * s_m / math.pi) * s_n * s_r * r ** (s_r - 2.0) * dot(e1, e2) / (1.0 + u * u)
     else:
         Ndot = 0.0
     abs_e, sgn = np.abs(e1), np.sign(e1)
-    sig_a = abs_e ** a * sgn                              # sig^(p/q)(e1)
-    if sigma1 == 0.0:                                     # ‖e1‖ < 1: sig^1(e1) = e1
+    sig_a = abs_e**a * sgn  # sig^(p/q)(e1)
+    if sigma1 == 0.0:  # ‖e1‖ < 1: sig^1(e1) = e1
         pow1, k1_rate = e1, K1 * e2
     else:
-        pow1 = abs_e ** (1.0 + sigma1) * sgn              # sig^(1+σ1)(e1)
-        k1_rate = (1.0 + sigma1) * K1 * abs_e ** sigma1 * e2
+        pow1 = abs_e ** (1.0 + sigma1) * sgn  # sig^(1+σ1)(e1)
+        k1_rate = (1.0 + sigma1) * K1 * abs_e**sigma1 * e2
     k1_term = K1 * pow1
     inner = k1_term + K2 * sig_a
     s_bar = e2 + N * inner
     s_rho, s_rho_dot, on_sig = s_rho_terms(e1, abs_e, sig_a, e2, s_bar, a, eps0, l1, l2)
-    if on_sig:   # every joint on the sig branch: W and s are s̄'s terms
+    if on_sig:  # every joint on the sig branch: W and s are s̄'s terms
         W, s = inner, s_bar
     else:
         W = k1_term + K2 * s_rho
@@ -87,6 +87,7 @@ def nftss(e1, e2, K1, K2, c):
 
 
 # ---------------------------------------------------------------- the proposed law, eqs. (26)-(31)
+
 
 @kernel
 def ppc_law(q, v, e1, e2, z, qddot_d, xc, H0, c0, K1, K2, Gamma4, surface, k, options):
@@ -98,25 +99,23 @@ def ppc_law(q, v, e1, e2, z, qddot_d, xc, H0, c0, K1, K2, Gamma4, surface, k, op
     alpha1, beta1, gamma1, gamma2, gamma3, gamma5, chi, v1, kk, inv2eps2, zmax = k
     ppc_term, compensator, ueq_with_N = options
     s, N, Ndot, sigma1, W, A, s_rho, s_rho_dot = nftss(e1, e2, K1, K2, surface)
-    ns = np.sqrt(dot(s, s))   # numpy scalar uncompiled: overflow in a trial stage gives inf
+    ns = np.sqrt(dot(s, s))  # numpy scalar uncompiled: overflow in a trial stage gives inf
     sigma2 = switch_power(ns, 0.5 * alpha1)
-    G = 1.0 + chi - chi * math.exp(-v1 * ns ** kk)
+    G = 1.0 + chi - chi * math.exp(-v1 * ns**kk)
     chat, Omega = xc[:3], xc[3:]
     vv = dot(v, v)
     Theta = np.array([1.0, dot(q, q), vv * vv])
     k_terms = (N * A if ueq_with_N else A) + Ndot * W
     u_eq = c0 + matvec(H0, qddot_d - k_terms)
     abs_s, sgn_s = np.abs(s), np.sign(s)
-    high = abs_s ** (1.0 + sigma2) * sgn_s if sigma2 else s   # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
-    acc_r = G * (gamma1 * high + gamma2 * (abs_s ** beta1 * sgn_s) + gamma3 * s) \
-        + (dot(chat, Theta) * inv2eps2) * s
-    if ppc_term:   # Γ4 diag(z tan(πz/2)) s with z clamped to ±(1 − margin) inside tan
+    high = abs_s ** (1.0 + sigma2) * sgn_s if sigma2 else s  # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
+    acc_r = G * (gamma1 * high + gamma2 * (abs_s**beta1 * sgn_s) + gamma3 * s) + (dot(chat, Theta) * inv2eps2) * s
+    if ppc_term:  # Γ4 diag(z tan(πz/2)) s with z clamped to ±(1 − margin) inside tan
         zc = z if vmax(np.abs(z)) <= zmax else np.minimum(np.maximum(z, -zmax), zmax)
         acc_r = acc_r + Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
     u_r = -matvec(H0, acc_r)
     u_s = -matvec(H0, gamma5 * Omega + 0.5 * s) if compensator else np.zeros(s.shape[0])
-    return (u_eq + u_r + u_s, s, u_eq, u_r, u_s, Theta, ns, sigma2,
-            Theta * (ns ** 2 * inv2eps2))
+    return (u_eq + u_r + u_s, s, u_eq, u_r, u_s, Theta, ns, sigma2, Theta * (ns**2 * inv2eps2))
 
 
 @kernel
@@ -142,14 +141,13 @@ def omega_rate(Omega, s, sigma2, H0, delta_c, b, beta1):
     b1, b2, b3, b4 = b
     nO = math.sqrt(dot(Omega, Omega))
     B_delta = solve_spd(H0, delta_c.reshape((delta_c.shape[0], 1)))[:, 0]
-    gain = (abs(dot(s, B_delta)) + 0.5 * b4 * dot(delta_c, delta_c)) / nO ** 2
-    return (-b1 * sig(Omega, 1.0 + sigma2) - b2 * sig(Omega, beta1) - b3 * Omega
-            - gain * Omega + b4 * delta_c)
+    gain = (abs(dot(s, B_delta)) + 0.5 * b4 * dot(delta_c, delta_c)) / nO**2
+    return -b1 * sig(Omega, 1.0 + sigma2) - b2 * sig(Omega, beta1) - b3 * Omega - gain * Omega + b4 * delta_c
 
 
 # ---------------------------------------------------------------- FTSMC, eqs. (56)-(57)
 
-_EPS = float(np.finfo(np.float64).eps)   # np.sinc's stand-in for y = 0 in sin(y)/y
+_EPS = float(np.finfo(np.float64).eps)  # np.sinc's stand-in for y = 0 in sin(y)/y
 
 
 @kernel
@@ -164,9 +162,9 @@ def ftsmc_u2_factor(sigma, e2, a, tau, abs_2ma):
         return np.abs(sigma * e2) ** (2.0 - a) * mu
     s1a = sigma ** (1.0 - a)
     outside = s1a / np.maximum(g, tau)
-    if not vfmin(g) <= tau:   # no joint in the sine branch (NaN entries are in none)
+    if not vfmin(g) <= tau:  # no joint in the sine branch (NaN entries are in none)
         return outside
-    y = math.pi * (0.5 * g / tau)   # sinc(0.5 g/τ) = sin(y)/y, written out
+    y = math.pi * (0.5 * g / tau)  # sinc(0.5 g/τ) = sin(y)/y, written out
     y = where_as(y != 0.0, y, _EPS)
     return where(g <= tau, s1a * (0.5 * math.pi / tau) * (np.sin(y) / y), outside)
 
@@ -177,19 +175,19 @@ def ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, alpha1, beta1, neg_alpha_gamma, k, 
     p1/q1, m2/n2, p2/q2, α2, β2, c1, c2, c3, τ, boundary layer)."""
     gamma, a, p_over_q, r_m, r_p, alpha2, beta2, c1, c2, c3, tau, layer = k
     abs_e = np.abs(e1)
-    sigma = 1.0 / (alpha1 * abs_e ** gamma + beta1)
-    if vmin(abs_e) > 0.0:   # the usual case (no joint exactly on its target)
+    sigma = 1.0 / (alpha1 * abs_e**gamma + beta1)
+    if vmin(abs_e) > 0.0:  # the usual case (no joint exactly on its target)
         grad = abs_e ** (gamma - 1.0) * np.sign(e1)
-    else:                   # |e1i|^(γ−1) at e1i = 0 is not used (its sign is 0)
+    else:  # |e1i|^(γ−1) at e1i = 0 is not used (its sign is 0)
         grad = where_as(abs_e > 0, where_as(abs_e > 0, abs_e, 1.0) ** (gamma - 1.0), 0.0) * np.sign(e1)
-    sigma_sq = sigma ** 2
+    sigma_sq = sigma**2
     Phi = neg_alpha_gamma * grad * sigma_sq * e2
     se2 = sigma * e2
     abs_y, sgn_y = np.abs(se2), np.sign(se2)
-    s = e1 + abs_y ** a * sgn_y
+    s = e1 + abs_y**a * sgn_y
     u1 = c0 + matvec(H0, qddot_d - Phi / sigma * e2 - p_over_q * (abs_y ** (2.0 - a) * sgn_y) / sigma_sq)
     abs_s, sgn_s = np.abs(s), np.sign(s)
-    reach = alpha2 * (abs_s ** r_m * sgn_s) + beta2 * (abs_s ** r_p * sgn_s)
+    reach = alpha2 * (abs_s**r_m * sgn_s) + beta2 * (abs_s**r_p * sgn_s)
     u2 = -p_over_q * matvec(H0, ftsmc_u2_factor(sigma, e2, a, tau, abs_2ma) / sigma * reach)
     ns = math.sqrt(dot(s, s))
     width = max(ns, layer)
@@ -200,6 +198,7 @@ def ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, alpha1, beta1, neg_alpha_gamma, k, 
 
 # ---------------------------------------------------------------- ANFTSMC, eq. (58)
 
+
 @kernel
 def anftsmc_law(q, v, e1, e2, qddot_d, xc, H0, c0, Ka, Kb, rho_sw, k):
     """ANFTSMC's u_c = u1 + u2 + u3 (eq. 58) and (s, u1, u2, u3, the adaptive laws'
@@ -209,21 +208,21 @@ def anftsmc_law(q, v, e1, e2, qddot_d, xc, H0, c0, Ka, Kb, rho_sw, k):
     half_k1, half_k2, r_p, alpha2, beta2, epsilon, cap = k
     abs_e, sgn_e = np.abs(e1), np.sign(e1)
     k1 = 1.0 + switch_power(math.sqrt(dot(e1, e1)), half_k1)
-    sig_a = abs_e ** a * sgn_e
+    sig_a = abs_e**a * sgn_e
     if k1 == 1.0:  # ‖e1‖ < 1: sig^1(e1) = e1 and |e1|^0 = 1
         ka_term, ka_rate = Ka * e1, Ka * e2
     else:
-        ka_term, ka_rate = Ka * (abs_e ** k1 * sgn_e), k1 * Ka * abs_e ** (k1 - 1.0) * e2
+        ka_term, ka_rate = Ka * (abs_e**k1 * sgn_e), k1 * Ka * abs_e ** (k1 - 1.0) * e2
     base = e2 + ka_term
     s_bar = base + Kb * sig_a
     s_rho, s_rho_dot, on_sig = s_rho_terms(e1, abs_e, sig_a, e2, s_bar, a, eps0, l1, l2)
-    s = s_bar if on_sig else base + Kb * s_rho   # s = s̄ on the sig branch
+    s = s_bar if on_sig else base + Kb * s_rho  # s = s̄ on the sig branch
     u1 = c0 + matvec(H0, qddot_d - (ka_rate + Kb * s_rho_dot))
     ns = math.sqrt(dot(s, s))
     k2 = 1.0 + switch_power(ns, half_k2)
     abs_s, sgn_s = np.abs(s), np.sign(s)
-    high = s if k2 == 1.0 else abs_s ** k2 * sgn_s
-    u2 = -matvec(H0, alpha2 * high + beta2 * (abs_s ** r_p * sgn_s))
+    high = s if k2 == 1.0 else abs_s**k2 * sgn_s
+    u2 = -matvec(H0, alpha2 * high + beta2 * (abs_s**r_p * sgn_s))
     nq, nv2 = math.sqrt(dot(q, q)), dot(v, v)
     gain = xc[0] + xc[1] * nq + xc[2] * nv2
     width = epsilon if cap == math.inf else max(epsilon, gain / cap)

@@ -6,17 +6,17 @@ rule and its message exist in one place. Every failure is a :class:`ParameterErr
 (a ``ValueError``) whose one-line message names the field and what is allowed.
 """
 
-
 import dataclasses as dc
 import functools
 import math
+import types
 import typing
-from typing import Any, Optional, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 from ffsm.models.errors import ParameterError  # noqa: F401 (re-exported: the scenario layer's name)
-
 
 
 def finite(name: str, value) -> float:
@@ -105,8 +105,11 @@ PER_JOINT_ROWS = {"per_joint": "rows"}
 
 def per_joint_fields(t) -> dict[str, str]:
     """Field name -> "vector" or "rows" for the per-joint fields of dataclass ``t``."""
-    return {f.name: f.metadata["per_joint"] for f in dc.fields(t) if "per_joint" in f.metadata} \
-        if dc.is_dataclass(t) else {}
+    return (
+        {f.name: f.metadata["per_joint"] for f in dc.fields(t) if "per_joint" in f.metadata}
+        if dc.is_dataclass(t)
+        else {}
+    )
 
 
 def _is_number(value) -> bool:
@@ -132,8 +135,9 @@ def joint_rows(name: str, value, n: int, *, rule: str = "finite") -> np.ndarray:
     try:
         cols = len(value[0])
     except (TypeError, IndexError, KeyError):
-        raise ParameterError(name, f"must be a {n}xK list of lists of numbers (one row per joint, or one row for "
-                             "all)", value) from None
+        raise ParameterError(
+            name, f"must be a {n}xK list of lists of numbers (one row per joint, or one row for all)", value
+        ) from None
     return matrix(name, value, n, cols, rule=rule)
 
 
@@ -151,6 +155,7 @@ def odd_ratio(prefix: str, num_name: str, num, den_name: str, den, *, relation: 
 # --------------------------------------------------------------------------------------
 # Raw YAML against a dataclass schema (the scenario's loader and controllers' Params).
 
+
 def is_dataclass_type(t) -> bool:
     return isinstance(t, type) and (dc.is_dataclass(t) or hasattr(t, "__fields__"))
 
@@ -166,10 +171,15 @@ def _type_hints(t) -> dict[str, Any]:
     return typing.get_type_hints(t)
 
 
+def is_optional(t) -> bool:
+    """Whether type ``t`` is ``X | None`` (or ``Optional[X]``, or another union)."""
+    return typing.get_origin(t) in (typing.Union, types.UnionType)
+
+
 def check_raw(path: str, value, t) -> None:
     """Walks raw YAML ``value`` against type ``t``; raises ParameterError naming ``path``."""
     origin = typing.get_origin(t)
-    if origin is typing.Union:  # Optional[X]
+    if is_optional(t):  # X | None
         if value is None:
             return
         (t,) = [a for a in typing.get_args(t) if a is not type(None)]
@@ -209,14 +219,16 @@ def check_raw(path: str, value, t) -> None:
 # --------------------------------------------------------------------------------------
 # Parameter dataclasses: the scenario YAML loads straight into these (yaml_load_typed).
 
+
 @dc.dataclass
 class BoundParams:
     """Prescribed performance function ρ_i(t) = (ρ0_i − ρ∞_i) e^(−l0_i t) + ρ∞_i (eq. 22). Each
     is one number for every joint (a list of one) or one per joint; rad for a revolute joint,
     m for a prismatic one (l0 in 1/s)."""
-    rho0: list[float] = dc.field(default_factory=lambda: [0.15], metadata=PER_JOINT)      # initial half-width
-    rho_inf: list[float] = dc.field(default_factory=lambda: [5e-6], metadata=PER_JOINT)   # final half-width
-    l0: list[float] = dc.field(default_factory=lambda: [2.5], metadata=PER_JOINT)         # decay rate
+
+    rho0: list[float] = dc.field(default_factory=lambda: [0.15], metadata=PER_JOINT)  # initial half-width
+    rho_inf: list[float] = dc.field(default_factory=lambda: [5e-6], metadata=PER_JOINT)  # final half-width
+    l0: list[float] = dc.field(default_factory=lambda: [2.5], metadata=PER_JOINT)  # decay rate
 
     def arrays(self, n: int, prefix: str = "bound.") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(ρ0, ρ∞, l0), n entries each, checked: ρ0 > ρ∞ > 0 and l0 > 0 for every joint."""
@@ -224,8 +236,9 @@ class BoundParams:
         ri = joint_vector(prefix + "rho_inf", self.rho_inf, n, rule="positive")
         bad = np.flatnonzero(~(r0 > ri))
         if bad.size:
-            raise ParameterError(prefix + "rho0", f"must be > rho_inf = {ri[bad[0]]:g} (joint {bad[0] + 1})",
-                                 float(r0[bad[0]]))
+            raise ParameterError(
+                prefix + "rho0", f"must be > rho_inf = {ri[bad[0]]:g} (joint {bad[0] + 1})", float(r0[bad[0]])
+            )
         return r0, ri, joint_vector(prefix + "l0", self.l0, n, rule="positive")
 
     def validate(self, prefix: str = "bound.", n: int | None = None) -> "BoundParams":
@@ -242,16 +255,21 @@ def n_joints(n, *values) -> int:
 @dc.dataclass
 class SurfaceParams:
     """The NFTSS of eqs. (13)-(15), Table 2."""
-    m1: int = 9          # σ1 = (m1/n1)/2 · (1 + sgn(‖e1‖ − 1)) of eq. (13); odd, m1 > n1
-    n1: int = 7          # see m1; odd
-    p: int = 11          # the exponent p/q of sig^(p/q)(e1) in eqs. (13)-(14); odd, p < q
-    q: int = 13          # see p; odd
+
+    m1: int = 9  # σ1 = (m1/n1)/2 · (1 + sgn(‖e1‖ − 1)) of eq. (13); odd, m1 > n1
+    n1: int = 7  # see m1; odd
+    p: int = 11  # the exponent p/q of sig^(p/q)(e1) in eqs. (13)-(14); odd, p < q
+    q: int = 13  # see p; odd
     eps0: float = 0.001  # ε0 of eq. (14): s_ρ's linear branch for |e1i| < ε0 (rad, m)
-    K1: list[float] = dc.field(default_factory=lambda: [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2], metadata=PER_JOINT)  # K1 of eq. (13)
-    K2: list[float] = dc.field(default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT)  # K2 of eq. (13)
-    s_m: float = 5.0     # N(e1) = 1 + (2 s_m/π) atan(s_n ‖e1‖^s_r) of eq. (13)
-    s_n: float = 2.0     # see s_m
-    s_r: float = 3.0     # see s_m; >= 1
+    K1: list[float] = dc.field(
+        default_factory=lambda: [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2], metadata=PER_JOINT
+    )  # K1 of eq. (13)
+    K2: list[float] = dc.field(
+        default_factory=lambda: [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2], metadata=PER_JOINT
+    )  # K2 of eq. (13)
+    s_m: float = 5.0  # N(e1) = 1 + (2 s_m/π) atan(s_n ‖e1‖^s_r) of eq. (13)
+    s_n: float = 2.0  # see s_m
+    s_r: float = 3.0  # see s_m; >= 1
 
     def validate(self, prefix: str = "controller.", n: int | None = None) -> "SurfaceParams":
         odd_ratio(prefix, "m1", self.m1, "n1", self.n1, relation=">")
@@ -272,30 +290,33 @@ class SurfaceParams:
 class PPCParams(SurfaceParams):
     """Every gain of the adaptive fixed-time PPC controller (eqs. 26-32, Table 2) and its
     options. Defaults are Table 2 and the paper's full controller."""
-    eps_N: float = 0.4        # ε_N of the adaptive term ĉmᵀΘ s/(2ε_N²), eqs. (28), (31)
-    alpha1: float = 9 / 7     # σ2 = (α1/2)(1 + sgn(‖s‖ − 1)) of eq. (28)
-    beta1: float = 9 / 13     # the exponent of sig^β1(s), eq. (28)
-    gamma1: float = 0.8       # γ1 of eq. (28)
-    gamma2: float = 0.5       # γ2 of eq. (28)
-    gamma3: float = 0.5       # γ3 of eq. (28)
-    gamma5: float = 0.1       # γ5 of u_s, eq. (29)
-    chi: float = 0.3          # G(s) = 1 + χ − χ exp(−v1 ‖s‖^k) of eq. (30)
-    v1: float = 5.0           # see chi
-    k: int = 3                # see chi
-    Gamma4: list[float] = dc.field(default_factory=lambda: [1.2, 2.5, 3.0, 2.2, 2.0, 1.8, 2.2], metadata=PER_JOINT)  # Γ4, the barrier's gain, eq. (28)
-    eta: list[float] = dc.field(default_factory=lambda: [0.8, 0.8, 2.0])     # η of ĉm's law, eq. (31)
+
+    eps_N: float = 0.4  # ε_N of the adaptive term ĉmᵀΘ s/(2ε_N²), eqs. (28), (31)
+    alpha1: float = 9 / 7  # σ2 = (α1/2)(1 + sgn(‖s‖ − 1)) of eq. (28)
+    beta1: float = 9 / 13  # the exponent of sig^β1(s), eq. (28)
+    gamma1: float = 0.8  # γ1 of eq. (28)
+    gamma2: float = 0.5  # γ2 of eq. (28)
+    gamma3: float = 0.5  # γ3 of eq. (28)
+    gamma5: float = 0.1  # γ5 of u_s, eq. (29)
+    chi: float = 0.3  # G(s) = 1 + χ − χ exp(−v1 ‖s‖^k) of eq. (30)
+    v1: float = 5.0  # see chi
+    k: int = 3  # see chi
+    Gamma4: list[float] = dc.field(
+        default_factory=lambda: [1.2, 2.5, 3.0, 2.2, 2.0, 1.8, 2.2], metadata=PER_JOINT
+    )  # Γ4, the barrier's gain, eq. (28)
+    eta: list[float] = dc.field(default_factory=lambda: [0.8, 0.8, 2.0])  # η of ĉm's law, eq. (31)
     zeta: list[float] = dc.field(default_factory=lambda: [0.01, 0.01, 0.01])  # ζ (leakage) of eq. (31)
-    b1: float = 1.0           # b1 of Ω's law, eq. (32)
-    b2: float = 0.5           # b2 of eq. (32)
-    b3: float = 2.2           # b3 of eq. (32)
-    b4: float = 0.15          # b4 of eq. (32) (b4 < 2 b3: ‖Ω‖ only shrinks, docs/paper/reading.md, 3)
-    Omega0: float = 1e-4          # dead-zone radius of eq. (32)
+    b1: float = 1.0  # b1 of Ω's law, eq. (32)
+    b2: float = 0.5  # b2 of eq. (32)
+    b3: float = 2.2  # b3 of eq. (32)
+    b4: float = 0.15  # b4 of eq. (32) (b4 < 2 b3: ‖Ω‖ only shrinks, docs/paper/reading.md, 3)
+    Omega0: float = 1e-4  # dead-zone radius of eq. (32)
     # ---- options ------------------------------------------------------------------
-    ppc_term: bool = True         # tan-type PPC term of eq. (28); False is the paper's AFSMTC
-    compensator: bool = True      # u_s of eq. (29) and Ω of eq. (32); False removes u_s whole
-    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # ĉm(0)
-    Omega_init: list[float] = dc.field(default_factory=lambda: [0.0] * 7, metadata=PER_JOINT)   # Ω(0)
-    ueq_with_N: bool = True       # keep N(e1) on the K-terms of u_eq (eq. 24); False = eq. (27) as printed
+    ppc_term: bool = True  # tan-type PPC term of eq. (28); False is the paper's AFSMTC
+    compensator: bool = True  # u_s of eq. (29) and Ω of eq. (32); False removes u_s whole
+    chat_init: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])  # ĉm(0)
+    Omega_init: list[float] = dc.field(default_factory=lambda: [0.0] * 7, metadata=PER_JOINT)  # Ω(0)
+    ueq_with_N: bool = True  # keep N(e1) on the K-terms of u_eq (eq. 24); False = eq. (27) as printed
     omega_sigma2_from: str = "s"  # σ2 of eq. (32) from ‖s‖ ("s") or from ‖Ω‖ ("Omega")
     # Numerical treatment of the barrier (docs/paper/reading.md, 4): |z| is clamped to 1 − margin inside
     # tan(πz/2), capping the barrier gain at ~0.64 Γ4/margin. 1e-4: the tightest value of the
@@ -310,8 +331,7 @@ class PPCParams(SurfaceParams):
         the same method, which the scenario (``Scenario.validate``) calls with the model's n."""
         n = n_joints(n, self.K1, self.K2, self.Gamma4)
         SurfaceParams.validate(self, prefix, n)
-        for name in ("eps_N", "gamma1", "gamma2", "gamma3", "gamma5", "chi", "v1",
-                     "b1", "b2", "b3", "b4", "Omega0"):
+        for name in ("eps_N", "gamma1", "gamma2", "gamma3", "gamma5", "chi", "v1", "b1", "b2", "b3", "b4", "Omega0"):
             positive(prefix + name, getattr(self, name))
         a1 = finite(prefix + "alpha1", self.alpha1)
         if not a1 > 1:
@@ -336,31 +356,53 @@ class PPCParams(SurfaceParams):
 class DisturbanceParams:
     """d(t)_i = scale · Σ_k amplitude[i][k] sin(frequency[i][k] t)  (N·m, or N on a prismatic
     joint; rad/s), Section 4: n rows of K terms, or one row for every joint."""
-    enabled: bool = True    # false: no disturbance
-    scale: float = 1.0      # multiplies every amplitude (>= 0; robustness studies)
+
+    enabled: bool = True  # false: no disturbance
+    scale: float = 1.0  # multiplies every amplitude (>= 0; robustness studies)
     # N·m (N), n rows of K terms (Section 4)
-    amplitude: list[list[float]] = dc.field(default_factory=lambda: [
-        [0.03, 0.005], [0.03, 0.005], [0.01, 0.002], [0.01, 0.001],
-        [0.02, 0.002], [0.01, 0.001], [0.02, 0.003]], metadata=PER_JOINT_ROWS)
+    amplitude: list[list[float]] = dc.field(
+        default_factory=lambda: [
+            [0.03, 0.005],
+            [0.03, 0.005],
+            [0.01, 0.002],
+            [0.01, 0.001],
+            [0.02, 0.002],
+            [0.01, 0.001],
+            [0.02, 0.003],
+        ],
+        metadata=PER_JOINT_ROWS,
+    )
     # rad/s, the amplitudes' shape
-    frequency: list[list[float]] = dc.field(default_factory=lambda: [
-        [1.0, 200 * math.pi], [2.0, 200 * math.pi], [1.0, 200 * math.pi], [2.0, 200 * math.pi],
-        [1.0, 200 * math.pi], [3.0, 200 * math.pi], [3.0, 200 * math.pi]], metadata=PER_JOINT_ROWS)
+    frequency: list[list[float]] = dc.field(
+        default_factory=lambda: [
+            [1.0, 200 * math.pi],
+            [2.0, 200 * math.pi],
+            [1.0, 200 * math.pi],
+            [2.0, 200 * math.pi],
+            [1.0, 200 * math.pi],
+            [3.0, 200 * math.pi],
+            [3.0, 200 * math.pi],
+        ],
+        metadata=PER_JOINT_ROWS,
+    )
 
     def arrays(self, n: int, prefix: str = "disturbance.") -> tuple[np.ndarray, np.ndarray]:
         """(scaled amplitudes, frequencies), n×K each; zero amplitudes when not enabled."""
         if not self.enabled:
             try:
-                a, w = joint_rows(prefix + "amplitude", self.amplitude, n), joint_rows(prefix + "frequency",
-                                                                                      self.frequency, n)
-            except ParameterError:   # rows for another model: no disturbance all the same
+                a, w = (
+                    joint_rows(prefix + "amplitude", self.amplitude, n),
+                    joint_rows(prefix + "frequency", self.frequency, n),
+                )
+            except ParameterError:  # rows for another model: no disturbance all the same
                 return np.zeros((n, 1)), np.zeros((n, 1))
             return 0.0 * a, w
         a = joint_rows(prefix + "amplitude", self.amplitude, n)
         w = joint_rows(prefix + "frequency", self.frequency, n)
         if w.shape != a.shape:
-            raise ParameterError(prefix + "frequency", f"must have the amplitude's shape {a.shape[0]}x{a.shape[1]}",
-                                 list(w.shape))
+            raise ParameterError(
+                prefix + "frequency", f"must have the amplitude's shape {a.shape[0]}x{a.shape[1]}", list(w.shape)
+            )
         return float(self.scale) * a, w
 
     def validate(self, prefix: str = "disturbance.", n: int | None = None) -> "DisturbanceParams":
@@ -380,8 +422,9 @@ class ActuatorParams:
     number for every joint; ``None`` (YAML ``null``) = healthy, no saturation; in a scenario,
     ``model`` takes the model file's effort limits (``ffsm.models.limits``). Section 4.2:
     [60, 50, 35, 25, 25, 20, 30]."""
+
     # N·m (N); null: healthy; `model`: the model file's effort limits (read when the scenario loads)
-    u_max: Optional[list[float]] = dc.field(default=None, metadata=PER_JOINT)
+    u_max: list[float] | None = dc.field(default=None, metadata=PER_JOINT)
 
     def validate(self, prefix: str = "actuators.", n: int | None = None) -> "ActuatorParams":
         if self.u_max is not None:
@@ -406,8 +449,11 @@ def check_sampling(sample_period, compute_delay, prefix: str = "controller.", ad
         if delay != 0.0:
             raise ParameterError(prefix + "compute_delay", f"must be 0 unless {prefix}sample_period is set", delay)
         if adaptation is not None:
-            raise ParameterError(prefix + "adaptation", f"must be null unless {prefix}sample_period is set "
-                                 "(the continuous controller has no samples)", adaptation)
+            raise ParameterError(
+                prefix + "adaptation",
+                f"must be null unless {prefix}sample_period is set (the continuous controller has no samples)",
+                adaptation,
+            )
         return None
     T = positive(prefix + "sample_period", sample_period)
     if not 0.0 <= delay <= T:
@@ -426,5 +472,8 @@ def check_initial_error(name: str, e1_0: Sequence[float], rho_0: Sequence[float]
     bad = np.flatnonzero(~(e < r))
     if bad.size:
         i = int(bad[0])
-        raise ParameterError(name, f"initial error must lie inside the initial bound, |e1_{i + 1}(0)| < "
-                             f"rho(0) = {r[i]:g} rad", float(e[i]))
+        raise ParameterError(
+            name,
+            f"initial error must lie inside the initial bound, |e1_{i + 1}(0)| < rho(0) = {r[i]:g} rad",
+            float(e[i]),
+        )

@@ -34,9 +34,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from ffsm.systems.controller_base import JointSpaceController
+from ffsm.systems.kernels import omega_rate, ppc_law, ppc_state_rate, switch_power
 from ffsm.systems.params import PPCParams, joint_vector
 from ffsm.systems.registry import register
-from ffsm.systems.kernels import omega_rate, ppc_law, ppc_state_rate, switch_power
 from ffsm.systems.sliding_surface import SurfaceConstants
 
 
@@ -46,23 +46,48 @@ class FixedTimePPCController(JointSpaceController):
     ``u_r``, ``u_s``, ``chat`` (3), ``Omega`` (n), ``bound_crossed`` (1)."""
 
     Params = PPCParams
-    OUTPUTS = {"u_c": "n", "s": "n", "e1": "n", "z": "n", "u_eq": "n", "u_r": "n", "u_s": "n",
-               "chat": 3, "Omega": "n", "bound_crossed": 1}
+    OUTPUTS = {
+        "u_c": "n",
+        "s": "n",
+        "e1": "n",
+        "z": "n",
+        "u_eq": "n",
+        "u_r": "n",
+        "u_s": "n",
+        "chat": 3,
+        "Omega": "n",
+        "bound_crossed": 1,
+    }
     STATE_OUTPUTS = {"chat": slice(0, 3), "Omega": slice(3, None)}
 
     def __init__(self, params: PPCParams | None = None, **kwargs):
         params = params or PPCParams()
-        super().__init__(initial_state=lambda n: [*params.chat_init,
-                                                  *joint_vector("controller.Omega_init", params.Omega_init, n)],
-                         **kwargs)
+        super().__init__(
+            initial_state=lambda n: [*params.chat_init, *joint_vector("controller.Omega_init", params.Omega_init, n)],
+            **kwargs,
+        )
         self.params = params = params.validate(n=self.n)
         self._sc = SurfaceConstants(params, n=self.n)
         self._Gamma4 = joint_vector("controller.Gamma4", params.Gamma4, self.n)
         self._eta = np.array(params.eta, float)
         self._zeta = np.array(params.zeta, float)
-        p = params   # the kernel's constants (ffsm.systems.kernels.ppc_law)
-        self._k = tuple(float(c) for c in (p.alpha1, p.beta1, p.gamma1, p.gamma2, p.gamma3, p.gamma5, p.chi, p.v1,
-                                           p.k, 1.0 / (2.0 * p.eps_N ** 2), 1.0 - p.barrier_margin))
+        p = params  # the kernel's constants (ffsm.systems.kernels.ppc_law)
+        self._k = tuple(
+            float(c)
+            for c in (
+                p.alpha1,
+                p.beta1,
+                p.gamma1,
+                p.gamma2,
+                p.gamma3,
+                p.gamma5,
+                p.chi,
+                p.v1,
+                p.k,
+                1.0 / (2.0 * p.eps_N**2),
+                1.0 - p.barrier_margin,
+            )
+        )
         self._options = (bool(p.ppc_term), bool(p.compensator), bool(p.ueq_with_N))
         self._b = (float(p.b1), float(p.b2), float(p.b3), float(p.b4))
         self._Omega0 = float(p.Omega0)
@@ -72,11 +97,38 @@ class FixedTimePPCController(JointSpaceController):
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         u_c, s, u_eq, u_r, u_s, Theta, ns, sigma2, drive = ppc_law(
-            q, v, e1, e2, z, qddot_d, xc, H0, c0, self._sc.K1, self._sc.K2, self._Gamma4, self._sc.packed,
-            self._k, self._options)
-        return SimpleNamespace(u_c=u_c, s=s, e1=e1, z=z, u_eq=u_eq, u_r=u_r, u_s=u_s, chat=xc[:3], Omega=xc[3:],
-                               H0=H0, Theta=Theta, s_norm=ns, sigma2=sigma2,
-                               chat_drive=drive)   # Θ‖s‖²/(2ε_N²) of eq. (31)
+            q,
+            v,
+            e1,
+            e2,
+            z,
+            qddot_d,
+            xc,
+            H0,
+            c0,
+            self._sc.K1,
+            self._sc.K2,
+            self._Gamma4,
+            self._sc.packed,
+            self._k,
+            self._options,
+        )
+        return SimpleNamespace(
+            u_c=u_c,
+            s=s,
+            e1=e1,
+            z=z,
+            u_eq=u_eq,
+            u_r=u_r,
+            u_s=u_s,
+            chat=xc[:3],
+            Omega=xc[3:],
+            H0=H0,
+            Theta=Theta,
+            s_norm=ns,
+            sigma2=sigma2,
+            chat_drive=drive,
+        )  # Θ‖s‖²/(2ε_N²) of eq. (31)
 
     def state_derivative(self, law, xc, delta_c):
         """[ĉ̇m (eq. 31), Ω̇ (eq. 32)]; Ω̇ = 0 inside the dead zone (the usual case: Ω(0) = 0)."""

@@ -28,16 +28,19 @@ from ffsm.systems.params import ParameterError, check_raw
 
 ENTRY_POINT_GROUP = "ffsm.controllers"
 #: the shipped kinds and the modules that register them
-SHIPPED = {"proposed": "ffsm.systems.ppc_controller", "ftsmc": "ffsm.systems.baselines",
-           "anftsmc": "ffsm.systems.baselines"}
+SHIPPED = {
+    "proposed": "ffsm.systems.ppc_controller",
+    "ftsmc": "ffsm.systems.baselines",
+    "anftsmc": "ffsm.systems.baselines",
+}
 
 
 @dc.dataclass(frozen=True)
 class ControllerKind:
     name: str
     cls: type | None
-    source: str          # "registered", "entry point of <dist>", "import path" or "broken entry point"
-    error: str = ""      # why a broken entry point cannot be loaded
+    source: str  # "registered", "entry point of <dist>", "import path" or "broken entry point"
+    error: str = ""  # why a broken entry point cannot be loaded
 
     @property
     def target(self) -> str:
@@ -65,17 +68,17 @@ class ControllerKind:
 
 
 _REGISTRY: dict[str, ControllerKind] = {}
-_FROM_ENTRY_POINTS: dict[str, ControllerKind] = {}   # loaded once per process
+_FROM_ENTRY_POINTS: dict[str, ControllerKind] = {}  # loaded once per process
 
 
 def check_kind_class(cls, name: str) -> None:
     from ffsm.systems.controller_base import JointSpaceController
+
     if not (isinstance(cls, type) and issubclass(cls, JointSpaceController)):
         raise ParameterError("controller.kind", "must name a JointSpaceController subclass", name)
     params = getattr(cls, "Params", None)
     if not (isinstance(params, type) and dc.is_dataclass(params)):
-        raise ParameterError("controller.kind", f"{cls.__name__}.Params must be a dataclass of its parameters",
-                             name)
+        raise ParameterError("controller.kind", f"{cls.__name__}.Params must be a dataclass of its parameters", name)
 
 
 def register(name: str, cls: type, source: str = "registered") -> ControllerKind:
@@ -99,7 +102,7 @@ def register(name: str, cls: type, source: str = "registered") -> ControllerKind
         raise ParameterError("controller.kind", "a registered name has no ':' or '.'", name)
     check_kind_class(cls, name)
     kind = _REGISTRY[name] = ControllerKind(name, cls, source)
-    if name not in SHIPPED:   # the shipped kinds' ids read no source (kind_source_hash)
+    if name not in SHIPPED:  # the shipped kinds' ids read no source (kind_source_hash)
         _snapshot(cls)
     return kind
 
@@ -113,7 +116,7 @@ _SOURCES: dict = {}
 def _source_file(cls) -> Path | None:
     try:
         return Path(inspect.getsourcefile(cls))
-    except (TypeError, OSError):   # no file (a class typed into an interactive session)
+    except (TypeError, OSError):  # no file (a class typed into an interactive session)
         return None
 
 
@@ -145,10 +148,14 @@ def kind_source_hash(name: str) -> str:
     if digest is None:
         return hashlib.sha256(f"{cls.__module__}:{cls.__qualname__}".encode()).hexdigest()[:16]
     now = _file_digest(path)
-    if now is not None and now != digest:   # unreadable now: the digest read at import stands
-        raise ParameterError("controller.kind", f"{path} changed since this process imported it, so the code "
-                             "that would run is not the file's (restart the process or its workers, or "
-                             "importlib.reload the module)", name)
+    if now is not None and now != digest:  # unreadable now: the digest read at import stands
+        raise ParameterError(
+            "controller.kind",
+            f"{path} changed since this process imported it, so the code "
+            "that would run is not the file's (restart the process or its workers, or "
+            "importlib.reload the module)",
+            name,
+        )
     return digest[:16]
 
 
@@ -170,28 +177,31 @@ def _from_import_path(path: str) -> type:
         raise ParameterError("controller.kind", "an import path is package.module:Class", path)
     import os
     import sys
+
     if os.getcwd() not in sys.path and "" not in sys.path:
-        sys.path.append(os.getcwd())   # as `python -m` has it, so that `ffsm` and `python3 -m ffsm.diagrams` agree
+        sys.path.append(os.getcwd())  # as `python -m` has it, so that `ffsm` and `python3 -m ffsm.diagrams` agree
     try:
         mod = importlib.import_module(module)
     except Exception as err:  # ModuleNotFoundError, or the module's own error
-        raise ParameterError("controller.kind", f"cannot import {module!r} ({type(err).__name__}: "
-                             f"{' '.join(str(err).split())[:160]})", path) from None
+        raise ParameterError(
+            "controller.kind",
+            f"cannot import {module!r} ({type(err).__name__}: {' '.join(str(err).split())[:160]})",
+            path,
+        ) from None
     obj = mod
     for part in attr.split("."):
         if not hasattr(obj, part):
             raise ParameterError("controller.kind", f"module {module!r} has no {attr!r}", path)
         obj = getattr(obj, part)
     if isinstance(obj, type):
-        _snapshot(obj)   # its file as imported (kind_source_hash)
+        _snapshot(obj)  # its file as imported (kind_source_hash)
     return obj
 
 
 def resolve_kind(name: str) -> ControllerKind:
     """The controller kind ``name`` (registered, entry point or import path)."""
     if not isinstance(name, str) or not name:
-        raise ParameterError("controller.kind", "must be a kind's name or an import path package.module:Class",
-                             name)
+        raise ParameterError("controller.kind", "must be a kind's name or an import path package.module:Class", name)
     _load_shipped()
     if name in _REGISTRY:
         return _REGISTRY[name]
@@ -202,10 +212,14 @@ def resolve_kind(name: str) -> ControllerKind:
         ep = eps[name]
         dist = getattr(getattr(ep, "dist", None), "name", "an installed package")
         try:
-            cls = ep.load()   # cached by importlib once imported
+            cls = ep.load()  # cached by importlib once imported
         except Exception as err:
-            raise ParameterError("controller.kind", f"entry point {name!r} of {dist} ({ep.value}) cannot be "
-                                 f"loaded ({type(err).__name__}: {' '.join(str(err).split())[:160]})", name) from None
+            raise ParameterError(
+                "controller.kind",
+                f"entry point {name!r} of {dist} ({ep.value}) cannot be "
+                f"loaded ({type(err).__name__}: {' '.join(str(err).split())[:160]})",
+                name,
+            ) from None
         check_kind_class(cls, name)
         _snapshot(cls)
         kind = _FROM_ENTRY_POINTS[name] = ControllerKind(name, cls, f"entry point of {dist}")
@@ -214,10 +228,14 @@ def resolve_kind(name: str) -> ControllerKind:
         cls = _from_import_path(name)
         check_kind_class(cls, name)
         return ControllerKind(name, cls, "import path")
-    known = ", ".join([n for n in SHIPPED if n in _REGISTRY] + [n for n in _REGISTRY if n not in SHIPPED]
-                      + [n for n in eps if n not in _REGISTRY])
-    raise ParameterError("controller.kind", f"unknown kind; known: {known}; or an import path "
-                         "package.module:Class", name)
+    known = ", ".join(
+        [n for n in SHIPPED if n in _REGISTRY]
+        + [n for n in _REGISTRY if n not in SHIPPED]
+        + [n for n in eps if n not in _REGISTRY]
+    )
+    raise ParameterError(
+        "controller.kind", f"unknown kind; known: {known}; or an import path package.module:Class", name
+    )
 
 
 def kinds() -> list[ControllerKind]:
@@ -256,9 +274,12 @@ def construct(kind: ControllerKind, params, **kwargs):
     except ParameterError:
         raise
     except (TypeError, ValueError) as err:
-        raise ParameterError("controller.kind", f"{kind.cls.__name__}(params, *, nominal, sample_period, "
-                             f"compute_delay) failed ({type(err).__name__}: {' '.join(str(err).split())[:160]})",
-                             kind.name) from None
+        raise ParameterError(
+            "controller.kind",
+            f"{kind.cls.__name__}(params, *, nominal, sample_period, "
+            f"compute_delay) failed ({type(err).__name__}: {' '.join(str(err).split())[:160]})",
+            kind.name,
+        ) from None
 
 
 def load_params(schema: type, raw: dict, prefix: str):

@@ -92,8 +92,9 @@ class SampledMode:
         self._state_parts = [(self.layout[name], sl) for name, sl in ctrl.STATE_OUTPUTS.items()]
         self._held_parts = [(self.layout[name], name) for name in self.layout if name not in ctrl.STATE_OUTPUTS]
         #: the log's parts in order: (True, a held output's name) or (False, a slice of the states)
-        self._log_parts = [(False, ctrl.STATE_OUTPUTS[name]) if name in ctrl.STATE_OUTPUTS else (True, name)
-                           for name in self.layout]
+        self._log_parts = [
+            (False, ctrl.STATE_OUTPUTS[name]) if name in ctrl.STATE_OUTPUTS else (True, name) for name in self.layout
+        ]
         ctrl.DeclareInitializationUnrestrictedUpdateEvent(self._on_init)
         ctrl.DeclarePeriodicUnrestrictedUpdateEvent(self.period, 0.0, self._on_sample)
         if self.delay > 0:
@@ -108,17 +109,22 @@ class SampledMode:
                 calc, prereq = self._state_output_calc(ctrl.STATE_OUTPUTS[name])
                 ctrl.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=prereq)
             elif name in ctrl.LIVE_OUTPUTS:
-                ctrl.DeclareVectorOutputPort(name, size, self._live_output_calc(name),
-                                             prerequisites_of_calc=error_inputs)
+                ctrl.DeclareVectorOutputPort(
+                    name, size, self._live_output_calc(name), prerequisites_of_calc=error_inputs
+                )
             else:
-                ctrl.DeclareVectorOutputPort(name, size, self._held_output_calc(name),
-                                             prerequisites_of_calc=held_ticket)
+                ctrl.DeclareVectorOutputPort(
+                    name, size, self._held_output_calc(name), prerequisites_of_calc=held_ticket
+                )
         if self.discrete or not ctrl.STATE_OUTPUTS:
             ctrl.DeclareStateOutputPort("log", DiscreteStateIndex(self._log_i))
-        else:   # the state part is the live continuous state
-            ctrl.DeclareVectorOutputPort("log", start, self._calc_log_live_states,
-                                         prerequisites_of_calc={ctrl.discrete_state_ticket(
-                                             DiscreteStateIndex(self._log_i)), ctrl.xc_ticket()})
+        else:  # the state part is the live continuous state
+            ctrl.DeclareVectorOutputPort(
+                "log",
+                start,
+                self._calc_log_live_states,
+                prerequisites_of_calc={ctrl.discrete_state_ticket(DiscreteStateIndex(self._log_i)), ctrl.xc_ticket()},
+            )
 
     # ------------------------------------------------------------------ the kind's states
     def states(self, context):
@@ -138,12 +144,13 @@ class SampledMode:
             ctrl._check_sizes(applied, self._held_parts)
         dv = state.get_mutable_discrete_state()
         dv.get_mutable_vector(self._command_i).SetFromVector(applied.u_c)
-        dv.get_mutable_vector(self._log_i).SetFromVector(_concatenate(
-            [getattr(applied, part) if held else xc[part] for held, part in self._log_parts]))
+        dv.get_mutable_vector(self._log_i).SetFromVector(
+            _concatenate([getattr(applied, part) if held else xc[part] for held, part in self._log_parts])
+        )
 
     def _on_init(self, context, state):
         xc = self.states(context)
-        before = self.ctrl.law_wall_s   # the first law loads the compiled kernels: not a sample's cost
+        before = self.ctrl.law_wall_s  # the first law loads the compiled kernels: not a sample's cost
         law = self.ctrl._compute_from(context, xc)
         self.ctrl.law_wall_s = before
         state.get_mutable_abstract_state(self._held_i).set_value(Held(law, law, True))
@@ -157,8 +164,7 @@ class SampledMode:
         applied, pending, initial = context.get_abstract_state(self._held_i).get_value()
         xc = self.states(context)
         if self.discrete and ctrl._nx and pending is not None and not initial:
-            xc = np.asarray(ctrl.discrete_update(pending, xc, lambda: ctrl._delta_c.Eval(context), self.period),
-                            float)
+            xc = np.asarray(ctrl.discrete_update(pending, xc, lambda: ctrl._delta_c.Eval(context), self.period), float)
             state.get_mutable_discrete_state(self._states_i).SetFromVector(xc)
         law = ctrl._compute_from(context, xc)
         if self.delay == 0 or applied is None:
@@ -176,8 +182,11 @@ class SampledMode:
         held = state.get_mutable_abstract_state(self._held_i)
         latest = held.get_value()
         held.set_value(Held(pending, latest[1], latest[2]))
-        xc = state.get_discrete_state().get_vector(self._states_i).CopyToVector() if self._states_i is not None else \
-            self.states(context)
+        xc = (
+            state.get_discrete_state().get_vector(self._states_i).CopyToVector()
+            if self._states_i is not None
+            else self.states(context)
+        )
         self._write(state, pending, xc)
 
     # ------------------------------------------------------------------ reading the held law
@@ -190,13 +199,16 @@ class SampledMode:
     def _held_output_calc(self, name):
         def calc(context, out):
             out.SetFromVector(getattr(self.held_law(context), name))
+
         return calc
 
     def _live_output_calc(self, name):
         def calc(context, out):
             z = self.ctrl.live_errors(context)
-            out.SetFromVector({"e1": z[2], "z": z[4],
-                               "bound_crossed": np.array([float(np.abs(z[4]).max() >= 1.0)])}[name])
+            out.SetFromVector(
+                {"e1": z[2], "z": z[4], "bound_crossed": np.array([float(np.abs(z[4]).max() >= 1.0)])}[name]
+            )
+
         return calc
 
     def _state_output_calc(self, sl):
@@ -206,10 +218,12 @@ class SampledMode:
 
             def calc(context, out):
                 out.SetFromVector(context.get_discrete_state(i).CopyToVector()[sl])
+
             return calc, {ctrl.discrete_state_ticket(DiscreteStateIndex(i))}
 
         def calc(context, out):
             out.SetFromVector(context.get_continuous_state_vector().CopyToVector()[sl])
+
         return calc, {ctrl.xc_ticket()}
 
     def _calc_log_live_states(self, context, out):

@@ -11,7 +11,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from ffsm.systems.params import ParameterError, joint_vector
 
 
-@TemplateSystem.define("ActuatorSaturation_", scope=sys.modules[__name__])   # no stack walk
+@TemplateSystem.define("ActuatorSaturation_", scope=sys.modules[__name__])  # no stack walk
 def ActuatorSaturation_(T):
 
     class Impl(LeafSystem_[T]):
@@ -37,8 +37,9 @@ def ActuatorSaturation_(T):
             self._u_c = self.DeclareVectorInputPort("u_c", self._n)
             dep = {self._u_c.ticket()}
             self._u = self.DeclareVectorOutputPort("u", self._n, self._calc_u, prerequisites_of_calc=dep)
-            self._delta_c = self.DeclareVectorOutputPort("delta_c", self._n, self._calc_delta,
-                                                         prerequisites_of_calc=dep)
+            self._delta_c = self.DeclareVectorOutputPort(
+                "delta_c", self._n, self._calc_delta, prerequisites_of_calc=dep
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, u_max=other._u_max, n=other._n, converter=converter)

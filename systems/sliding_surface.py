@@ -31,23 +31,31 @@ class SurfaceConstants:
         params.validate(prefix, n)
         n = max(len(np.atleast_1d(params.K1)), len(np.atleast_1d(params.K2))) if n is None else n
         self.params = params
-        self.half_m = params.m1 / (2.0 * params.n1)     # σ1 = half_m (1 + sgn(‖e1‖ − 1))
+        self.half_m = params.m1 / (2.0 * params.n1)  # σ1 = half_m (1 + sgn(‖e1‖ − 1))
         self.a, self.eps0, self.l1, self.l2 = rho_switch_constants(params.p / params.q, params.eps0)
         self.K1 = joint_vector(prefix + "K1", params.K1, n)
         self.K2 = joint_vector(prefix + "K2", params.K2, n)
         self.s_m, self.s_n, self.s_r = float(params.s_m), float(params.s_n), float(params.s_r)
-        self.packed = (float(self.half_m), float(self.a), self.eps0, float(self.l1), float(self.l2),
-                       self.s_m, self.s_n, self.s_r)
+        self.packed = (
+            float(self.half_m),
+            float(self.a),
+            self.eps0,
+            float(self.l1),
+            float(self.l2),
+            self.s_m,
+            self.s_n,
+            self.s_r,
+        )
 
 
 class Surface(NamedTuple):
-    s: np.ndarray        # eq. (13)
-    N: float             # N(e1)
-    Ndot: float          # dN/dt
+    s: np.ndarray  # eq. (13)
+    N: float  # N(e1)
+    Ndot: float  # dN/dt
     sigma1: float
-    W: np.ndarray        # K1 sig^(1+σ1)(e1) + K2 s_ρ(e1)
-    A: np.ndarray        # (1+σ1) K1 diag(|e1|^σ1) e2 + K2 ṡ_ρ(e1)
-    s_rho: np.ndarray    # eq. (14)
+    W: np.ndarray  # K1 sig^(1+σ1)(e1) + K2 s_ρ(e1)
+    A: np.ndarray  # (1+σ1) K1 diag(|e1|^σ1) e2 + K2 ṡ_ρ(e1)
+    s_rho: np.ndarray  # eq. (14)
     s_rho_dot: np.ndarray  # eq. (25)
 
 
@@ -65,6 +73,7 @@ def surface(c: SurfaceConstants, e1: np.ndarray, e2: np.ndarray) -> Surface:
 
 # ---------------------------------------------------------------- settling times
 
+
 def _gains(params: SurfaceParams):
     """(K1i, K2i) per joint (one number stands for every joint)."""
     return zip(*(map(float, g) for g in np.broadcast_arrays(np.atleast_1d(params.K1), np.atleast_1d(params.K2))))
@@ -73,8 +82,7 @@ def _gains(params: SurfaceParams):
 def settling_time_bound(params: SurfaceParams) -> float:
     """T_s of eq. (16): max_i q/(K1i (q−p)) ln(1 + K1i/K2i) + n1/(K1i m1)."""
     p, q, m1, n1 = params.p, params.q, params.m1, params.n1
-    return max(q / (k1 * (q - p)) * math.log(1.0 + k1 / k2) + n1 / (k1 * m1)
-               for k1, k2 in _gains(params))
+    return max(q / (k1 * (q - p)) * math.log(1.0 + k1 / k2) + n1 / (k1 * m1) for k1, k2 in _gains(params))
 
 
 def remark2_T1(params: SurfaceParams) -> float:
@@ -86,12 +94,10 @@ def remark2_T1(params: SurfaceParams) -> float:
 def remark2_T2(params: SurfaceParams) -> float:
     """Remark 2, Ni et al.'s bound: max_i q/(K1i (q−p)) ln(1 + K1i/K2i) + n1/(K1i (m1−n1))."""
     p, q, m1, n1 = params.p, params.q, params.m1, params.n1
-    return max(q / (k1 * (q - p)) * math.log(1.0 + k1 / k2) + n1 / (k1 * (m1 - n1))
-               for k1, k2 in _gains(params))
+    return max(q / (k1 * (q - p)) * math.log(1.0 + k1 / k2) + n1 / (k1 * (m1 - n1)) for k1, k2 in _gains(params))
 
 
-def sliding_time_one_joint(params: SurfaceParams, joint: int, e0: float, e_end: float = 1e-9,
-                           n: int = 20000) -> float:
+def sliding_time_one_joint(params: SurfaceParams, joint: int, e0: float, e_end: float = 1e-9, n: int = 20000) -> float:
     """Exact time along s = 0 for a single joint (other errors zero) to go from |e0| to
     |e_end|: the integral of eq. (18) dt = −dQ / ((q−p)/q · N(e) (K1 Q^(1+σ1 q/(q−p)) + K2)),
     with Q = |e|^((q−p)/q), N and σ1 evaluated at ‖e1‖ = |e|. Gauss-Legendre on each
@@ -104,7 +110,7 @@ def sliding_time_one_joint(params: SurfaceParams, joint: int, e0: float, e_end: 
     def integrand(Q):
         e = Q ** (1.0 / c)
         sigma1 = np.where(e > 1.0, 2 * half_m, 0.0)
-        N = 1.0 + 2.0 * params.s_m / math.pi * np.arctan(params.s_n * e ** params.s_r)
+        N = 1.0 + 2.0 * params.s_m / math.pi * np.arctan(params.s_n * e**params.s_r)
         return 1.0 / (c * N * (k1 * Q ** (1.0 + sigma1 / c) + k2))
 
     Q0, Q1 = abs(e0) ** c, abs(e_end) ** c

@@ -55,14 +55,15 @@ START_TOLERANCE_RAD = 1e-3
 @dc.dataclass
 class Task:
     """One path resolved on the model: the body, the point, the splines of the path."""
-    body: object                 # the Body
-    point: np.ndarray            # m, body frame
+
+    body: object  # the Body
+    point: np.ndarray  # m, body frame
     position: SmoothPath
     rpy: SmoothPath | None
-    label: str                   # trajectory.paths[i] (body)
-    root: object = None          # the frame on the base side of the arm's first joint
+    label: str  # trajectory.paths[i] (body)
+    root: object = None  # the frame on the base side of the arm's first joint
     root_joint: str = ""
-    reach: float | None = None   # m, the arm's length from its first joint to the point (None: a prismatic joint)
+    reach: float | None = None  # m, the arm's length from its first joint to the point (None: a prismatic joint)
 
     @property
     def rows(self) -> int:
@@ -101,12 +102,19 @@ class SmoothPath:
         V[[0, -1]] = 0.0
         A[[0, -1]] = 0.0
         self.t = t
-        self.coef = []   # per segment: 6 × dim, x = Σ_k c_k τ^k with τ = t − t_i
+        self.coef = []  # per segment: 6 × dim, x = Σ_k c_k τ^k with τ = t − t_i
         for i in range(len(t) - 1):
             h = t[i + 1] - t[i]
-            M = np.array([[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 2, 0, 0, 0],
-                          [1, h, h ** 2, h ** 3, h ** 4, h ** 5], [0, 1, 2 * h, 3 * h ** 2, 4 * h ** 3, 5 * h ** 4],
-                          [0, 0, 2, 6 * h, 12 * h ** 2, 20 * h ** 3]])
+            M = np.array(
+                [
+                    [1, 0, 0, 0, 0, 0],
+                    [0, 1, 0, 0, 0, 0],
+                    [0, 0, 2, 0, 0, 0],
+                    [1, h, h**2, h**3, h**4, h**5],
+                    [0, 1, 2 * h, 3 * h**2, 4 * h**3, 5 * h**4],
+                    [0, 0, 2, 6 * h, 12 * h**2, 20 * h**3],
+                ]
+            )
             self.coef.append(np.linalg.solve(M, np.vstack([X[i], V[i], A[i], X[i + 1], V[i + 1], A[i + 1]])))
 
     def start_time(self) -> float:
@@ -150,8 +158,11 @@ def arm_reach(plant, context, robot, arm, body, point):
     between consecutive joint origins of the arm, and from the last to the point (m; constant
     for revolute joints, whose origins lie on their axes). A point farther than the reach from
     the first joint is out of reach whatever the base does. None as the reach with a prismatic joint."""
-    by_v = {plant.get_joint(j).velocity_start(): plant.get_joint(j) for j in plant.GetJointIndices()
-            if plant.get_joint(j).num_velocities() == 1}
+    by_v = {
+        plant.get_joint(j).velocity_start(): plant.get_joint(j)
+        for j in plant.GetJointIndices()
+        if plant.get_joint(j).num_velocities() == 1
+    }
     joints = [by_v[6 + j] for j in arm]
     root = joints[0].frame_on_parent()
     if any(robot.joints[j].type != "revolute" for j in arm):
@@ -183,37 +194,61 @@ def resolve_tasks(config: TrajectoryConfig, plant, robot, x0, prefix: str = "tra
         if R is not None:
             if len(arm) < 6:
                 names = ", ".join(robot.joint_names[j] for j in arm)
-                raise ParameterError(at + "orientations", f"need an arm of at least 6 joints to {path.body} "
-                                     f"(it has {len(arm)}: {names}); give positions only")
-        if len(P) == len(t) - 1:   # the first point left out: the path starts where the point is
+                raise ParameterError(
+                    at + "orientations",
+                    f"need an arm of at least 6 joints to {path.body} "
+                    f"(it has {len(arm)}: {names}); give positions only",
+                )
+        if len(P) == len(t) - 1:  # the first point left out: the path starts where the point is
             P = np.vstack([p0, P])
             if R is not None:
                 R = np.vstack([RollPitchYaw(RotationMatrix(R0)).vector(), R])
         else:
             gap = float(np.linalg.norm(P[0] - p0))
             if gap > START_TOLERANCE_M:
-                raise ParameterError(at + "positions[0]", f"must lie within 1 mm of the point at the initial state, "
-                                     f"[{p0[0]:.6g}, {p0[1]:.6g}, {p0[2]:.6g}] m ({gap * 1e3:.3g} mm away), or be left "
-                                     "out (times then has one entry more)", P[0].tolist())
+                raise ParameterError(
+                    at + "positions[0]",
+                    f"must lie within 1 mm of the point at the initial state, "
+                    f"[{p0[0]:.6g}, {p0[1]:.6g}, {p0[2]:.6g}] m ({gap * 1e3:.3g} mm away), or be left "
+                    "out (times then has one entry more)",
+                    P[0].tolist(),
+                )
             P[0] = p0
             if R is not None:
                 Rg = RotationMatrix(RollPitchYaw(R[0])).matrix()
                 angle = RotationMatrix(Rg @ R0.T).ToAngleAxis().angle()
                 if angle > START_TOLERANCE_RAD:
                     rpy0 = RollPitchYaw(RotationMatrix(R0)).vector()
-                    raise ParameterError(at + "orientations[0]", "must lie within 1 mrad of the body's orientation at "
-                                         f"the initial state, roll-pitch-yaw [{rpy0[0]:.6g}, {rpy0[1]:.6g}, "
-                                         f"{rpy0[2]:.6g}] rad ({angle:.3g} rad away), or be left out", R[0].tolist())
+                    raise ParameterError(
+                        at + "orientations[0]",
+                        "must lie within 1 mrad of the body's orientation at "
+                        f"the initial state, roll-pitch-yaw [{rpy0[0]:.6g}, {rpy0[1]:.6g}, "
+                        f"{rpy0[2]:.6g}] rad ({angle:.3g} rad away), or be left out",
+                        R[0].tolist(),
+                    )
                 R[0] = RollPitchYaw(RotationMatrix(R0)).vector()
         if R is not None:
             R = np.unwrap(R, axis=0)
         rows += 6 if R is not None else 3
         root, root_joint, reach = arm_reach(plant, ctx, robot, arm, body, point)
-        tasks.append(Task(body, point, SmoothPath(t, P), None if R is None else SmoothPath(t, R),
-                          f"{prefix}paths[{i}] ({path.body})", root, root_joint, reach))
+        tasks.append(
+            Task(
+                body,
+                point,
+                SmoothPath(t, P),
+                None if R is None else SmoothPath(t, R),
+                f"{prefix}paths[{i}] ({path.body})",
+                root,
+                root_joint,
+                reach,
+            )
+        )
     if rows > robot.n:
-        raise ParameterError(prefix + "paths", f"ask {rows} rows (3 per position, 6 with an orientation) of a model of "
-                             f"{robot.n} joints; give at most {robot.n}")
+        raise ParameterError(
+            prefix + "paths",
+            f"ask {rows} rows (3 per position, 6 with an orientation) of a model of "
+            f"{robot.n} joints; give at most {robot.n}",
+        )
     return tasks
 
 
@@ -233,7 +268,7 @@ class RmrcPlanner(LeafSystem):
         super().__init__()
         self.plant, self.tasks, self.config = plant, tasks, config
         self.momentum = np.asarray(momentum, float)
-        self._drift = bool(np.any(self.momentum != 0.0))   # zero momentum: no drift term to compute
+        self._drift = bool(np.any(self.momentum != 0.0))  # zero momentum: no drift term to compute
         self.n = plant.num_velocities() - 6
         self._ctx = plant.CreateDefaultContext()
         self.DeclareContinuousState(plant.num_positions())
@@ -254,23 +289,36 @@ class RmrcPlanner(LeafSystem):
         err = max(errs)
         beyond = self.beyond_reach(t)
         if beyond is None and (smin < cfg.min_singular_value or err > cfg.path_tolerance):
-            beyond = self.beyond_reach(t, ahead=True)   # stretched toward a point out of reach?
+            beyond = self.beyond_reach(t, ahead=True)  # stretched toward a point out of reach?
         if beyond is not None:
             task, dist, when = beyond
-            return {"cause": f"task_space: {task.label}: out of reach: the path's point at t = {when:.4g} s is "
-                             f"{dist:.4g} m from the arm's first joint {task.root_joint}, beyond the arm's reach "
-                             f"{task.reach:.4g} m (the plan stops at t = {t:.4g} s, J*'s smallest singular value "
-                             f"{smin:.3g})", "t": float(t), "distance_m": dist, "sigma_min": smin}
+            return {
+                "cause": f"task_space: {task.label}: out of reach: the path's point at t = {when:.4g} s is "
+                f"{dist:.4g} m from the arm's first joint {task.root_joint}, beyond the arm's reach "
+                f"{task.reach:.4g} m (the plan stops at t = {t:.4g} s, J*'s smallest singular value "
+                f"{smin:.3g})",
+                "t": float(t),
+                "distance_m": dist,
+                "sigma_min": smin,
+            }
         if smin < cfg.min_singular_value:
-            return {"cause": f"task_space: J*'s smallest singular value {smin:.3g} < min_singular_value = "
-                             f"{cfg.min_singular_value:g} at t = {t:.4g} s: a singular path (kinematic or dynamic "
-                             "singularity)", "t": float(t), "sigma_min": smin}
+            return {
+                "cause": f"task_space: J*'s smallest singular value {smin:.3g} < min_singular_value = "
+                f"{cfg.min_singular_value:g} at t = {t:.4g} s: a singular path (kinematic or dynamic "
+                "singularity)",
+                "t": float(t),
+                "sigma_min": smin,
+            }
         if err > cfg.path_tolerance:
             label = self.tasks[int(np.argmax(errs))].label
-            return {"cause": f"task_space: {label}: the plan is {err:.3g} (m or rad) from its path at t = {t:.4g} s, "
-                             f"more than path_tolerance = {cfg.path_tolerance:g} (J*'s smallest singular value "
-                             f"{smin:.3g}): the path cannot be followed (too fast, or too near a singularity)",
-                    "t": float(t), "path_error": err, "sigma_min": smin}
+            return {
+                "cause": f"task_space: {label}: the plan is {err:.3g} (m or rad) from its path at t = {t:.4g} s, "
+                f"more than path_tolerance = {cfg.path_tolerance:g} (J*'s smallest singular value "
+                f"{smin:.3g}): the path cannot be followed (too fast, or too near a singularity)",
+                "t": float(t),
+                "path_error": err,
+                "sigma_min": smin,
+            }
         return None
 
     def beyond_reach(self, t, ahead=False):
@@ -282,7 +330,7 @@ class RmrcPlanner(LeafSystem):
                 continue
             root = task.root.CalcPoseInWorld(self._ctx).translation()
             end = task.position.end_time()
-            for when in (np.linspace(t, end, 200) if ahead and t < end else [t]):
+            for when in np.linspace(t, end, 200) if ahead and t < end else [t]:
                 dist = float(np.linalg.norm(task.desired(when)[0] - root))
                 if dist > task.reach:
                     return task, dist, float(when)
@@ -297,9 +345,10 @@ class RmrcPlanner(LeafSystem):
         self.set_positions(q)
         M = plant.CalcMassMatrix(ctx)
         Mb = M[:6, :6]
-        R = -np.linalg.solve(Mb, M[:6, 6:])                                # base response −H_b⁻¹ H_bm
-        b = np.linalg.solve(Mb, momentum_about_base(plant, ctx, self.momentum)) if self._drift \
-            else np.zeros(6)                                                # base drift H_b⁻¹ h_Bo
+        R = -np.linalg.solve(Mb, M[:6, 6:])  # base response −H_b⁻¹ H_bm
+        b = (
+            np.linalg.solve(Mb, momentum_about_base(plant, ctx, self.momentum)) if self._drift else np.zeros(6)
+        )  # base drift H_b⁻¹ h_Bo
         Js, rs, errs = [], [], []
         for task in self.tasks:
             J = point_jacobian(plant, ctx, task.body, task.point)
@@ -337,6 +386,7 @@ class Plan:
     the path ``path_error`` (m or rad)), the splines of the joints (``joints``: q_d, n rows) and
     of the base pose (``base``: [qw qx qy qz x y z], 7 rows), the paths (``tasks``) and, when the
     path could not be followed to the end, ``failure`` ({cause, t})."""
+
     t: np.ndarray
     q: np.ndarray
     qdot: np.ndarray
@@ -346,7 +396,7 @@ class Plan:
     base: PiecewisePolynomial
     tasks: list
     failure: dict | None = None
-    momentum: np.ndarray | None = None   # [L; P] about the World origin, conserved along the plan
+    momentum: np.ndarray | None = None  # [L; P] about the World origin, conserved along the plan
 
     @property
     def end_time(self) -> float:
@@ -361,8 +411,9 @@ def initial_momentum(plant, x0) -> np.ndarray:
     return np.concatenate([h.rotational(), h.translational()])
 
 
-def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horizon: float,
-                    prefix: str = "trajectory.") -> Plan:
+def plan_task_space(
+    config: TrajectoryConfig, plant, robot, x0, t0: float, horizon: float, prefix: str = "trajectory."
+) -> Plan:
     """Plans the paths of ``config`` from the state ``x0`` at t0 to ``horizon`` (the module
     docstring). Bad input is a ParameterError (``resolve_tasks``); a path that cannot be followed
     gives a Plan with ``failure`` set, its samples up to that time kept."""
@@ -382,7 +433,7 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
         _, qdot, smin, errs = planner.rates(t, q)
         return t, q, qdot, smin, errs
 
-    def monitor(context):   # every accepted step: stop where the path cannot be followed
+    def monitor(context):  # every accepted step: stop where the path cannot be followed
         if failure:
             return EventStatus.ReachedTermination(planner, failure[0]["cause"])
         s = sample(context.get_time())
@@ -400,16 +451,24 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
     grid = np.append(grid[grid < horizon - 1e-3 * config.plan_period] if len(grid) else grid, horizon)
     waypoints = np.unique(np.concatenate([task.position.t for task in tasks]))
     waypoints = waypoints[(waypoints > t0) & (waypoints < horizon)]
-    far = np.min(np.abs(grid[:, None] - waypoints[None, :]), axis=1) > 1e-3 * config.plan_period \
-        if len(waypoints) else np.ones(len(grid), bool)
+    far = (
+        np.min(np.abs(grid[:, None] - waypoints[None, :]), axis=1) > 1e-3 * config.plan_period
+        if len(waypoints)
+        else np.ones(len(grid), bool)
+    )
     grid = np.sort(np.concatenate([grid[far], waypoints]))
     for tk in grid:
         try:
             if tk > ctx.get_time():
                 sim.AdvanceTo(tk)
         except RuntimeError as err:
-            failure.append({"cause": f"task_space: the planner's integrator failed at t = {ctx.get_time():.4g} s "
-                                     f"({' '.join(str(err).split())[:160]})", "t": float(ctx.get_time())})
+            failure.append(
+                {
+                    "cause": f"task_space: the planner's integrator failed at t = {ctx.get_time():.4g} s "
+                    f"({' '.join(str(err).split())[:160]})",
+                    "t": float(ctx.get_time()),
+                }
+            )
         if failure:
             break
         samples.append(sample(float(tk)))
@@ -423,10 +482,12 @@ def plan_task_space(config: TrajectoryConfig, plant, robot, x0, t0: float, horiz
     if len(T) >= 2:
         qdot_b = [planner.rates(T[k], Q[k])[0][:7] for k in (0, -1)]
         joints = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
-            T, Q[:, 7:].T, QD[0].reshape(-1, 1), QD[-1].reshape(-1, 1))
+            T, Q[:, 7:].T, QD[0].reshape(-1, 1), QD[-1].reshape(-1, 1)
+        )
         base = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
-            T, Q[:, :7].T, qdot_b[0].reshape(-1, 1), qdot_b[1].reshape(-1, 1))
-    else:   # stopped at its first sample: hold it
+            T, Q[:, :7].T, qdot_b[0].reshape(-1, 1), qdot_b[1].reshape(-1, 1)
+        )
+    else:  # stopped at its first sample: hold it
         joints = PiecewisePolynomial.ZeroOrderHold([t0, t0 + 1.0], np.tile(Q[0, 7:].reshape(-1, 1), 2))
         base = PiecewisePolynomial.ZeroOrderHold([t0, t0 + 1.0], np.tile(Q[0, :7].reshape(-1, 1), 2))
     assert joints.rows() == n
@@ -448,9 +509,17 @@ def plan_logs(plan: Plan, plant, t: np.ndarray, x: np.ndarray) -> dict:
     ctx = plant.CreateDefaultContext()
     nq = plant.num_positions()
     k = len(plan.tasks)
-    out = {name: np.zeros((len(t), w)) for name, w in (("ee_planned", 6 * k), ("ee_actual", 6 * k),
-                                                        ("ee_path", 3 * k), ("ee_position_error", k),
-                                                        ("ee_orientation_error", k), ("base_planned", 7))}
+    out = {
+        name: np.zeros((len(t), w))
+        for name, w in (
+            ("ee_planned", 6 * k),
+            ("ee_actual", 6 * k),
+            ("ee_path", 3 * k),
+            ("ee_position_error", k),
+            ("ee_orientation_error", k),
+            ("base_planned", 7),
+        )
+    }
     out["jstar_sigma_min"] = np.zeros(len(t))
     out["u_plan"] = np.zeros((len(t), plan.joints.rows()))
     d1, d2 = plan.joints.derivative(1), plan.joints.derivative(2)
@@ -471,8 +540,11 @@ def plan_logs(plan: Plan, plant, t: np.ndarray, x: np.ndarray) -> dict:
         out["jstar_sigma_min"][i] = np.linalg.svd(np.vstack(rows), compute_uv=False).min()
         inside = plan.t[0] <= ti <= plan.t[-1]
         qd_dot = d1.value(tc).ravel() if inside else np.zeros(R.shape[1])
-        b = np.linalg.solve(M[:6, :6], momentum_about_base(plant, ctx, plan.momentum)) if plan.momentum is not None \
+        b = (
+            np.linalg.solve(M[:6, :6], momentum_about_base(plant, ctx, plan.momentum))
+            if plan.momentum is not None
             else np.zeros(6)
+        )
         plant.SetVelocities(ctx, np.concatenate([R @ qd_dot + b, qd_dot]))
         H, c = reduced_dynamics(plant, ctx)
         out["u_plan"][i] = H @ (d2.value(tc).ravel() if inside else 0.0 * qd_dot) + c
@@ -480,9 +552,9 @@ def plan_logs(plan: Plan, plant, t: np.ndarray, x: np.ndarray) -> dict:
         for j, task in enumerate(plan.tasks):
             p_a, R_a = pose_of(plant, ctx, task.body, task.point)
             p_p, R_p = planned[j]
-            out["ee_planned"][i, 6 * j:6 * j + 6] = np.r_[p_p, _rpy(R_p)]
-            out["ee_actual"][i, 6 * j:6 * j + 6] = np.r_[p_a, _rpy(R_a)]
-            out["ee_path"][i, 3 * j:3 * j + 3] = task.desired(ti)[0]
+            out["ee_planned"][i, 6 * j : 6 * j + 6] = np.r_[p_p, _rpy(R_p)]
+            out["ee_actual"][i, 6 * j : 6 * j + 6] = np.r_[p_a, _rpy(R_a)]
+            out["ee_path"][i, 3 * j : 3 * j + 3] = task.desired(ti)[0]
             out["ee_position_error"][i, j] = np.linalg.norm(p_a - p_p)
             out["ee_orientation_error"][i, j] = RotationMatrix(R_p.T @ R_a).ToAngleAxis().angle()
     return out

@@ -13,7 +13,6 @@ primitives (``TrajectorySource``): no Python runs per evaluation. ``exponential_
 same formula in numpy, for checks and for the scenario's initial-error test.
 """
 
-
 import dataclasses as dc
 from pathlib import Path
 
@@ -22,22 +21,39 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, TrajectorySource
 from pydrake.trajectories import ExponentialPlusPiecewisePolynomial, PiecewisePolynomial
 
-from ffsm.systems.params import (PER_JOINT, PER_JOINT_ROWS, ParameterError, joint_rows, joint_vector, nonnegative,
-                                 positive, vector)
+from ffsm.systems.params import (
+    PER_JOINT,
+    PER_JOINT_ROWS,
+    ParameterError,
+    joint_rows,
+    joint_vector,
+    nonnegative,
+    positive,
+    vector,
+)
 
 
 @dc.dataclass
 class ExponentialTrajectory:
     """q_d,i(t) = offset[i] + Σ_k amplitude[i][k] exp(−rate[k] t) (rad, or m on a prismatic
     joint; 1/s): one offset and one row of amplitudes per joint (one number / one row for all)."""
+
     # exponential: q_d's limit per joint (rad, m)
-    offset: list[float] = dc.field(default_factory=lambda: [0.15, 1.05, 0.17, 0.48, 0.8, -0.2, 0.7],
-                                   metadata=PER_JOINT)
-    rate: list[float] = dc.field(default_factory=lambda: [1.0, 2.0, 3.0])   # exponential: the K rates (1/s)
+    offset: list[float] = dc.field(default_factory=lambda: [0.15, 1.05, 0.17, 0.48, 0.8, -0.2, 0.7], metadata=PER_JOINT)
+    rate: list[float] = dc.field(default_factory=lambda: [1.0, 2.0, 3.0])  # exponential: the K rates (1/s)
     # exponential: per joint the K amplitudes of exp(−rate_k t) (rad, m)
-    amplitude: list[list[float]] = dc.field(default_factory=lambda: [
-        [-0.14, 0.07, 0.0], [0.1, -0.05, 0.0], [-0.2, 0.1, 0.0], [0.3, 0.0, -0.1],
-        [0.1, -0.05, 0.0], [0.2, -0.1, 0.0], [-0.5, 0.25, 0.0]], metadata=PER_JOINT_ROWS)
+    amplitude: list[list[float]] = dc.field(
+        default_factory=lambda: [
+            [-0.14, 0.07, 0.0],
+            [0.1, -0.05, 0.0],
+            [-0.2, 0.1, 0.0],
+            [0.3, 0.0, -0.1],
+            [0.1, -0.05, 0.0],
+            [0.2, -0.1, 0.0],
+            [-0.5, 0.25, 0.0],
+        ],
+        metadata=PER_JOINT_ROWS,
+    )
 
     def joints(self) -> int:
         """n: the offsets' length (one number: 1)."""
@@ -75,11 +91,12 @@ NULL_SPACE = ("minimum_velocity", "base_attitude")
 class TaskPath:
     """One end effector's path (``trajectory.kind: task_space``): a point fixed on a body and its
     waypoints in World, splined with zero velocity at both ends (``ffsm.systems.task_space``)."""
-    body: str = ""           # the end effector's body (a body of the model)
-    point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])   # m, in the body's frame
+
+    body: str = ""  # the end effector's body (a body of the model)
+    point: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, in the body's frame
     # s, strictly increasing; one entry more than positions: the path starts where the point is at the initial state
     times: list[float] = dc.field(default_factory=list)
-    positions: list[list[float]] = dc.field(default_factory=list)   # m, the point in World, one per time
+    positions: list[list[float]] = dc.field(default_factory=list)  # m, the point in World, one per time
     # rad, roll-pitch-yaw of the body's frame in World, one per position (none: position only)
     orientations: list[list[float]] = dc.field(default_factory=list)
     # instead of times, positions, orientations: a .csv of rows t, x, y, z[, roll, pitch, yaw] or an .npz of t (N)
@@ -91,32 +108,40 @@ class TaskPath:
         (same rows) or None), checked: finite, K ≥ 2, times strictly increasing."""
         if self.file:
             if self.times or self.positions or self.orientations:
-                raise ParameterError(prefix + "file", "give a file or times/positions/orientations, not both",
-                                     self.file)
+                raise ParameterError(
+                    prefix + "file", "give a file or times/positions/orientations, not both", self.file
+                )
             t, q = read_trajectory_file(self.file, prefix + "file")
             if q.shape[1] not in (3, 6):
-                raise ParameterError(prefix + "file", "needs 3 columns x, y, z or 6 with roll, pitch, yaw after t",
-                                     q.shape[1])
+                raise ParameterError(
+                    prefix + "file", "needs 3 columns x, y, z or 6 with roll, pitch, yaw after t", q.shape[1]
+                )
             P, R, field = q[:, :3], (q[:, 3:] if q.shape[1] == 6 else None), prefix + "file"
         else:
             field = prefix + "times"
             t = vector(field, self.times, len(self.times)) if len(self.times) else np.zeros(0)
             if len(self.positions) not in (len(t), len(t) - 1) or not self.positions:
-                raise ParameterError(prefix + "positions", f"must give one position per time ({len(t)}), or one "
-                                     "fewer (the path then starts where the point is)", len(self.positions))
+                raise ParameterError(
+                    prefix + "positions",
+                    f"must give one position per time ({len(t)}), or one "
+                    "fewer (the path then starts where the point is)",
+                    len(self.positions),
+                )
             P = np.array([vector(f"{prefix}positions[{i}]", p, 3) for i, p in enumerate(self.positions)])
             R = None
             if self.orientations:
                 if len(self.orientations) != len(P):
-                    raise ParameterError(prefix + "orientations", f"must give one per position ({len(P)})",
-                                         len(self.orientations))
+                    raise ParameterError(
+                        prefix + "orientations", f"must give one per position ({len(P)})", len(self.orientations)
+                    )
                 R = np.array([vector(f"{prefix}orientations[{i}]", r, 3) for i, r in enumerate(self.orientations)])
         if len(t) < 2:
             raise ParameterError(field, "must give at least 2 times (the path's start and its end)", len(t))
         if np.any(np.diff(t) <= 0):
             i = int(np.argmax(np.diff(t) <= 0))
-            raise ParameterError(field, f"times must increase strictly (t[{i + 1}] = {t[i + 1]:g} after "
-                                 f"t[{i}] = {t[i]:g})")
+            raise ParameterError(
+                field, f"times must increase strictly (t[{i + 1}] = {t[i + 1]:g} after t[{i}] = {t[i]:g})"
+            )
         return t, P, R
 
 
@@ -130,21 +155,22 @@ class TrajectoryConfig(ExponentialTrajectory):
     per end effector, planned through the generalized Jacobian before the run; the guide
     *End-effector paths*). Splined as the module says; outside the times the last value is held
     with zero derivatives."""
-    kind: str = "exponential"    # exponential (the paper's) | waypoints | file | task_space
-    times: list[float] = dc.field(default_factory=list)   # waypoints: s, strictly increasing
+
+    kind: str = "exponential"  # exponential (the paper's) | waypoints | file | task_space
+    times: list[float] = dc.field(default_factory=list)  # waypoints: s, strictly increasing
     # waypoints: per time one list of n joint positions (rad, m)
     positions: list[list[float]] = dc.field(default_factory=list, metadata={"per_joint": "columns"})
-    file: str = ""               # file: .npz (t, q) or .csv (t, q_1 … q_n), relative to the scenario file
-    end_velocity: str = "zero"   # waypoints, file: zero (at rest at both ends) | not_a_knot
+    file: str = ""  # file: .npz (t, q) or .csv (t, q_1 … q_n), relative to the scenario file
+    end_velocity: str = "zero"  # waypoints, file: zero (at rest at both ends) | not_a_knot
     # task_space: minimum_velocity (the pseudo-inverse of J*) | base_attitude (the reaction null space)
     null_space: str = "minimum_velocity"
-    paths: list[TaskPath] = dc.field(default_factory=list)   # task_space: one path per end effector
-    damping: float = 1e-4        # task_space: λ of the damped least squares, in the units of J*'s singular values
-    gain: float = 20.0           # task_space: 1/s, the plan's feedback on its own path error (closed-loop RMRC)
-    tolerance: float = 1e-9      # task_space: the planner's integrator accuracy (Drake's runge_kutta5)
-    plan_period: float = 1e-2    # task_space: s, the knot spacing of the planned joint spline
-    min_singular_value: float = 1e-3   # task_space: exit 3 when J*'s smallest singular value falls below (0: never)
-    path_tolerance: float = 1e-6       # task_space: m and rad, exit 3 when the plan leaves its path by more
+    paths: list[TaskPath] = dc.field(default_factory=list)  # task_space: one path per end effector
+    damping: float = 1e-4  # task_space: λ of the damped least squares, in the units of J*'s singular values
+    gain: float = 20.0  # task_space: 1/s, the plan's feedback on its own path error (closed-loop RMRC)
+    tolerance: float = 1e-9  # task_space: the planner's integrator accuracy (Drake's runge_kutta5)
+    plan_period: float = 1e-2  # task_space: s, the knot spacing of the planned joint spline
+    min_singular_value: float = 1e-3  # task_space: exit 3 when J*'s smallest singular value falls below (0: never)
+    path_tolerance: float = 1e-6  # task_space: m and rad, exit 3 when the plan leaves its path by more
 
     def joints(self) -> int:
         """n of the samples (waypoints: the first position's length; a file: its columns)."""
@@ -165,8 +191,9 @@ class TrajectoryConfig(ExponentialTrajectory):
         if self.kind == "task_space":
             return self._validate_task_space(prefix)
         if self.end_velocity not in END_VELOCITY:
-            raise ParameterError(prefix + "end_velocity", f"must be one of {', '.join(END_VELOCITY)}",
-                                 self.end_velocity)
+            raise ParameterError(
+                prefix + "end_velocity", f"must be one of {', '.join(END_VELOCITY)}", self.end_velocity
+            )
         self.spline(prefix, n)
         return self
 
@@ -175,8 +202,9 @@ class TrajectoryConfig(ExponentialTrajectory):
         if self.null_space not in NULL_SPACE:
             raise ParameterError(prefix + "null_space", f"must be one of {', '.join(NULL_SPACE)}", self.null_space)
         if not self.paths:
-            raise ParameterError(prefix + "paths", "must give one path (body, point, times, positions) per end "
-                                 "effector")
+            raise ParameterError(
+                prefix + "paths", "must give one path (body, point, times, positions) per end effector"
+            )
         for name in ("damping", "gain", "min_singular_value"):
             nonnegative(prefix + name, getattr(self, name))
         for name in ("tolerance", "plan_period", "path_tolerance"):
@@ -196,28 +224,33 @@ class TrajectoryConfig(ExponentialTrajectory):
             field = prefix + "times"
             t = vector(field, self.times, len(self.times)) if len(self.times) else np.zeros(0)
             if len(self.positions) != len(t):
-                raise ParameterError(prefix + "positions", f"must give one position per time ({len(t)})",
-                                     len(self.positions))
-            q = np.array([joint_vector(f"{prefix}positions[{i}]", p, n) for i, p in enumerate(self.positions)]) \
-                if len(t) else np.zeros((0, n))
+                raise ParameterError(
+                    prefix + "positions", f"must give one position per time ({len(t)})", len(self.positions)
+                )
+            q = (
+                np.array([joint_vector(f"{prefix}positions[{i}]", p, n) for i, p in enumerate(self.positions)])
+                if len(t)
+                else np.zeros((0, n))
+            )
         else:
             field = prefix + "file"
             t, q = read_trajectory_file(self.file, field, n)
         need = 4 if self.end_velocity == "not_a_knot" else 2
         if len(t) < need:
-            raise ParameterError(field, f"must give at least {need} samples (end_velocity {self.end_velocity})",
-                                 len(t))
+            raise ParameterError(field, f"must give at least {need} samples (end_velocity {self.end_velocity})", len(t))
         if np.any(np.diff(t) <= 0):
             i = int(np.argmax(np.diff(t) <= 0))
-            raise ParameterError(field, f"times must increase strictly (t[{i + 1}] = {t[i + 1]:g} after "
-                                 f"t[{i}] = {t[i]:g})")
+            raise ParameterError(
+                field, f"times must increase strictly (t[{i + 1}] = {t[i + 1]:g} after t[{i}] = {t[i]:g})"
+            )
         return t, q, field
 
     def spline(self, prefix: str = "trajectory.", n: int | None = None) -> PiecewisePolynomial:
         """The Drake ``PiecewisePolynomial`` of q_d (waypoints, file), q̈_d checked finite."""
         if self.kind == "task_space":
-            raise ValueError("trajectory: a task_space kind is planned with the model "
-                             "(ffsm.systems.task_space.plan_task_space)")
+            raise ValueError(
+                "trajectory: a task_space kind is planned with the model (ffsm.systems.task_space.plan_task_space)"
+            )
         t, q, field = self.samples(prefix, n)
         try:
             if self.end_velocity == "zero":
@@ -236,9 +269,11 @@ class TrajectoryConfig(ExponentialTrajectory):
         """(q_d, q̇_d, q̈_d) at time t (floats; AutoDiffXd for the exponential kind)."""
         if self.kind == "exponential":
             return super().evaluate(t, n)
-        if self.kind == "task_space":   # q_d starts at initial.q: the plan needs it
-            raise ParameterError("initial.q", f"must be given with a task_space trajectory on a model of {n} joints "
-                                 "(the plan starts from it)")
+        if self.kind == "task_space":  # q_d starts at initial.q: the plan needs it
+            raise ParameterError(
+                "initial.q",
+                f"must be given with a task_space trajectory on a model of {n} joints (the plan starts from it)",
+            )
         pp = self.spline(n=n)
         if not pp.start_time() <= t <= pp.end_time():
             hold = pp.value(min(max(t, pp.start_time()), pp.end_time())).reshape(-1)
@@ -246,8 +281,9 @@ class TrajectoryConfig(ExponentialTrajectory):
         return tuple(pp.derivative(k).value(t).reshape(-1) if k else pp.value(t).reshape(-1) for k in range(3))
 
 
-def read_trajectory_file(path: str, field: str = "trajectory.file", n: int | None = None) -> tuple[np.ndarray,
-                                                                                                  np.ndarray]:
+def read_trajectory_file(
+    path: str, field: str = "trajectory.file", n: int | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(t, q) of an .npz (arrays ``t``, ``q``) or a .csv (columns t, q_1…q_n, optional header);
     ``n`` the number of joints (None: whatever the file holds)."""
     p = Path(path)
@@ -260,8 +296,7 @@ def read_trajectory_file(path: str, field: str = "trajectory.file", n: int | Non
             raise ParameterError(field, f"cannot read the .npz ({type(err).__name__})", path) from None
         missing = [k for k in ("t", "q") if k not in data.files]
         if missing:
-            raise ParameterError(field, f"the .npz has no array {', '.join(missing)} (needs t (N) and q (N x n))",
-                                 path)
+            raise ParameterError(field, f"the .npz has no array {', '.join(missing)} (needs t (N) and q (N x n))", path)
         try:
             t, q = np.asarray(data["t"], float).reshape(-1), np.asarray(data["q"], float)
         except (TypeError, ValueError):
@@ -287,8 +322,9 @@ def read_trajectory_file(path: str, field: str = "trajectory.file", n: int | Non
     else:
         raise ParameterError(field, "must be an .npz or a .csv file", path)
     if q.ndim != 2 or q.shape[0] != len(t) or (n is not None and q.shape[1] != n):
-        raise ParameterError(field, f"q must be N x {n if n is not None else 'n'} with N = len(t) = {len(t)}",
-                             tuple(q.shape))
+        raise ParameterError(
+            field, f"q must be N x {n if n is not None else 'n'} with N = len(t) = {len(t)}", tuple(q.shape)
+        )
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))):
         raise ParameterError(field, "holds a NaN or an infinite value", path)
     return t, q
@@ -324,8 +360,9 @@ def exponential_source(K: np.ndarray, rate: np.ndarray, constant: np.ndarray) ->
     return TrajectorySource(ExponentialPlusPiecewisePolynomial(np.asarray(K, float), A, alpha, hold))
 
 
-def DesiredTrajectory(params: ExponentialTrajectory | TrajectoryConfig | None = None, trajectory=None,
-                      n: int | None = None) -> Diagram:
+def DesiredTrajectory(
+    params: ExponentialTrajectory | TrajectoryConfig | None = None, trajectory=None, n: int | None = None
+) -> Diagram:
     """A Diagram with outputs ``q_d``, ``qdot_d``, ``qddot_d`` (n each), functions of time only;
     n the number of joints (default: the parameters' or the trajectory's rows).
 
@@ -341,7 +378,7 @@ def DesiredTrajectory(params: ExponentialTrajectory | TrajectoryConfig | None = 
     if params is not None and trajectory is not None:
         raise ValueError("trajectory: give params or a Drake trajectory, not both")
     if params is not None and getattr(params, "kind", "exponential") != "exponential":
-        trajectory, params = params.spline(n=n), None   # waypoints or file: the checked spline
+        trajectory, params = params.spline(n=n), None  # waypoints or file: the checked spline
     builder = DiagramBuilder()
     if trajectory is None:
         offset, rate, K = (params or ExponentialTrajectory()).arrays(n)
@@ -352,8 +389,9 @@ def DesiredTrajectory(params: ExponentialTrajectory | TrajectoryConfig | None = 
     else:
         n = trajectory.rows() if n is None else n
         if trajectory.rows() != n or trajectory.cols() != 1:
-            raise ParameterError("trajectory", f"must be a {n}x1 Drake trajectory",
-                                 (trajectory.rows(), trajectory.cols()))
+            raise ParameterError(
+                "trajectory", f"must be a {n}x1 Drake trajectory", (trajectory.rows(), trajectory.cols())
+            )
         source = builder.AddNamedSystem("drake_trajectory", TrajectorySource(trajectory, output_derivative_order=2))
     split = builder.AddNamedSystem("split", Demultiplexer([n] * 3))
     builder.Connect(source.get_output_port(), split.get_input_port())

@@ -17,8 +17,12 @@ def rng():
 #: until the session ends: no statistical profiler (a sample every 10 ms), the event-loop tick
 #: and system monitor every few seconds. Idle, two workers then cost ~0.04 CPU-s per second
 #: instead of ~0.13 (measured); the cases run as they would anyway.
-QUIET_DASK = {"distributed.worker.profile.enabled": False, "distributed.admin.system-monitor.interval": "5s",
-              "distributed.admin.tick.interval": "1s", "distributed.admin.tick.limit": "30s"}
+QUIET_DASK = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.tick.limit": "30s",
+}
 
 
 @pytest.fixture(scope="session")
@@ -27,9 +31,16 @@ def dask_client():
     (a cluster start-up costs seconds on two cores)."""
     import dask
     from distributed import Client, LocalCluster
+
     with dask.config.set(QUIET_DASK):
-        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
-                               silence_logs=50, env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"})
+        cluster = LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
+            silence_logs=50,
+            env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"},
+        )
         c = Client(cluster)
         yield c
         c.close()

@@ -1,6 +1,6 @@
 """The architecture as a test: ffsm's modules in layers, each importing only from its own
 layer or below, with no import circle (imports inside functions count), and no module much
-over 500 lines unless its docstring argues why.
+over 580 formatted lines (500 before the formatter) unless its docstring argues why.
 
 The walk reads every module's source with ``ast``, resolves relative imports and
 ``from pkg import name`` (to the submodule ``pkg.name`` when it is one, and through a
@@ -28,14 +28,29 @@ PACKAGES = {"ffsm.models": ROOT / "models", "ffsm.systems": ROOT / "systems", "f
 LAYERS = [
     ("models", ["ffsm.models"]),
     ("systems", ["ffsm.systems"]),
-    ("one run", ["ffsm.diagrams", "ffsm.diagrams.scenario", "ffsm.diagrams.build", "ffsm.diagrams.files",
-                 "ffsm.diagrams.simulate", "ffsm.diagrams.metrics", "ffsm.diagrams.plots", "ffsm.diagrams.replay",
-                 "ffsm.diagrams.provenance", "ffsm.diagrams.scenarios", "ffsm.diagrams.studies"]),
+    (
+        "one run",
+        [
+            "ffsm.diagrams",
+            "ffsm.diagrams.scenario",
+            "ffsm.diagrams.build",
+            "ffsm.diagrams.files",
+            "ffsm.diagrams.simulate",
+            "ffsm.diagrams.metrics",
+            "ffsm.diagrams.plots",
+            "ffsm.diagrams.replay",
+            "ffsm.diagrams.provenance",
+            "ffsm.diagrams.scenarios",
+            "ffsm.diagrams.studies",
+        ],
+    ),
     ("many runs", ["ffsm.diagrams.sweeps"]),
     ("the paper", ["ffsm.diagrams.paper"]),
     ("commands", ["ffsm.diagrams.bench", "ffsm.diagrams.cli", "ffsm.diagrams.__main__"]),
 ]
-MAX_LINES = 500
+#: 500 lines as the code was written before ruff's formatter, which writes the same statements
+#: in 1.16x the lines (11,961 -> 13,859 over the package, measured at the one-time reformat)
+MAX_LINES = 580
 
 
 def module_files(packages: dict) -> dict[str, Path]:
@@ -86,7 +101,7 @@ def import_graph(packages: dict, dynamic: bool = True) -> dict[str, set[str]]:
             elif isinstance(node, ast.ImportFrom):
                 base = node.module or ""
                 if node.level:
-                    anchor = package.split(".")[:len(package.split(".")) - (node.level - 1)]
+                    anchor = package.split(".")[: len(package.split(".")) - (node.level - 1)]
                     base = ".".join(anchor + ([base] if base else []))
                 for alias in node.names:
                     sub = f"{base}.{alias.name}"
@@ -97,11 +112,11 @@ def import_graph(packages: dict, dynamic: bool = True) -> dict[str, set[str]]:
                     else:
                         targets.append(base)
             for target in targets:
-                while target and target not in modules:   # `import ffsm.x.y` names module ffsm.x.y
+                while target and target not in modules:  # `import ffsm.x.y` names module ffsm.x.y
                     target = target.rpartition(".")[0]
                 if not target or target == name:
                     continue
-                if name.startswith(target + "."):         # an enclosing package's __init__
+                if name.startswith(target + "."):  # an enclosing package's __init__
                     continue
                 edges.add(target)
         graph[name] = edges
@@ -111,8 +126,9 @@ def import_graph(packages: dict, dynamic: bool = True) -> dict[str, set[str]]:
 def _dynamic_import(call: ast.Call) -> bool:
     """``importlib.import_module(...)``, ``import_module(...)`` or ``__import__(...)``."""
     f = call.func
-    return (isinstance(f, ast.Attribute) and f.attr == "import_module") or \
-        (isinstance(f, ast.Name) and f.id in ("import_module", "__import__"))
+    return (isinstance(f, ast.Attribute) and f.attr == "import_module") or (
+        isinstance(f, ast.Name) and f.id in ("import_module", "__import__")
+    )
 
 
 def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
@@ -168,6 +184,7 @@ def layer_violations(graph) -> list[str]:
 
 # ---------------------------------------------------------------------------- ffsm itself
 
+
 def test_every_module_has_a_layer():
     missing = [m for m in module_files(PACKAGES) if layer_of(m) is None]
     assert not missing, f"modules in no layer (add them to LAYERS): {missing}"
@@ -188,9 +205,14 @@ def test_the_architecture_page_lists_these_layers():
     table = [ln for ln in page.split("| layer | where | holds |")[1].split("\n\n")[0].splitlines()[2:]]
     cells = [[c.strip() for c in ln.strip("|").split("|")] for ln in table]
     assert [c[0] for c in cells] == [str(i + 1) for i in range(len(LAYERS))]
-    where = {"models": "`models/`", "systems": "`systems/`", "one run": "`diagrams/*.py`",
-             "many runs": "`diagrams/sweeps/`", "the paper": "`diagrams/paper/`",
-             "commands": "`diagrams/bench.py`, `diagrams/cli.py`, `diagrams/__main__.py`"}
+    where = {
+        "models": "`models/`",
+        "systems": "`systems/`",
+        "one run": "`diagrams/*.py`",
+        "many runs": "`diagrams/sweeps/`",
+        "the paper": "`diagrams/paper/`",
+        "commands": "`diagrams/bench.py`, `diagrams/cli.py`, `diagrams/__main__.py`",
+    }
     assert [(c[1]) for c in cells] == [where[name] for name, _ in LAYERS]
 
 
@@ -206,6 +228,7 @@ def test_modules_stay_small_unless_argued():
 
 # ---------------------------------------------------------------------------- the checker
 
+
 def _package(tmp_path, files: dict) -> dict:
     folder = tmp_path / "pkg"
     for rel, text in {"__init__.py": "", **files}.items():
@@ -215,8 +238,10 @@ def _package(tmp_path, files: dict) -> dict:
 
 
 def test_checker_finds_a_circle_through_an_import_inside_a_function(tmp_path):
-    pkgs = _package(tmp_path, {"a.py": "from pkg.b import g\n", "b.py": "def g():\n    from pkg import a\n",
-                               "c.py": "import pkg.a\n"})
+    pkgs = _package(
+        tmp_path,
+        {"a.py": "from pkg.b import g\n", "b.py": "def g():\n    from pkg import a\n", "c.py": "import pkg.a\n"},
+    )
     assert cycles(import_graph(pkgs)) == [["pkg.a", "pkg.b"]]
 
 
@@ -225,28 +250,36 @@ def test_checker_would_have_caught_both_circles_of_the_flat_layout(tmp_path):
     simulate imported replay inside a function (``run --replay``) while replay imported
     simulate's UMASK; sweep_spec imported ANALYSES inside a function while analysis imported
     sweep_spec's varied_keys. A relative import and a package re-export are resolved too."""
-    pkgs = _package(tmp_path, {
-        "__init__.py": "from pkg.simulate import simulate\n",
-        "simulate.py": "def simulate():\n    pass\n\ndef write_run():\n    from pkg.replay import replay as write_replay\n",
-        "replay.py": "from pkg.simulate import UMASK\n",
-        "sweep_spec.py": "def spec_from_dict(raw):\n    from .analysis import ANALYSES\n",
-        "analysis.py": "from pkg.sweep_spec import varied_keys\n",
-        "report.py": "from pkg import simulate\n",
-    })
+    pkgs = _package(
+        tmp_path,
+        {
+            "__init__.py": "from pkg.simulate import simulate\n",
+            "simulate.py": (
+                "def simulate():\n    pass\n\ndef write_run():\n    from pkg.replay import replay as write_replay\n"
+            ),
+            "replay.py": "from pkg.simulate import UMASK\n",
+            "sweep_spec.py": "def spec_from_dict(raw):\n    from .analysis import ANALYSES\n",
+            "analysis.py": "from pkg.sweep_spec import varied_keys\n",
+            "report.py": "from pkg import simulate\n",
+        },
+    )
     graph = import_graph(pkgs)
     assert sorted(cycles(graph)) == [["pkg.analysis", "pkg.sweep_spec"], ["pkg.replay", "pkg.simulate"]]
-    assert graph["pkg.report"] == {"pkg.simulate"}   # `from pkg import simulate`: the submodule
+    assert graph["pkg.report"] == {"pkg.simulate"}  # `from pkg import simulate`: the submodule
 
 
 def test_checker_sees_imports_through_importlib(tmp_path):
     """An alias module that imports its target by name, and a registry that imports modules
     named in a dict, are edges of the graph like import statements."""
-    pkgs = _package(tmp_path, {
-        "low.py": "import importlib\n\ndef alias():\n    return importlib.import_module('pkg.high')\n",
-        "reg.py": "from importlib import import_module\nKINDS = {'a': 'pkg.low', 'b': 'not.a.module'}\n\n"
-                  "def load():\n    for m in KINDS.values():\n        import_module(m)\n",
-        "high.py": "x = 'pkg.low'   # a string, and no dynamic import: no edge\n",
-    })
+    pkgs = _package(
+        tmp_path,
+        {
+            "low.py": "import importlib\n\ndef alias():\n    return importlib.import_module('pkg.high')\n",
+            "reg.py": "from importlib import import_module\nKINDS = {'a': 'pkg.low', 'b': 'not.a.module'}\n\n"
+            "def load():\n    for m in KINDS.values():\n        import_module(m)\n",
+            "high.py": "x = 'pkg.low'   # a string, and no dynamic import: no edge\n",
+        },
+    )
     graph = import_graph(pkgs)
     assert graph["pkg.low"] == {"pkg.high"} and graph["pkg.reg"] == {"pkg.low"} and graph["pkg.high"] == set()
 
@@ -256,8 +289,15 @@ def test_checker_reports_an_upward_import():
     assert layer_violations(graph) == ["ffsm.diagrams.build (one run) imports ffsm.diagrams.sweeps.engine (many runs)"]
 
 
-@pytest.mark.parametrize("module, layer", [("ffsm.models.plant", "models"), ("ffsm.diagrams", "one run"),
-                                           ("ffsm.diagrams.paper.claims", "the paper"),
-                                           ("ffsm.diagrams.sweeps", "many runs"), ("ffsm.diagrams.cli", "commands")])
+@pytest.mark.parametrize(
+    "module, layer",
+    [
+        ("ffsm.models.plant", "models"),
+        ("ffsm.diagrams", "one run"),
+        ("ffsm.diagrams.paper.claims", "the paper"),
+        ("ffsm.diagrams.sweeps", "many runs"),
+        ("ffsm.diagrams.cli", "commands"),
+    ],
+)
 def test_layer_of(module, layer):
     assert LAYERS[layer_of(module)][0] == layer

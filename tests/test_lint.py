@@ -7,8 +7,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "pyproject.toml"
 
@@ -17,13 +15,11 @@ def ruff(*args, cwd=ROOT):
     return subprocess.run([sys.executable, "-m", "ruff", *args], cwd=cwd, capture_output=True, text=True)
 
 
-@pytest.mark.skip(reason="until the one-time reformat")
 def test_ruff_check_passes_on_the_repository():
     out = ruff("check", "--no-cache", ".")
     assert out.returncode == 0, out.stdout[-3000:]
 
 
-@pytest.mark.skip(reason="until the one-time reformat")
 def test_ruff_format_leaves_the_repository_as_it_is():
     out = ruff("format", "--check", "--no-cache", ".")
     assert out.returncode == 0, out.stdout[-3000:]
@@ -31,10 +27,11 @@ def test_ruff_format_leaves_the_repository_as_it_is():
 
 def test_the_configuration_finds_what_it_is_for(tmp_path):
     bad = tmp_path / "bad.py"
-    bad.write_text("import sys\nimport os\nfrom typing import Optional\n\n\n"
-                   "def f(x: Optional[int]) -> int:\n    return os.sep * " + "1 + " * 30 + "1\n")
-    out = ruff("check", "--no-cache", "--config", str(CONFIG), "--output-format", "concise", str(bad),
-               cwd=tmp_path)
+    bad.write_text(
+        "import sys\nimport os\nfrom typing import Optional\n\n\n"
+        "def f(x: Optional[int]) -> int:\n    return os.sep * " + "1 + " * 30 + "1\n"
+    )
+    out = ruff("check", "--no-cache", "--config", str(CONFIG), "--output-format", "concise", str(bad), cwd=tmp_path)
     codes = {line.split(" ")[1] for line in out.stdout.splitlines() if line.startswith("bad.py:")}
     assert out.returncode == 1 and codes == {"I001", "F401", "UP045", "E501"}, out.stdout
     good = tmp_path / "good.py"

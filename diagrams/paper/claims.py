@@ -33,14 +33,19 @@ def bound_verdict(runs, key):
         return False, f"held over the whole horizon {acc}"
     cb = None if b.metrics is None else b.crossed()
     if cb is None or ca != cb:
-        return None, (f"at accuracy {a.metrics['simulator']['accuracy']:g}: {'crossed' if ca else 'held'}; "
-                      f"at 10x tighter: {'n/a' if cb is None else ('crossed' if cb else 'held')}")
+        return None, (
+            f"at accuracy {a.metrics['simulator']['accuracy']:g}: {'crossed' if ca else 'held'}; "
+            f"at 10x tighter: {'n/a' if cb is None else ('crossed' if cb else 'held')}"
+        )
     complete = a.metrics["failure"] is None and (b.metrics["failure"] is None)
     if ca:
         fb = b.metrics["first_violation_t"]
         excess = max(a.metrics["max_excess_rad"] or [0.0])
-        size = (f"; largest excess |e1i| − ρi on the 1 ms log {excess:.3g} rad" if excess > 0
-                else "; on the 1 ms log never outside: the crossing lies between samples")
+        size = (
+            f"; largest excess |e1i| − ρi on the 1 ms log {excess:.3g} rad"
+            if excess > 0
+            else "; on the 1 ms log never outside: the crossing lies between samples"
+        )
         return True, f"crossed at both accuracies (first at t = {fa:.4g} s and {fb:.4g} s){size}"
     if not complete:
         return None, "held while it ran, but a run stopped before the horizon"
@@ -72,12 +77,18 @@ def de_claims(P, F, A, prefix=""):
     """Claims (d) and (e) from per-joint indices (dicts with IAE, ITAE, EC: 7 values each) of
     the proposed controller P, FTSMC F and ANFTSMC A: (claim, verdict, evidence) rows."""
     P, F, A = ({m: np.asarray(d[m], float) for m in ("IAE", "ITAE", "EC")} for d in (P, F, A))
-    worse = [f"{m} joint {i + 1}" for m in ("IAE", "ITAE") for i in range(7)
-             if not (P[m][i] < F[m][i] and P[m][i] < A[m][i])]
+    worse = [
+        f"{m} joint {i + 1}" for m in ("IAE", "ITAE") for i in range(7) if not (P[m][i] < F[m][i] and P[m][i] < A[m][i])
+    ]
     worse_ec = [f"joint {i + 1}" for i in range(7) if not (P["EC"][i] < F["EC"][i] and P["EC"][i] < A["EC"][i])]
-    return [(CLAIM_D, not worse, prefix + ("lower on all 14" if not worse else "not lower on: " + ", ".join(worse))),
-            (CLAIM_E, not worse_ec, prefix + ("least on every joint" if not worse_ec
-                                              else "not least on: " + ", ".join(worse_ec)))]
+    return [
+        (CLAIM_D, not worse, prefix + ("lower on all 14" if not worse else "not lower on: " + ", ".join(worse))),
+        (
+            CLAIM_E,
+            not worse_ec,
+            prefix + ("least on every joint" if not worse_ec else "not least on: " + ", ".join(worse_ec)),
+        ),
+    ]
 
 
 def claims(runs):
@@ -89,8 +100,13 @@ def claims(runs):
     crossed, text = bound_verdict(runs, "healthy-afsmtc")
     rows.append(("(b) AFSMTC crosses the bound", crossed, f"healthy-afsmtc: {text}"))
     crossed, text = bound_verdict(runs, "saturated-no-compensator")
-    rows.append(("(c) without the compensator the bound is crossed under saturation", crossed,
-                 f"saturated-no-compensator: {text}"))
+    rows.append(
+        (
+            "(c) without the compensator the bound is crossed under saturation",
+            crossed,
+            f"saturated-no-compensator: {text}",
+        )
+    )
     keys = [k for _, k in COMPARED]
     idx, T = window_indices(runs, keys)
     if idx is None:
@@ -105,8 +121,13 @@ def claims(runs):
         peak = np.array(m["peak_abs_u_c_any_step"])
         over = [f"J{i + 1} {peak[i]:.3g} > {PAPER_U_MAX[i]:g}" for i in range(7) if peak[i] > PAPER_U_MAX[i]]
         frac = _pct(m["saturated_fraction"])
-        rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", not over,
-                     "saturated-proposed, peak |u_c| over every accepted step: "
-                     + (", ".join(over) if over else "within limits")
-                     + f"; 1 ms log peak {np.round(m['peak_abs_u_c'], 3).tolist()} N·m; time saturated per joint: {frac}"))
+        rows.append(
+            (
+                "(f) torque commands feasible (peak |u_c| ≤ u_max)",
+                not over,
+                "saturated-proposed, peak |u_c| over every accepted step: "
+                + (", ".join(over) if over else "within limits")
+                + f"; 1 ms log peak {np.round(m['peak_abs_u_c'], 3).tolist()} N·m; time saturated per joint: {frac}",
+            )
+        )
     return rows

@@ -60,32 +60,81 @@ def make_figures(runs, folder: Path) -> dict:
         figs[fname] = _save(fig, folder / fname)
 
     e2 = lambda L: L["x"][:, 20:27] - L["dqd"]  # noqa: E731
-    grid_errors(["healthy-afsmtc", "healthy-proposed"], ["AFSMTC (Fig. 5)", "proposed (Fig. 6)"],
-                "fig05_06_position_errors.png", "Healthy actuators: |e1| and ρ(t)")
-    overlay(["healthy-afsmtc", "healthy-proposed"], ["AFSMTC", "proposed"], e2, "fig07_velocity_errors.png",
-            "Healthy actuators: velocity errors (Fig. 7)", "e2")
-    overlay(["healthy-afsmtc", "healthy-proposed"], ["AFSMTC", "proposed"], lambda L: L["u"],
-            "fig08_torques.png", "Healthy actuators: torques (Fig. 8)", "u")
-    grid_errors(["saturated-no-compensator", "saturated-proposed"], ["without compensator (Fig. 9)",
-                "with compensator (Fig. 10)"], "fig09_10_saturation_compensator.png",
-                "Paper torque limits: |e1| and ρ(t)")
-    overlay(["saturated-no-compensator", "saturated-proposed"], ["without compensator", "with compensator"],
-            lambda L: L["u"], "fig09_10_torques.png", "Paper torque limits: applied torques", "u",
-            limits=PAPER_U_MAX)
+    grid_errors(
+        ["healthy-afsmtc", "healthy-proposed"],
+        ["AFSMTC (Fig. 5)", "proposed (Fig. 6)"],
+        "fig05_06_position_errors.png",
+        "Healthy actuators: |e1| and ρ(t)",
+    )
+    overlay(
+        ["healthy-afsmtc", "healthy-proposed"],
+        ["AFSMTC", "proposed"],
+        e2,
+        "fig07_velocity_errors.png",
+        "Healthy actuators: velocity errors (Fig. 7)",
+        "e2",
+    )
+    overlay(
+        ["healthy-afsmtc", "healthy-proposed"],
+        ["AFSMTC", "proposed"],
+        lambda L: L["u"],
+        "fig08_torques.png",
+        "Healthy actuators: torques (Fig. 8)",
+        "u",
+    )
+    grid_errors(
+        ["saturated-no-compensator", "saturated-proposed"],
+        ["without compensator (Fig. 9)", "with compensator (Fig. 10)"],
+        "fig09_10_saturation_compensator.png",
+        "Paper torque limits: |e1| and ρ(t)",
+    )
+    overlay(
+        ["saturated-no-compensator", "saturated-proposed"],
+        ["without compensator", "with compensator"],
+        lambda L: L["u"],
+        "fig09_10_torques.png",
+        "Paper torque limits: applied torques",
+        "u",
+        limits=PAPER_U_MAX,
+    )
     if "saturated-proposed" in runs and runs["saturated-proposed"].usable:
-        overlay(["saturated-proposed"], ["Ω"], lambda L: L["Omega"], "fig10_omega.png",
-                "Auxiliary variable Ω (from Ω(0) = 0 it stays 0; see the notes)", "Ω")
+        overlay(
+            ["saturated-proposed"],
+            ["Ω"],
+            lambda L: L["Omega"],
+            "fig10_omega.png",
+            "Auxiliary variable Ω (from Ω(0) = 0 it stays 0; see the notes)",
+            "Ω",
+        )
     keys = ["saturated-proposed", "saturated-ftsmc", "saturated-anftsmc"]
     labels = ["proposed", "FTSMC", "ANFTSMC"]
-    overlay(keys, labels, lambda L: L["e1"], "fig11_position_errors.png", "Three controllers: |e1| (Fig. 11)",
-            "|e1", log=True)
+    overlay(
+        keys,
+        labels,
+        lambda L: L["e1"],
+        "fig11_position_errors.png",
+        "Three controllers: |e1| (Fig. 11)",
+        "|e1",
+        log=True,
+    )
     overlay(keys, labels, e2, "fig12_velocity_errors.png", "Three controllers: velocity errors (Fig. 12)", "e2")
-    overlay(keys, labels, lambda L: L["u"], "fig13_torques.png", "Three controllers: torques (Fig. 13)", "u",
-            limits=PAPER_U_MAX)
+    overlay(
+        keys,
+        labels,
+        lambda L: L["u"],
+        "fig13_torques.png",
+        "Three controllers: torques (Fig. 13)",
+        "u",
+        limits=PAPER_U_MAX,
+    )
     hp = [HALF_PEAK[k] for k in HALF_PEAK]
     if any(k in runs for k in hp):
-        grid_errors(hp, ["proposed", "no compensator", "FTSMC", "ANFTSMC"], "halfpeak_position_errors.png",
-                    "Half-peak torque limits: |e1| and ρ(t)")
+        grid_errors(
+            hp,
+            ["proposed", "no compensator", "FTSMC", "ANFTSMC"],
+            "halfpeak_position_errors.png",
+            "Half-peak torque limits: |e1| and ρ(t)",
+        )
     return figs
 
 
@@ -103,6 +152,7 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
     the run's first crossing alone (followed by its time, paper.treatment.crossing_events),
     at 10x tighter."""
     from ffsm.diagrams.paper.treatment import crossing_events, first_crossing_time
+
     folder.mkdir(parents=True, exist_ok=True)
     variants = [v for v in TREATED if v in set(df["variant"])]
     cols = 3
@@ -118,7 +168,7 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
             z = rows_["max_abs_z_any_step"].to_numpy(float)
             ok = (rows_["status"] == "ok").to_numpy()
             label = "max |z| − 1, accuracy " + (f"{acc:g}" if acc is not None else "")
-            line, = ax.plot(m[ok], np.abs(z[ok] - 1.0), style, lw=0.8, label=label)
+            (line,) = ax.plot(m[ok], np.abs(z[ok] - 1.0), style, lw=0.8, label=label)
             c = line.get_color()
             up, down = ok & (z >= 1.0), ok & (z < 1.0)
             ax.plot(m[up], z[up] - 1.0, "o", color=c, ms=5)
@@ -131,8 +181,15 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
             rows_ = rows_[rows_["status"] == "ok"].sort_values(TREATMENT_KEY, ascending=False)
             vals = np.array([first(r) for r in rows_.to_dict("records")], float)
             m = rows_[TREATMENT_KEY].to_numpy(float)
-            ax.plot(m[vals > 0], vals[vals > 0], ":", marker=".", color="0.45", lw=0.8,
-                    label=f"the crossing at t = {t_c:.4g} s")
+            ax.plot(
+                m[vals > 0],
+                vals[vals > 0],
+                ":",
+                marker=".",
+                color="0.45",
+                lw=0.8,
+                label=f"the crossing at t = {t_c:.4g} s",
+            )
             ax.plot(m[vals <= 0], -vals[vals <= 0], "v", mfc="none", color="0.45", ms=4)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -141,7 +198,7 @@ def treatment_figure(df, folder: Path, name: str = "treatment_max_abs_z.png") ->
         ax.set_xlabel("barrier margin (tighter →)")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=6, loc="lower left")
-    for ax in axes.flat[len(variants):]:
+    for ax in axes.flat[len(variants) :]:
         ax.axis("off")
     for r in range(rows):
         axes[r, 0].set_ylabel("● max|z| − 1 (crossed)\n▽ 1 − max|z| (inside)")

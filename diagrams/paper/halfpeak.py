@@ -60,22 +60,32 @@ def write_half_peak_scenarios(healthy_run: Path, folder: Path = SCENARIO_DIR) ->
     if limits is None:
         return None
     scen = (healthy_run / "scenario.yaml").read_text()
-    prov = {"rule": "u_max,i = 0.5 * peak_abs_u_c,i of the healthy proposed run (1 ms log), 6 significant digits",
-            "peak_abs_u_c": metrics["peak_abs_u_c"], "peak_abs_u_c_any_step": metrics["peak_abs_u_c_any_step"],
-            "u_max": limits, "versions": metrics.get("versions"), "simulator": metrics["simulator"],
-            "scenario_yaml": scen}
+    prov = {
+        "rule": "u_max,i = 0.5 * peak_abs_u_c,i of the healthy proposed run (1 ms log), 6 significant digits",
+        "peak_abs_u_c": metrics["peak_abs_u_c"],
+        "peak_abs_u_c_any_step": metrics["peak_abs_u_c_any_step"],
+        "u_max": limits,
+        "versions": metrics.get("versions"),
+        "simulator": metrics["simulator"],
+        "scenario_yaml": scen,
+    }
     folder.mkdir(parents=True, exist_ok=True)
     (folder / PROVENANCE.name).write_text(json.dumps(prov, indent=1) + "\n")
     for name, source in HALF_PEAK.items():
-        text = (f"# Half-peak limits (the reproduction's rule, diagrams/paper/halfpeak.py): u_max,i = 1/2 x peak |u_c,i|\n"
-                f"# of healthy-proposed on its 1 ms log, frozen from the run recorded in {PROVENANCE.name}.\n"
-                f"# Everything else as {source}.yaml.\n"
-                f"description: \"{source} under the half-peak torque limits\"\n"
-                f"base: {source}\n"
-                f"actuators:\n  u_max: {json.dumps(limits)}\n"
-                + ("" if source.endswith(("proposed", "compensator")) else
-                   "# Accuracy 1e-6, the proposed controller's: the baselines' 1e-5 is justified on their smooth\n"
-                   "# Section-4 runs only; under these limits they chatter (docs/paper/findings.md).\n"
-                   "simulator_config:\n  accuracy: 1.0e-6\n"))
+        text = (
+            f"# Half-peak limits (the reproduction's rule, diagrams/paper/halfpeak.py): u_max,i = 1/2 x peak |u_c,i|\n"
+            f"# of healthy-proposed on its 1 ms log, frozen from the run recorded in {PROVENANCE.name}.\n"
+            f"# Everything else as {source}.yaml.\n"
+            f'description: "{source} under the half-peak torque limits"\n'
+            f"base: {source}\n"
+            f"actuators:\n  u_max: {json.dumps(limits)}\n"
+            + (
+                ""
+                if source.endswith(("proposed", "compensator"))
+                else "# Accuracy 1e-6, the proposed controller's: the baselines' 1e-5 is justified on their smooth\n"
+                "# Section-4 runs only; under these limits they chatter (docs/paper/findings.md).\n"
+                "simulator_config:\n  accuracy: 1.0e-6\n"
+            )
+        )
         (folder / f"{name}.yaml").write_text(text)
     return limits

@@ -33,7 +33,7 @@ the two are swapped. Anything else is **not decided**, with the reason.
 
 import dataclasses as dc
 import math
-from typing import Optional, Sequence
+from collections.abc import Sequence
 
 HOLDS, FAILS, UNDECIDED = "holds in the limit", "does not hold", "not decided"
 OUTCOMES = (HOLDS, FAILS, UNDECIDED)
@@ -44,11 +44,12 @@ MIN_COMPLETE = 3
 @dc.dataclass(frozen=True)
 class Point:
     """One value of the treatment, run at the scenario's accuracy and at 10× tighter."""
+
     treatment: float
-    complete: tuple                 # (bool, bool): each accuracy reached its horizon
-    steps: tuple                    # (excess at the scenario's accuracy, at 10x tighter), over accepted steps
-    log: tuple = (None, None)       # the same on the 1 ms log (None: not measured)
-    note: str = ""                  # what happened where a run did not complete
+    complete: tuple  # (bool, bool): each accuracy reached its horizon
+    steps: tuple  # (excess at the scenario's accuracy, at 10x tighter), over accepted steps
+    log: tuple = (None, None)  # the same on the 1 ms log (None: not measured)
+    note: str = ""  # what happened where a run did not complete
 
 
 @dc.dataclass(frozen=True)
@@ -56,12 +57,13 @@ class Reading:
     """What one complete value shows: its state (present, absent, or unresolved where a value
     is missing), size (at the tighter accuracy; 0 when absent) and error; ``below``: what a
     crossing below the resolution measured (larger accuracy's size), None otherwise."""
+
     treatment: float
     state: str
-    size: Optional[float]
+    size: float | None
     error: float
-    between_samples: bool = False   # present over the steps, absent on the 1 ms log
-    below: Optional[float] = None
+    between_samples: bool = False  # present over the steps, absent on the 1 ms log
+    below: float | None = None
 
 
 @dc.dataclass(frozen=True)
@@ -69,10 +71,10 @@ class Verdict:
     outcome: str
     reason: str
     readings: tuple = ()
-    stalls: tuple = ()              # (treatment, note) of the values that did not complete
+    stalls: tuple = ()  # (treatment, note) of the values that did not complete
 
 
-def resolve(a: Optional[float], b: Optional[float]) -> tuple:
+def resolve(a: float | None, b: float | None) -> tuple:
     """(state, size, error) of one measure read at two accuracies (a: the scenario's, b: 10x
     tighter): present where both are > 0 and the smaller exceeds their difference; absent
     where neither is > 0; below resolution otherwise (unresolved: a value is missing)."""
@@ -111,46 +113,87 @@ def decide(points: Sequence[Point], claim_is_the_event: bool = False) -> Verdict
     done = [read(p) for p in pts if all(p.complete)]
     if len(done) < MIN_COMPLETE:
         where = f"; the runs stop completing at {_g(stalls[0][0])} ({stalls[0][1]})" if stalls else ""
-        return Verdict(UNDECIDED, f"only {len(done)} value(s) of the treatment complete at both accuracies, "
-                       f"fewer than the {MIN_COMPLETE} a trend needs{where}", tuple(done), stalls)
+        return Verdict(
+            UNDECIDED,
+            f"only {len(done)} value(s) of the treatment complete at both accuracies, "
+            f"fewer than the {MIN_COMPLETE} a trend needs{where}",
+            tuple(done),
+            stalls,
+        )
     last, prev = done[-1], done[-2]
     unresolved = [r for r in (prev, last) if r.state == UNRESOLVED]
     if unresolved:
         r = unresolved[0]
-        return Verdict(UNDECIDED, f"at {_g(r.treatment)}, one of the two tightest values that complete, a measure "
-                       "is missing", tuple(done), stalls)
+        return Verdict(
+            UNDECIDED,
+            f"at {_g(r.treatment)}, one of the two tightest values that complete, a measure is missing",
+            tuple(done),
+            stalls,
+        )
     if last.state == prev.state == ABSENT:
         sizes = [(r.treatment, r.size, r.error) for r in done if r.state != UNRESOLVED]
         grew = [(a, b) for a, b in zip(sizes, sizes[1:]) if b[1] > a[1] + a[2] + b[2]]
         if grew:
             (ma, sa, _), (mb, sb, _) = grew[0]
-            return Verdict(UNDECIDED, f"absent at the two tightest values that complete, but larger at {_g(mb)} "
-                           f"({_g(sb)}) than at the looser {_g(ma)} ({_g(sa)}): it did not shrink steadily",
-                           tuple(done), stalls)
+            return Verdict(
+                UNDECIDED,
+                f"absent at the two tightest values that complete, but larger at {_g(mb)} "
+                f"({_g(sb)}) than at the looser {_g(ma)} ({_g(sa)}): it did not shrink steadily",
+                tuple(done),
+                stalls,
+            )
         present = [r for r in done if r.state == PRESENT]
-        trend = (f"it shrinks from {_g(present[0].size)} at {_g(present[0].treatment)} to absent from "
-                 f"{_g(next(r.treatment for r in done if r.treatment < present[-1].treatment and r.state == ABSENT))}"
-                 if present else "absent at every value that completes")
+        trend = (
+            f"it shrinks from {_g(present[0].size)} at {_g(present[0].treatment)} to absent from "
+            f"{_g(next(r.treatment for r in done if r.treatment < present[-1].treatment and r.state == ABSENT))}"
+            if present
+            else "absent at every value that completes"
+        )
         last_present = present[-1].treatment if present else math.inf
         faint = [r for r in done if r.below is not None and r.treatment < last_present]
         if faint:
-            trend += (f" (from {_g(faint[0].treatment)} on, a crossing below the resolution of the two accuracies, "
-                      f"up to {_g(max(r.below for r in faint))})")
+            trend += (
+                f" (from {_g(faint[0].treatment)} on, a crossing below the resolution of the two accuracies, "
+                f"up to {_g(max(r.below for r in faint))})"
+            )
         outcome = FAILS if claim_is_the_event else HOLDS
-        return Verdict(outcome, f"{trend}; absent at the two tightest values that complete "
-                       f"({_g(prev.treatment)}, {_g(last.treatment)})", tuple(done), stalls)
+        return Verdict(
+            outcome,
+            f"{trend}; absent at the two tightest values that complete ({_g(prev.treatment)}, {_g(last.treatment)})",
+            tuple(done),
+            stalls,
+        )
     if last.state == prev.state == PRESENT:
         if last.size >= prev.size - (last.error + prev.error):
             outcome = HOLDS if claim_is_the_event else FAILS
             verb = "grows" if last.size > prev.size + last.error + prev.error else "stays"
-            return Verdict(outcome, f"it {verb} as the treatment tightens: {_g(prev.size)} at {_g(prev.treatment)}, "
-                           f"{_g(last.size)} at {_g(last.treatment)} (both resolved at both accuracies)",
-                           tuple(done), stalls)
-        return Verdict(UNDECIDED, f"it shrinks ({_g(prev.size)} at {_g(prev.treatment)} to {_g(last.size)} at "
-                       f"{_g(last.treatment)}) but is still resolved at the tightest value that completes: tighter "
-                       "values would be needed", tuple(done), stalls)
+            return Verdict(
+                outcome,
+                f"it {verb} as the treatment tightens: {_g(prev.size)} at {_g(prev.treatment)}, "
+                f"{_g(last.size)} at {_g(last.treatment)} (both resolved at both accuracies)",
+                tuple(done),
+                stalls,
+            )
+        return Verdict(
+            UNDECIDED,
+            f"it shrinks ({_g(prev.size)} at {_g(prev.treatment)} to {_g(last.size)} at "
+            f"{_g(last.treatment)}) but is still resolved at the tightest value that completes: tighter "
+            "values would be needed",
+            tuple(done),
+            stalls,
+        )
     if last.state == ABSENT:
-        return Verdict(UNDECIDED, f"absent only at the tightest value that completes ({_g(last.treatment)}), present "
-                       f"at {_g(prev.treatment)}: one value is no trend", tuple(done), stalls)
-    return Verdict(UNDECIDED, f"present again at the tightest value that completes ({_g(last.treatment)}) after "
-                   f"being absent at {_g(prev.treatment)}", tuple(done), stalls)
+        return Verdict(
+            UNDECIDED,
+            f"absent only at the tightest value that completes ({_g(last.treatment)}), present "
+            f"at {_g(prev.treatment)}: one value is no trend",
+            tuple(done),
+            stalls,
+        )
+    return Verdict(
+        UNDECIDED,
+        f"present again at the tightest value that completes ({_g(last.treatment)}) after "
+        f"being absent at {_g(prev.treatment)}",
+        tuple(done),
+        stalls,
+    )

@@ -16,13 +16,22 @@ from pathlib import Path
 
 from ffsm.diagrams.files import atomic_write, check_writable
 from ffsm.diagrams.paper.figures import make_figures, treatment_figure
-from ffsm.diagrams.paper.runs import (ALTERNATIVES, BEYOND, EXPECTED_S, HALF_PEAK, REPLAYED, SECTION4, TIGHT,
-                                      UNMEASURED_S, Run)
+from ffsm.diagrams.paper.runs import (
+    ALTERNATIVES,
+    BEYOND,
+    EXPECTED_S,
+    HALF_PEAK,
+    REPLAYED,
+    SECTION4,
+    TIGHT,
+    UNMEASURED_S,
+    Run,
+)
 from ffsm.diagrams.paper.treatment import load_treatment_study
 from ffsm.diagrams.paper.writer import markdown_to_html, treatment_section, write_markdown
+from ffsm.diagrams.provenance import run_versions
 from ffsm.diagrams.replay import replay
 from ffsm.diagrams.scenario import load_scenario, tighter
-from ffsm.diagrams.provenance import run_versions
 from ffsm.diagrams.sweeps.engine import Task, is_complete, run_tasks
 from ffsm.diagrams.yamlio import yaml_load
 from ffsm.systems.params import ParameterError, positive
@@ -36,15 +45,27 @@ def reproduction_runs(overrides: dict, check_accuracy: bool) -> list[tuple[str, 
     runs += [(key, scen, {**over, **overrides}) for key, (scen, over) in ALTERNATIVES.items()]
     runs += [(name, name, dict(overrides)) for name in BEYOND]
     if check_accuracy:
-        runs += [(key + TIGHT, scen, tighter(over, load_scenario(scen, over).simulator_config.accuracy))
-                 for key, scen, over in list(runs)]
+        runs += [
+            (key + TIGHT, scen, tighter(over, load_scenario(scen, over).simulator_config.accuracy))
+            for key, scen, over in list(runs)
+        ]
     return runs
 
 
-def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
-              check_accuracy: bool = False, overrides: dict | None = None, run_plots: bool = True,
-              study: Path | None = None, scheduler: str | None = None, client=None,
-              only: list[str] | None = None, figures: bool = True, resume: bool = False) -> int:
+def reproduce(
+    out: Path,
+    jobs: int | None = None,
+    horizon: float | None = None,
+    check_accuracy: bool = False,
+    overrides: dict | None = None,
+    run_plots: bool = True,
+    study: Path | None = None,
+    scheduler: str | None = None,
+    client=None,
+    only: list[str] | None = None,
+    figures: bool = True,
+    resume: bool = False,
+) -> int:
     """Runs the whole reproduction on the sweep engine (a Dask LocalCluster of ``jobs``
     workers, or ``scheduler``) and writes report.md/.html. Returns 0 when every run reached
     its horizon, 3 when one failed, 130 when interrupted. With ``resume`` a run whose folder
@@ -81,7 +102,7 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     if horizon is not None:
         positive("--horizon", horizon)
         base["horizon"] = repr(float(horizon))
-    check_writable(out / "runs", field="--out")   # every run writes under it
+    check_writable(out / "runs", field="--out")  # every run writes under it
     treatment = check_study(load_treatment_study(study), study) if study is not None else None
     plan = reproduction_runs(base, check_accuracy)
     if only:
@@ -95,9 +116,17 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
     for key, scen, over in plan:
         scenario = load_scenario(scen, over)
         scenario.name = key.replace(TIGHT, "-tight")
-        tasks.append(Task(key, scenario.to_yaml(), runs_dir / key.replace(TIGHT, "-tight"), log=True,
-                          plots=run_plots and TIGHT not in key, cost=EXPECTED_S.get(key, UNMEASURED_S)))
-    tasks.sort(key=lambda t: -t.cost)   # longest first (stable: equal costs in plan order)
+        tasks.append(
+            Task(
+                key,
+                scenario.to_yaml(),
+                runs_dir / key.replace(TIGHT, "-tight"),
+                log=True,
+                plots=run_plots and TIGHT not in key,
+                cost=EXPECTED_S.get(key, UNMEASURED_S),
+            )
+        )
+    tasks.sort(key=lambda t: -t.cost)  # longest first (stable: equal costs in plan order)
     accuracies = "2 accuracies" if check_accuracy else "their own accuracy (--check-accuracy adds 10x tighter)"
     print(f"ffsm reproduce: {len(plan)} runs at {accuracies} -> {out}", flush=True)
     kept = [t for t in tasks if resume and reusable(t)]
@@ -105,9 +134,10 @@ def reproduce(out: Path, jobs: int | None = None, horizon: float | None = None,
         print(f"ffsm reproduce: {len(kept)} of {len(tasks)} runs kept from {runs_dir}", flush=True)
         for t in tasks:
             if t not in kept and Path(t.out).exists():
-                shutil.rmtree(t.out)   # another scenario or code version: run again
-    outcomes, interrupted = run_tasks(tasks, client=client, workers=jobs, scheduler=scheduler, resume=resume,
-                                      label="ffsm reproduce")
+                shutil.rmtree(t.out)  # another scenario or code version: run again
+    outcomes, interrupted = run_tasks(
+        tasks, client=client, workers=jobs, scheduler=scheduler, resume=resume, label="ffsm reproduce"
+    )
     canon = [k for k, _, _ in plan]
     runs = {o.key: Run(o) for o in sorted(outcomes, key=lambda o: canon.index(o.key))}
     if interrupted:
@@ -131,8 +161,12 @@ def check_study(df, study):
     try:
         treatment_section(df, {})
     except Exception as err:
-        raise ParameterError("--study", f"its summary cannot be read as the treatment study ({type(err).__name__}: "
-                             f"{' '.join(str(err).split())[:120]})", str(study)) from None
+        raise ParameterError(
+            "--study",
+            f"its summary cannot be read as the treatment study ({type(err).__name__}: "
+            f"{' '.join(str(err).split())[:120]})",
+            str(study),
+        ) from None
     return df
 
 
@@ -159,8 +193,11 @@ def write_replays(runs) -> dict:
             try:
                 path = replay(runs[key].outcome.out)
             except Exception as err:  # the report matters more than its replays
-                print(f"ffsm reproduce: warning: no replay of {key} ({type(err).__name__}: "
-                      f"{' '.join(str(err).split())[:200]})", file=sys.stderr)
+                print(
+                    f"ffsm reproduce: warning: no replay of {key} ({type(err).__name__}: "
+                    f"{' '.join(str(err).split())[:200]})",
+                    file=sys.stderr,
+                )
                 continue
             done[key] = f"runs/{Path(runs[key].outcome.out).name}/{path.name}"
     return done

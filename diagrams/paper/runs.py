@@ -13,11 +13,21 @@ import numpy as np
 from ffsm.diagrams.yamlio import yaml_load
 from ffsm.systems.params import PPCParams
 
-SECTION4 = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturated-no-compensator",
-            "saturated-ftsmc", "saturated-anftsmc"]
+SECTION4 = [
+    "healthy-proposed",
+    "healthy-afsmtc",
+    "saturated-proposed",
+    "saturated-no-compensator",
+    "saturated-ftsmc",
+    "saturated-anftsmc",
+]
 #: Section-4 scenario -> its half-peak twin (shipped files, limits frozen: diagrams/paper/halfpeak.py)
-HALF_PEAK = {"saturated-proposed": "halfpeak-proposed", "saturated-no-compensator": "halfpeak-no-compensator",
-             "saturated-ftsmc": "halfpeak-ftsmc", "saturated-anftsmc": "halfpeak-anftsmc"}
+HALF_PEAK = {
+    "saturated-proposed": "halfpeak-proposed",
+    "saturated-no-compensator": "halfpeak-no-compensator",
+    "saturated-ftsmc": "halfpeak-ftsmc",
+    "saturated-anftsmc": "halfpeak-anftsmc",
+}
 TIGHT = "@tight"
 #: The other reading of each baseline choice that decides a claim (issue 14): run beside the
 #: shipped scenario, and the report gives Tables 4-6 and claims (d), (e) under both.
@@ -36,34 +46,63 @@ REPLAYED = ["healthy-proposed", "saturated-proposed"]
 #: that few workers do not end on a long run, and the progress line's time left weighs the
 #: runs by it. (The printed-s/‖s‖ FTSMC reading's tight twin stalls at 0.87 s.)
 EXPECTED_S = {
-    "saturated-ftsmc-unit-vector": 63, "halfpeak-anftsmc": 60, "halfpeak-no-compensator": 37,
-    "halfpeak-proposed": 36, "healthy-proposed": 29, "saturated-proposed": 28, "saturated-no-compensator": 27,
-    "halfpeak-ftsmc": 8, "healthy-afsmtc": 5, "saturated-anftsmc": 5, "saturated-ftsmc-u2-abs": 5,
-    "saturated-ftsmc": 4, "saturated-computed-torque": 3,
-    "halfpeak-anftsmc@tight": 68, "halfpeak-no-compensator@tight": 43, "halfpeak-proposed@tight": 43,
-    "healthy-proposed@tight": 37, "saturated-no-compensator@tight": 37, "saturated-proposed@tight": 36,
-    "saturated-ftsmc-unit-vector@tight": 15, "halfpeak-ftsmc@tight": 14, "saturated-ftsmc@tight": 9,
-    "saturated-anftsmc@tight": 8, "healthy-afsmtc@tight": 6, "saturated-ftsmc-u2-abs@tight": 6,
-    "saturated-computed-torque@tight": 5}
-UNMEASURED_S = 10   # a run without a measurement (none of the shipped ones)
+    "saturated-ftsmc-unit-vector": 63,
+    "halfpeak-anftsmc": 60,
+    "halfpeak-no-compensator": 37,
+    "halfpeak-proposed": 36,
+    "healthy-proposed": 29,
+    "saturated-proposed": 28,
+    "saturated-no-compensator": 27,
+    "halfpeak-ftsmc": 8,
+    "healthy-afsmtc": 5,
+    "saturated-anftsmc": 5,
+    "saturated-ftsmc-u2-abs": 5,
+    "saturated-ftsmc": 4,
+    "saturated-computed-torque": 3,
+    "halfpeak-anftsmc@tight": 68,
+    "halfpeak-no-compensator@tight": 43,
+    "halfpeak-proposed@tight": 43,
+    "healthy-proposed@tight": 37,
+    "saturated-no-compensator@tight": 37,
+    "saturated-proposed@tight": 36,
+    "saturated-ftsmc-unit-vector@tight": 15,
+    "halfpeak-ftsmc@tight": 14,
+    "saturated-ftsmc@tight": 9,
+    "saturated-anftsmc@tight": 8,
+    "healthy-afsmtc@tight": 6,
+    "saturated-ftsmc-u2-abs@tight": 6,
+    "saturated-computed-torque@tight": 5,
+}
+UNMEASURED_S = 10  # a run without a measurement (none of the shipped ones)
 
 
 #: The proposed-controller runs that read the barrier treatment (``barrier_margin``).
-TREATED = ["healthy-proposed", "saturated-proposed", "saturated-no-compensator", "halfpeak-proposed",
-           "halfpeak-no-compensator"]
+TREATED = [
+    "healthy-proposed",
+    "saturated-proposed",
+    "saturated-no-compensator",
+    "halfpeak-proposed",
+    "halfpeak-no-compensator",
+]
 TREATMENT_KEY = "controller.proposed.barrier_margin"
 
 # Tables 4-6 of the paper (Table 6 is titled EC; its rows say ITAE).
 PAPER = {
-    "IAE": {"proposed": [44.6329, 18.7291, 35.7641, 46.7035, 20.7131, 46.0976, 23.8957],
-            "ftsmc": [59.8012, 27.4211, 39.0169, 72.8579, 45.1611, 66.0547, 40.8324],
-            "anftsmc": [61.2166, 28.3564, 39.6325, 73.2816, 35.2228, 65.6735, 33.5227]},
-    "ITAE": {"proposed": [17.3168, 4.6532, 12.6477, 15.6069, 5.6454, 15.5378, 5.5794],
-             "ftsmc": [32.2647, 9.6328, 14.6702, 34.4396, 23.233, 30.2576, 15.2854],
-             "anftsmc": [36.1364, 11.9463, 16.5088, 39.6196, 12.2935, 31.1518, 10.6605]},
-    "EC": {"proposed": [845770, 211200, 82180, 17180, 48370, 11290, 660],
-           "ftsmc": [4153800, 1400400, 713900, 302300, 291900, 66700, 4500],
-           "anftsmc": [901320, 283810, 127840, 37020, 59980, 13730, 800]},
+    "IAE": {
+        "proposed": [44.6329, 18.7291, 35.7641, 46.7035, 20.7131, 46.0976, 23.8957],
+        "ftsmc": [59.8012, 27.4211, 39.0169, 72.8579, 45.1611, 66.0547, 40.8324],
+        "anftsmc": [61.2166, 28.3564, 39.6325, 73.2816, 35.2228, 65.6735, 33.5227],
+    },
+    "ITAE": {
+        "proposed": [17.3168, 4.6532, 12.6477, 15.6069, 5.6454, 15.5378, 5.5794],
+        "ftsmc": [32.2647, 9.6328, 14.6702, 34.4396, 23.233, 30.2576, 15.2854],
+        "anftsmc": [36.1364, 11.9463, 16.5088, 39.6196, 12.2935, 31.1518, 10.6605],
+    },
+    "EC": {
+        "proposed": [845770, 211200, 82180, 17180, 48370, 11290, 660],
+        "ftsmc": [4153800, 1400400, 713900, 302300, 291900, 66700, 4500],
+        "anftsmc": [901320, 283810, 127840, 37020, 59980, 13730, 800],
+    },
 }
 COMPARED = [("proposed", "saturated-proposed"), ("ftsmc", "saturated-ftsmc"), ("anftsmc", "saturated-anftsmc")]
 

@@ -24,27 +24,39 @@ def load_treatment_study(folder):
     summary.parquet, or summary.csv (what the shipped results in docs/studies/barrier-margin
     keep)."""
     import pandas as pd
+
     folder = Path(folder)
     if (folder / "summary.parquet").is_file():
         path, read = folder / "summary.parquet", pd.read_parquet
     elif (folder / "summary.csv").is_file():
         path, read = folder / "summary.csv", pd.read_csv
     else:
-        raise ParameterError("--study", "must be the output folder of `ffsm sweep barrier-margin` "
-                             "(no summary.parquet or summary.csv there)", str(folder))
+        raise ParameterError(
+            "--study",
+            "must be the output folder of `ffsm sweep barrier-margin` (no summary.parquet or summary.csv there)",
+            str(folder),
+        )
     try:
         df = read(path)
-    except Exception as err:   # damaged, binary, cut before its header ends: pandas' and pyarrow's errors
-        raise ParameterError("--study", f"{path.name} cannot be read as a table ({type(err).__name__}: "
-                             f"{' '.join(str(err).split())[:120]}); `ffsm sweep barrier-margin --report-only --out "
-                             "DIR` writes it again from the cases", str(path)) from None
+    except Exception as err:  # damaged, binary, cut before its header ends: pandas' and pyarrow's errors
+        raise ParameterError(
+            "--study",
+            f"{path.name} cannot be read as a table ({type(err).__name__}: "
+            f"{' '.join(str(err).split())[:120]}); `ffsm sweep barrier-margin --report-only --out "
+            "DIR` writes it again from the cases",
+            str(path),
+        ) from None
     if TREATMENT_KEY not in df.columns:
-        raise ParameterError("--study", f"its summary has no column {TREATMENT_KEY}: not the treatment study",
-                             str(folder))
+        raise ParameterError(
+            "--study", f"its summary has no column {TREATMENT_KEY}: not the treatment study", str(folder)
+        )
     missing = [c for c in STUDY_COLUMNS if c not in df.columns]
     if missing:
-        raise ParameterError("--study", f"{path.name} has no column {', '.join(missing)} (a summary cut short, or "
-                             "not one of `ffsm sweep`)", str(path))
+        raise ParameterError(
+            "--study",
+            f"{path.name} has no column {', '.join(missing)} (a summary cut short, or not one of `ffsm sweep`)",
+            str(path),
+        )
     if df.empty:
         raise ParameterError("--study", f"{path.name} holds no cases (only its header)", str(path))
     for c in (TREATMENT_KEY, "max_abs_z_any_step"):
@@ -71,8 +83,7 @@ def treatment_claims(df, runs) -> list[tuple[str, dict, str]]:
     on it. Verdicts are None where the run that decides it did not reach its horizon."""
     df = base_rows(df)
     margins = sorted(df[TREATMENT_KEY].dropna().unique(), reverse=True)
-    rows = {v: {m: r for m, r in zip(sub[TREATMENT_KEY], sub.to_dict("records"))}
-            for v, sub in df.groupby("variant")}
+    rows = {v: {m: r for m, r in zip(sub[TREATMENT_KEY], sub.to_dict("records"))} for v, sub in df.groupby("variant")}
     base = {}
     for key in ("saturated-ftsmc", "saturated-anftsmc"):
         r = runs.get(key)
@@ -90,14 +101,22 @@ def treatment_claims(df, runs) -> list[tuple[str, dict, str]]:
             r = rows.get(needs, {}).get(m)
             verdicts[m] = fn(r) if complete(r) else None
         decided = {v for v in verdicts.values() if v is not None}
-        word = ("the same at every value that completes" if len(decided) == 1 else
-                "**depends on the treatment**" if len(decided) == 2 else "no run completed")
+        word = (
+            "the same at every value that completes"
+            if len(decided) == 1
+            else "**depends on the treatment**"
+            if len(decided) == 2
+            else "no run completed"
+        )
         out.append((claim, verdicts, word))
 
     add("(a) proposed keeps |e1i| < ρi, healthy", lambda r: bool(r["bound_held"]), "healthy-proposed")
     add("(a) proposed keeps |e1i| < ρi, saturated", lambda r: bool(r["bound_held"]), "saturated-proposed")
-    add("(c) without the compensator the bound is crossed", lambda r: not bool(r["bound_held"]),
-        "saturated-no-compensator")
+    add(
+        "(c) without the compensator the bound is crossed",
+        lambda r: not bool(r["bound_held"]),
+        "saturated-no-compensator",
+    )
 
     def de(i):
         def fn(r):
@@ -107,18 +126,22 @@ def treatment_claims(df, runs) -> list[tuple[str, dict, str]]:
             if any(v is None for v in P.values()):
                 return None
             return de_claims(P, base["saturated-ftsmc"], base["saturated-anftsmc"])[i][1]
+
         return fn
+
     add("(d) lower IAE and ITAE than FTSMC and ANFTSMC, every joint (0-10 s)", de(0), "saturated-proposed")
     add("(e) least EC (0-10 s)", de(1), "saturated-proposed")
 
     def feasible(r):
         peak = _joint(r, "peak_abs_u_c_any_step")
         return None if peak is None else bool(np.all(peak <= np.array(PAPER_U_MAX)))
+
     add("(f) torque commands feasible (peak |u_c| over steps ≤ u_max)", feasible, "saturated-proposed")
     return out
 
 
 # --------------------------------------------------------------------- in the limit
+
 
 def _num(row, key):
     v = row.get(key)
@@ -149,43 +172,66 @@ def first_crossing_time(df, variant):
 
 def crossing_events(t_c):
     """(event, excess) measures of the crossing at time ``t_c`` and of every crossing after it."""
+
     def near(row):
         start = _num(row, "first_excursion_start_t")
         return None if start is None else abs(start - t_c) <= EVENT_WINDOW_S
 
     def first(row):
         start = _num(row, "first_excursion_start_t")
-        if start is None or start > t_c + EVENT_WINDOW_S:   # no crossing there: how close it came, up to the first
+        if start is None or start > t_c + EVENT_WINDOW_S:  # no crossing there: how close it came, up to the first
             return z_excess(row, "max_abs_z_before_first_excursion")
-        return z_excess(row, "first_excursion_max_abs_z") if near(row) else None   # an earlier crossing: unresolved
+        return z_excess(row, "first_excursion_max_abs_z") if near(row) else None  # an earlier crossing: unresolved
 
     def later(row):
-        if not near(row):   # no crossing at t_c: every crossing is a later one
+        if not near(row):  # no crossing at t_c: every crossing is a later one
             return z_excess(row)
         after = _num(row, "max_abs_z_after_first_excursion")
-        return -1.0 if after is None else after - 1.0   # none when the first lasts to the end
+        return -1.0 if after is None else after - 1.0  # none when the first lasts to the end
 
     return [(f"the crossing at t = {t_c:.4g} s", first), ("the crossings after it", later)]
 
 
 def command_excess(key, u_max=PAPER_U_MAX):
     """max_i peak |u_c,i| / u_max,i − 1 from the summary's per-joint columns ``key``_j<i>."""
+
     def fn(row):
         peaks = [_num(row, f"{key}_j{i + 1}") for i in range(len(u_max))]
         return None if any(p is None for p in peaks) else max(p / u for p, u in zip(peaks, u_max)) - 1.0
+
     return fn
 
 
 #: (claim, the run that decides it, excess over steps, excess on the 1 ms log, the claim is the event)
 LIMIT_CLAIMS = [
-    ("(a) proposed keeps |e1i| < ρi, healthy", "healthy-proposed", z_excess,
-     lambda r: z_excess(r, "max_abs_z_max"), False),
-    ("(a) proposed keeps |e1i| < ρi, saturated", "saturated-proposed", z_excess,
-     lambda r: z_excess(r, "max_abs_z_max"), False),
-    ("(c) without the compensator the bound is crossed", "saturated-no-compensator", z_excess,
-     lambda r: z_excess(r, "max_abs_z_max"), True),
-    ("(f) torque commands feasible (peak |u_c| over steps ≤ u_max)", "saturated-proposed",
-     command_excess("peak_abs_u_c_any_step"), command_excess("peak_abs_u_c"), False),
+    (
+        "(a) proposed keeps |e1i| < ρi, healthy",
+        "healthy-proposed",
+        z_excess,
+        lambda r: z_excess(r, "max_abs_z_max"),
+        False,
+    ),
+    (
+        "(a) proposed keeps |e1i| < ρi, saturated",
+        "saturated-proposed",
+        z_excess,
+        lambda r: z_excess(r, "max_abs_z_max"),
+        False,
+    ),
+    (
+        "(c) without the compensator the bound is crossed",
+        "saturated-no-compensator",
+        z_excess,
+        lambda r: z_excess(r, "max_abs_z_max"),
+        True,
+    ),
+    (
+        "(f) torque commands feasible (peak |u_c| over steps ≤ u_max)",
+        "saturated-proposed",
+        command_excess("peak_abs_u_c_any_step"),
+        command_excess("peak_abs_u_c"),
+        False,
+    ),
 ]
 
 
@@ -198,8 +244,9 @@ def _pair(df, variant):
         if ACCURACY_KEY in g.columns and g[ACCURACY_KEY].notna().any():
             recs.sort(key=lambda r: -r[ACCURACY_KEY])
             base = recs[0]
-            tight = next((r for r in recs[1:] if math.isclose(r[ACCURACY_KEY], base[ACCURACY_KEY] / 10,
-                                                                rel_tol=1e-6)), None)
+            tight = next(
+                (r for r in recs[1:] if math.isclose(r[ACCURACY_KEY], base[ACCURACY_KEY] / 10, rel_tol=1e-6)), None
+            )
         else:
             base, tight = recs[0], None
         out[float(m)] = (base, tight)
@@ -222,12 +269,25 @@ def points(df, variant, steps, log=None) -> list[Point]:
     out = []
     for m, (a, b) in sorted(_pair(df, variant).items(), reverse=True):
         complete = (a is not None and a.get("status") == "ok", b is not None and b.get("status") == "ok")
-        note = "" if all(complete) else "; ".join(
-            f"{label} {_status(r)}" for label, r, c in (("scenario's accuracy", a, complete[0]),
-                                                        ("10x tighter", b, complete[1])) if not c)
-        value = lambda fn, r: None if r is None or fn is None else fn(r)   # noqa: E731
-        out.append(Point(m, complete, (value(steps, a), value(steps, b)),
-                         (value(log, a), value(log, b)) if log is not None else (None, None), note))
+        note = (
+            ""
+            if all(complete)
+            else "; ".join(
+                f"{label} {_status(r)}"
+                for label, r, c in (("scenario's accuracy", a, complete[0]), ("10x tighter", b, complete[1]))
+                if not c
+            )
+        )
+        value = lambda fn, r: None if r is None or fn is None else fn(r)  # noqa: E731
+        out.append(
+            Point(
+                m,
+                complete,
+                (value(steps, a), value(steps, b)),
+                (value(log, a), value(log, b)) if log is not None else (None, None),
+                note,
+            )
+        )
     return out
 
 

@@ -38,12 +38,22 @@ def distributions(df, spec) -> list[str]:
             if not len(ok):
                 rows.append([variant, f"0/{len(sub)}", "—", "—", "—", "—"])
                 continue
-            rows.append([variant, f"{len(ok)}/{len(sub)}", _fmt(ok.quantile(0.1)), _fmt(ok.median()),
-                         _fmt(ok.quantile(0.9)), _fmt(ok.max())])
+            rows.append(
+                [
+                    variant,
+                    f"{len(ok)}/{len(sub)}",
+                    _fmt(ok.quantile(0.1)),
+                    _fmt(ok.median()),
+                    _fmt(ok.quantile(0.9)),
+                    _fmt(ok.max()),
+                ]
+            )
         L += [f"### {metric}", ""] + _table(["variant", "ran", "p10", "median", "p90", "worst"], rows) + [""]
     if "bound_held" in df.columns:
-        rows = [[v, f"{int(s['bound_held'].fillna(False).astype(bool).sum())}/{len(s)}"]
-                for v, s in df.groupby("variant", sort=False)]
+        rows = [
+            [v, f"{int(s['bound_held'].fillna(False).astype(bool).sum())}/{len(s)}"]
+            for v, s in df.groupby("variant", sort=False)
+        ]
         L += ["### cases that kept |e1i| < ρi throughout", ""] + _table(["variant", "held"], rows) + [""]
     return L
 
@@ -57,6 +67,7 @@ def grid(df, spec) -> list[str]:
             return _fmt(row[key])
         vals = [row[c] for c in sorted(c for c in row if c.startswith(f"{key}["))]
         return "[" + ", ".join(_fmt(v) for v in vals) + "]"
+
     for metric in spec.metrics:
         col = f"{metric}_max" if f"{metric}_max" in df.columns else metric if metric in df.columns else None
         if col is None:
@@ -93,8 +104,11 @@ def _cell(r, col):
 def _joint_values(row, name) -> np.ndarray:
     """A per-joint metric's columns name_j1 … name_j<n> of one summary row (as many as it has)."""
     vals, i = [], 1
-    while f"{name}_j{i}" in row and row[f"{name}_j{i}"] is not None and not \
-            (isinstance(row[f"{name}_j{i}"], float) and np.isnan(row[f"{name}_j{i}"])):
+    while (
+        f"{name}_j{i}" in row
+        and row[f"{name}_j{i}"] is not None
+        and not (isinstance(row[f"{name}_j{i}"], float) and np.isnan(row[f"{name}_j{i}"]))
+    ):
         vals.append(row[f"{name}_j{i}"])
         i += 1
     return np.array(vals, float)
@@ -103,10 +117,14 @@ def _joint_values(row, name) -> np.ndarray:
 def rate(df, spec, folder: Path | None = None) -> list[str]:
     """Sampled-data rate study: IAE relative to each variant's continuous run."""
     key = "controller.sample_period"
-    L = ["## Sample rate", "",
-         "IAE ratio = max over joints of IAE(T) / IAE(continuous) of the same variant. "
-         "'degrades below' = the highest rate at which the IAE ratio exceeds 1.1 or the run fails "
-         "(every slower rate then degrades too unless noted).", ""]
+    L = [
+        "## Sample rate",
+        "",
+        "IAE ratio = max over joints of IAE(T) / IAE(continuous) of the same variant. "
+        "'degrades below' = the highest rate at which the IAE ratio exceeds 1.1 or the run fails "
+        "(every slower rate then degrades too unless noted).",
+        "",
+    ]
     rows, summary = [], []
     curves = {}
     for variant, sub in df.groupby("variant", sort=False):
@@ -123,26 +141,56 @@ def rate(df, spec, folder: Path | None = None) -> list[str]:
                 ratio = float(np.max(iae / iae0)) if iae0 is not None else None
                 stable = "yes"
             else:
-                ratio, stable = None, f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"   # the cause in full
-            rows.append([variant, rate_hz, _fmt(ratio), _fmt(r.get("max_abs_z_after_1s_max")),
-                         _fmt(r.get("time_outside_s")), _fmt(r.get("final_abs_e1_max")),
-                         _fmt(r.get("peak_abs_u_max")), stable])
+                ratio, stable = None, f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"  # the cause in full
+            rows.append(
+                [
+                    variant,
+                    rate_hz,
+                    _fmt(ratio),
+                    _fmt(r.get("max_abs_z_after_1s_max")),
+                    _fmt(r.get("time_outside_s")),
+                    _fmt(r.get("final_abs_e1_max")),
+                    _fmt(r.get("peak_abs_u_max")),
+                    stable,
+                ]
+            )
             if r not in cont:
                 pts.append((1 / T, ratio, r.get("max_abs_z_after_1s_max"), r["status"] == "ok"))
         curves[variant] = sorted(pts, reverse=True)
         bad = [p for p in curves[variant] if not p[3] or (p[1] is not None and p[1] > 1.1)]
         worst_ok = [p for p in curves[variant] if p[3] and (p[1] is None or p[1] <= 1.1)]
-        summary.append([variant, "no continuous reference" if base is None else
-                        (f"{bad[0][0]:g} Hz" if bad else "never (down to the slowest rate run)"),
-                        f"{min(p[0] for p in worst_ok):g} Hz" if worst_ok else "—"])
-    L += _table(["variant", "rate", "IAE ratio", "max |z| after 1 s", "time outside (s)", "final |e1| (rad)",
-                 "peak |u| (N·m)", "stable"], rows) + [""]
+        summary.append(
+            [
+                variant,
+                "no continuous reference"
+                if base is None
+                else (f"{bad[0][0]:g} Hz" if bad else "never (down to the slowest rate run)"),
+                f"{min(p[0] for p in worst_ok):g} Hz" if worst_ok else "—",
+            ]
+        )
+    L += _table(
+        [
+            "variant",
+            "rate",
+            "IAE ratio",
+            "max |z| after 1 s",
+            "time outside (s)",
+            "final |e1| (rad)",
+            "peak |u| (N·m)",
+            "stable",
+        ],
+        rows,
+    ) + [""]
     L += ["### Answer: the rate each variant needs", ""]
     L += _table(["variant", "degrades (>10 % IAE) or fails at or below", "slowest rate within 10 %"], summary) + [""]
     if folder is not None:
         _plot_rate(curves, folder)
-        L += ["![IAE ratio against rate](plots/rate_iae_ratio.png)", "",
-              "![max |z| after 1 s against rate](plots/rate_max_z.png)", ""]
+        L += [
+            "![IAE ratio against rate](plots/rate_iae_ratio.png)",
+            "",
+            "![max |z| after 1 s against rate](plots/rate_max_z.png)",
+            "",
+        ]
     return L
 
 
@@ -150,9 +198,12 @@ def _plot_rate(curves, folder):
     from matplotlib import colormaps
 
     from ffsm.diagrams.plots import subplots
+
     folder.mkdir(parents=True, exist_ok=True)
-    for idx, name, ylabel in ((1, "rate_iae_ratio.png", "IAE(T) / IAE(continuous), max over joints"),
-                              (2, "rate_max_z.png", "max |z| after 1 s")):
+    for idx, name, ylabel in (
+        (1, "rate_iae_ratio.png", "IAE(T) / IAE(continuous), max over joints"),
+        (2, "rate_max_z.png", "max |z| after 1 s"),
+    ):
         fig, ax = subplots(figsize=(7, 4.5))
         colors = colormaps["tab20"].colors
         top = max((p[idx] for pts in curves.values() for p in pts if p[3] and p[idx] is not None), default=1.0)
@@ -185,12 +236,17 @@ def adaptation(df, spec, folder: Path | None = None) -> list[str]:
 
     def base_of(name):
         return repr(sorted((k, repr(v)) for k, v in bodies.get(name, {}).items() if k not in (period, adapt)))
+
     recs = {r["variant"]: r for r in df.to_dict("records")}
     refs = {base_of(v): v for v in recs if bodies.get(v, {}).get(period) is None}
-    L = ["## Discrete and continuous adaptation against the rate", "",
-         "IAE ratio = max over joints of IAE(T) / IAE(continuous) of the same controller and scenario "
-         "(IAE as 1 ms sums). discrete: the controller's states updated once per sample (forward Euler); "
-         "continuous: integrated between samples with the latest sample's quantities.", ""]
+    L = [
+        "## Discrete and continuous adaptation against the rate",
+        "",
+        "IAE ratio = max over joints of IAE(T) / IAE(continuous) of the same controller and scenario "
+        "(IAE as 1 ms sums). discrete: the controller's states updated once per sample (forward Euler); "
+        "continuous: integrated between samples with the latest sample's quantities.",
+        "",
+    ]
     rows = []
     for name, r in recs.items():
         body = bodies.get(name, {})
@@ -200,14 +256,38 @@ def adaptation(df, spec, folder: Path | None = None) -> list[str]:
         ratio = None
         if T is not None and r["status"] == "ok" and ref is not None and ref["status"] == "ok":
             ratio = float(np.max(_joint_values(r, "IAE_sum1ms") / _joint_values(ref, "IAE_sum1ms")))
-        stable = "yes" if r["status"] == "ok" else \
-            f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"
-        rows.append([ref_name or name, "continuous" if T is None else f"{1 / T:g} Hz",
-                     "—" if T is None else body.get(adapt) or "discrete", _fmt(ratio),
-                     _fmt(r.get("max_abs_z_after_1s_max")), _fmt(r.get("time_outside_s")),
-                     _fmt(r.get("final_abs_e1_max")), _fmt(r.get("peak_abs_u_max")), stable])
-    return L + _table(["controller", "rate", "adaptation", "IAE ratio", "max |z| after 1 s", "time outside (s)",
-                       "final |e1| (rad)", "peak |u| (N·m)", "stable"], rows) + [""]
+        stable = "yes" if r["status"] == "ok" else f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"
+        rows.append(
+            [
+                ref_name or name,
+                "continuous" if T is None else f"{1 / T:g} Hz",
+                "—" if T is None else body.get(adapt) or "discrete",
+                _fmt(ratio),
+                _fmt(r.get("max_abs_z_after_1s_max")),
+                _fmt(r.get("time_outside_s")),
+                _fmt(r.get("final_abs_e1_max")),
+                _fmt(r.get("peak_abs_u_max")),
+                stable,
+            ]
+        )
+    return (
+        L
+        + _table(
+            [
+                "controller",
+                "rate",
+                "adaptation",
+                "IAE ratio",
+                "max |z| after 1 s",
+                "time outside (s)",
+                "final |e1| (rad)",
+                "peak |u| (N·m)",
+                "stable",
+            ],
+            rows,
+        )
+        + [""]
+    )
 
 
 ANALYSES = {"distributions": distributions, "grid": grid, "rate": rate, "adaptation": adaptation}

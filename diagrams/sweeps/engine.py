@@ -22,8 +22,8 @@ import os
 import shutil
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, Optional
 
 from ffsm.diagrams.scenario import CONTROLLER_KINDS, scenario_from_dict
 from ffsm.diagrams.simulate import simulate, write_run
@@ -34,22 +34,22 @@ from ffsm.systems.registry import kind_source_hash
 
 @dc.dataclass
 class Task:
-    key: str                 # unique label (sweep: the case id; reproduce: the run name)
-    scenario_yaml: str       # the resolved scenario, as `Scenario.to_yaml()`
-    out: Path                # the folder the run writes
-    log: bool = True         # keep log.npz
-    plots: bool = False      # PNG plots of the run
-    cost: float = 1.0        # expected run time, relative to the other tasks (progress ETA only)
+    key: str  # unique label (sweep: the case id; reproduce: the run name)
+    scenario_yaml: str  # the resolved scenario, as `Scenario.to_yaml()`
+    out: Path  # the folder the run writes
+    log: bool = True  # keep log.npz
+    plots: bool = False  # PNG plots of the run
+    cost: float = 1.0  # expected run time, relative to the other tasks (progress ETA only)
 
 
 @dc.dataclass
 class Outcome:
     key: str
     out: Path
-    exit_code: int           # 0 ran to its horizon, 3 the simulation failed, 2 invalid
-    metrics: Optional[dict]
-    error: Optional[str] = None   # message of an invalid scenario or an unexpected error
-    reused: bool = False     # complete on disk already (resume): not recomputed
+    exit_code: int  # 0 ran to its horizon, 3 the simulation failed, 2 invalid
+    metrics: dict | None
+    error: str | None = None  # message of an invalid scenario or an unexpected error
+    reused: bool = False  # complete on disk already (resume): not recomputed
 
     @property
     def failed(self) -> bool:
@@ -67,8 +67,11 @@ class Outcome:
 def is_complete(out: Path, log: bool = True) -> bool:
     """A run folder that a finished run wrote (exit 0 or 3), with its log when ``log``."""
     out = Path(out)
-    return (out / "metrics.json").is_file() and (out / "scenario.yaml").is_file() \
+    return (
+        (out / "metrics.json").is_file()
+        and (out / "scenario.yaml").is_file()
         and (not log or (out / "log.npz").is_file())
+    )
 
 
 def clean_partial(folder: Path) -> int:
@@ -87,7 +90,7 @@ def run_task(task: Task) -> Outcome:
     try:
         scenario = scenario_from_dict(yaml_load(data=task.scenario_yaml))
         if scenario.controller.kind not in CONTROLLER_KINDS:
-            kind_source_hash(scenario.controller.kind)   # a long-lived worker with an edited user kind: refused
+            kind_source_hash(scenario.controller.kind)  # a long-lived worker with an edited user kind: refused
         result = simulate(scenario, None, plots=False, handle_sigint=False)
     except ParameterError as err:
         return Outcome(task.key, task.out, 2, None, error=str(err))
@@ -95,7 +98,7 @@ def run_task(task: Task) -> Outcome:
     return Outcome(task.key, task.out, 0 if result.ok else 3, result.metrics)
 
 
-def _cluster_client(workers: Optional[int], scheduler: Optional[str], connect_timeout: float = 10.0):
+def _cluster_client(workers: int | None, scheduler: str | None, connect_timeout: float = 10.0):
     import dask
     from distributed import Client, LocalCluster
 
@@ -104,8 +107,9 @@ def _cluster_client(workers: Optional[int], scheduler: Optional[str], connect_ti
             with dask.config.set({"distributed.comm.timeouts.connect": f"{connect_timeout}s"}):
                 client = Client(scheduler, timeout=connect_timeout)
         except (OSError, TimeoutError) as err:
-            raise ParameterError("--scheduler", f"cannot reach the scheduler ({' '.join(str(err).split())[:120]})",
-                                 scheduler) from None
+            raise ParameterError(
+                "--scheduler", f"cannot reach the scheduler ({' '.join(str(err).split())[:120]})", scheduler
+            ) from None
         except ValueError as err:
             raise ParameterError("--scheduler", f"not a scheduler address: {err}", scheduler) from None
         return client, None
@@ -114,11 +118,17 @@ def _cluster_client(workers: Optional[int], scheduler: Optional[str], connect_ti
     env = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
     # no dashboard (nothing would show its address) and no statistical profiler sampling each
     # worker's stack every 10 ms: a case is one long Python-heavy call that nobody profiles there
-    with dask.config.set({"distributed.worker.daemon": False, "distributed.admin.tick.limit": "1h",
-                          "distributed.logging.distributed": "error",
-                          "distributed.worker.profile.enabled": False}):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                               env=env, silence_logs=50)
+    with dask.config.set(
+        {
+            "distributed.worker.daemon": False,
+            "distributed.admin.tick.limit": "1h",
+            "distributed.logging.distributed": "error",
+            "distributed.worker.profile.enabled": False,
+        }
+    ):
+        cluster = LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, env=env, silence_logs=50
+        )
         client = Client(cluster)
     return client, cluster
 
@@ -150,8 +160,9 @@ class _Progress:
         el = time.perf_counter() - self.t0
         frac = done / self.total if self.total else 1.0
         eta = self.eta(el)
-        text = (f"{self.label}: {done}/{self.total} done, {running} running, {failed} failed, "
-                f"elapsed {el:.0f} s" + (f", ~{eta:.0f} s left" if eta is not None and done < self.total else ""))
+        text = f"{self.label}: {done}/{self.total} done, {running} running, {failed} failed, elapsed {el:.0f} s" + (
+            f", ~{eta:.0f} s left" if eta is not None and done < self.total else ""
+        )
         if self.tty:
             bar = "#" * int(24 * frac) + "." * (24 - int(24 * frac))
             self.stream.write(f"\r[{bar}] {text}   ")
@@ -163,9 +174,18 @@ class _Progress:
             print(text, file=self.stream, flush=True)
 
 
-def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, scheduler: Optional[str] = None,
-              resume: bool = True, label: str = "ffsm", on_done: Callable | None = None,
-              retries: int = 2, connect_timeout: float = 10.0) -> tuple[list[Outcome], bool]:
+def run_tasks(
+    tasks: list[Task],
+    *,
+    client=None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = True,
+    label: str = "ffsm",
+    on_done: Callable | None = None,
+    retries: int = 2,
+    connect_timeout: float = 10.0,
+) -> tuple[list[Outcome], bool]:
     """Runs ``tasks``; returns (outcomes in task order, interrupted). Tasks whose folder is
     complete are not recomputed when ``resume``. A task whose worker died is run again by
     the scheduler (``retries`` times more); one that still fails is an Outcome with its error."""
@@ -178,7 +198,7 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
             try:
                 outcomes[t.key] = Outcome.from_folder(t.key, t.out, reused=True)
                 continue
-            except (OSError, ValueError):   # a damaged metrics.json: the case runs again
+            except (OSError, ValueError):  # a damaged metrics.json: the case runs again
                 pass
         todo.append(t)
     tick = _Progress(len(tasks), label, sum(t.cost for t in todo))
@@ -192,21 +212,31 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
         if client is None:
             client, own = _cluster_client(workers, scheduler, connect_timeout)
             own = (client, own)
-        feeder = _Feeder(client, todo, lambda t: client.submit(
-            run_task, t, key=f"ffsm-{t.key}-{os.getpid()}-{time.time_ns()}", retries=retries, pure=False))
+        feeder = _Feeder(
+            client,
+            todo,
+            lambda t: client.submit(
+                run_task, t, key=f"ffsm-{t.key}-{os.getpid()}-{time.time_ns()}", retries=retries, pure=False
+            ),
+        )
         try:
             n_threads = feeder.fill()
             tick(len(outcomes), min(len(feeder.pending), n_threads), failed)
             while feeder.pending:
                 finished = feeder.wait(timeout=1.0)
-                n_threads = feeder.fill()   # the freed threads first, then the bookkeeping
+                n_threads = feeder.fill()  # the freed threads first, then the bookkeeping
                 for fut in finished:
                     t = feeder.items[fut]
                     try:
                         o = fut.result()
                     except Exception as err:  # e.g. KilledWorker after the retries, or a bug
-                        o = Outcome(t.key, Path(t.out), 3, None,
-                                    error=f"{type(err).__name__}: {' '.join(str(err).split())[:300]}")
+                        o = Outcome(
+                            t.key,
+                            Path(t.out),
+                            3,
+                            None,
+                            error=f"{type(err).__name__}: {' '.join(str(err).split())[:300]}",
+                        )
                     outcomes[t.key] = o
                     failed += o.failed
                     tick.finished(t.cost)
@@ -228,7 +258,7 @@ def run_tasks(tasks: list[Task], *, client=None, workers: Optional[int] = None, 
         for t in todo:
             if t.key not in outcomes and is_complete(t.out, t.log):
                 outcomes[t.key] = Outcome.from_folder(t.key, t.out)
-    elif todo:   # every case ended: what a worker killed while writing left (its case ran again)
+    elif todo:  # every case ended: what a worker killed while writing left (its case ran again)
         for parent in {Path(t.out).parent for t in todo}:
             clean_partial(parent)
     tick(len(outcomes), 0, failed, final=True)
@@ -242,7 +272,7 @@ class _Feeder:
 
     def __init__(self, client, items: list, submit: Callable):
         self.client, self.submit = client, submit
-        self.queue = list(reversed(items))   # popped from the end: in the given order
+        self.queue = list(reversed(items))  # popped from the end: in the given order
         self.pending: set = set()
         self.items: dict = {}
 
@@ -258,6 +288,7 @@ class _Feeder:
     def wait(self, timeout: float) -> set:
         """The futures that finished (none after ``timeout`` s without one)."""
         from distributed import wait
+
         try:
             finished, self.pending = wait(self.pending, timeout=timeout, return_when="FIRST_COMPLETED")
         except TimeoutError:
@@ -295,7 +326,7 @@ def scheduler_overhead(n_tasks: int = 400, workers: int = 2) -> dict:
     scheduling, transfer of the result, the round trip: what the engine adds to each case."""
     client, cluster = _cluster_client(workers, None)
     try:
-        client.submit(_noop, -1).result()              # warm the workers
+        client.submit(_noop, -1).result()  # warm the workers
         t0 = time.perf_counter()
         feeder = _Feeder(client, list(range(n_tasks)), lambda i: client.submit(_noop, i, pure=False))
         feeder.fill()

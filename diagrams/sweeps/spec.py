@@ -40,16 +40,24 @@ import hashlib
 import itertools
 import math
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
 
 from ffsm.diagrams.metrics import PER_JOINT_METRICS, SCALAR_METRICS, is_metric_name
-from ffsm.models.plant import MODEL_URL
-from ffsm.diagrams.scenario import (CONTROLLER_KINDS, Scenario, _plain, apply_overrides,
-                                    key_path, load_raw, resolve, scenario_from_dict, shipped_scenarios)
+from ffsm.diagrams.scenario import (
+    CONTROLLER_KINDS,
+    Scenario,
+    _plain,
+    apply_overrides,
+    key_path,
+    load_raw,
+    resolve,
+    scenario_from_dict,
+    shipped_scenarios,
+)
 from ffsm.diagrams.sweeps.analysis import ANALYSES
 from ffsm.diagrams.yamlio import yaml_dump, yaml_load
+from ffsm.models.plant import MODEL_URL
 from ffsm.systems.params import ParameterError
 from ffsm.systems.registry import kind_source_hash
 
@@ -64,13 +72,14 @@ class Case:
     """One run of a sweep: ``variant``, the dotted overrides that make it (on top of
     ``scenario``), the varied values by dotted key, and the resolved scenario (or the
     validation message that made it invalid)."""
+
     variant: str
     scenario: str
     overrides: dict
     varied: dict
-    draw: Optional[int] = None
-    resolved: Optional[Scenario] = None
-    invalid: Optional[str] = None
+    draw: int | None = None
+    resolved: Scenario | None = None
+    invalid: str | None = None
     id: str = ""
 
 
@@ -81,9 +90,9 @@ class SweepSpec:
     overrides: dict = dc.field(default_factory=dict)
     variants: dict = dc.field(default_factory=dict)
     grid: dict = dc.field(default_factory=dict)
-    random: Optional[dict] = None
+    random: dict | None = None
     metrics: list = dc.field(default_factory=lambda: list(DEFAULT_METRICS))
-    analysis: Optional[str] = None
+    analysis: str | None = None
     source: str = ""
 
     def to_yaml(self) -> str:
@@ -97,6 +106,7 @@ class SweepSpec:
 
 
 # ---------------------------------------------------------------------- loading
+
 
 def shipped_studies() -> dict[str, Path]:
     return {p.stem: p for p in sorted(STUDY_DIR.glob("*.yaml"))}
@@ -157,10 +167,14 @@ def spec_from_dict(raw, folder=None) -> SweepSpec:
             raise ParameterError("metrics", "must be a non-empty list of metric names (metrics.json keys)", m)
         for name in m:
             if not is_metric_name(name):
-                raise ParameterError("metrics", f"unknown metric {name!r}; allowed: "
-                                     + ", ".join(SCALAR_METRICS + PER_JOINT_METRICS)
-                                     + " (a per-joint one also as name_j1..name_j<n> or name_max), "
-                                     "simulator.<key>, invariants.<key>, task_space.<key>", m)
+                raise ParameterError(
+                    "metrics",
+                    f"unknown metric {name!r}; allowed: "
+                    + ", ".join(SCALAR_METRICS + PER_JOINT_METRICS)
+                    + " (a per-joint one also as name_j1..name_j<n> or name_max), "
+                    "simulator.<key>, invariants.<key>, task_space.<key>",
+                    m,
+                )
         spec.metrics = m
     if raw.get("analysis") is not None:
         if raw["analysis"] not in ANALYSES:
@@ -192,8 +206,10 @@ def _scenario_name(field, value, folder=None) -> str:
     except ParameterError as err:
         hint = ""
         if folder is not None and not Path(value).is_absolute() and Path(value).is_file():
-            hint = (f"; a path is relative to the spec file's folder {Path(folder).resolve()} (the working "
-                    f"directory has {value}: write the path from the spec file)")
+            hint = (
+                f"; a path is relative to the spec file's folder {Path(folder).resolve()} (the working "
+                f"directory has {value}: write the path from the spec file)"
+            )
         raise ParameterError(field, str(err).split(": ", 1)[1] + hint) from None
 
 
@@ -213,8 +229,12 @@ def _number(field, value) -> float:
 
 def _distribution(field, body, *, allow_offset=True) -> dict:
     if not isinstance(body, dict) or len(body) != 1:
-        raise ParameterError(field, "must be one of {uniform: [lo, hi]}, {loguniform: [lo, hi]}, "
-                             "{normal: {mean, std, low, high}}, {choice: [...]}, {offset: {...}}", body)
+        raise ParameterError(
+            field,
+            "must be one of {uniform: [lo, hi]}, {loguniform: [lo, hi]}, "
+            "{normal: {mean, std, low, high}}, {choice: [...]}, {offset: {...}}",
+            body,
+        )
     (kind,) = body
     if kind == "offset":
         if not allow_offset:
@@ -228,8 +248,10 @@ def _distribution(field, body, *, allow_offset=True) -> dict:
         rest = {k: v for k, v in inner.items() if k != "clip"}
         if len(rest) != 1:
             raise ParameterError(field + ".offset", "must hold exactly one distribution besides clip", inner)
-        return {"offset": _distribution(field + ".offset", rest, allow_offset=False),
-                "clip": None if clip is None else float(clip)}
+        return {
+            "offset": _distribution(field + ".offset", rest, allow_offset=False),
+            "clip": None if clip is None else float(clip),
+        }
     if kind not in DISTRIBUTIONS:
         raise ParameterError(field, f"unknown distribution '{kind}'; allowed: {', '.join(DISTRIBUTIONS)}, offset")
     arg = body[kind]
@@ -280,6 +302,7 @@ def _random(field, raw) -> dict:
 
 
 # ---------------------------------------------------------------------- draws
+
 
 def _draw_one(rng, dist, size=None):
     (kind,) = dist
@@ -348,16 +371,24 @@ def _offset_lengths(spec: SweepSpec, base: Scenario) -> dict:
         if "offset" not in dist:
             continue
         value = _value(base, key)
-        if not isinstance(value, (list, tuple)) or not value or not all(isinstance(v, (int, float)) and
-                                                                        not isinstance(v, bool) for v in value):
-            raise ParameterError(f"random.fields.{key}", "offset draws one number per entry of a vector field; "
-                                 f"{key} is {type(value).__name__ if not isinstance(value, list) else 'a matrix'} "
-                                 "(use a distribution of its own)", value)
+        if (
+            not isinstance(value, (list, tuple))
+            or not value
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        ):
+            raise ParameterError(
+                f"random.fields.{key}",
+                "offset draws one number per entry of a vector field; "
+                f"{key} is {type(value).__name__ if not isinstance(value, list) else 'a matrix'} "
+                "(use a distribution of its own)",
+                value,
+            )
         out[key] = len(value)
     return out
 
 
 # ---------------------------------------------------------------------- expansion
+
 
 def _base_raw(scenario: str, overrides: dict) -> dict:
     return apply_overrides(load_raw(scenario), dict(overrides))
@@ -396,20 +427,29 @@ def case_id(scenario: Scenario) -> str:
     if kind == "file":  # the samples, not where they are kept
         traj["file"] = hashlib.sha256(Path(scenario.trajectory.file).read_bytes()).hexdigest()
     for path, given in zip(traj.get("paths", []) if kind == "task_space" else [], scenario.trajectory.paths):
-        if given.file:   # a task_space path's samples, likewise
+        if given.file:  # a task_space path's samples, likewise
             path["file"] = hashlib.sha256(Path(given.file).read_bytes()).hexdigest()
     return hashlib.sha256(yaml_dump(raw).encode()).hexdigest()[:12]
 
 
 #: per trajectory kind, the fields it does not read (left out of a case id; the exponential
 #: kind's id is the one it had before the other kinds existed)
-TASK_SPACE_FIELDS = ("null_space", "paths", "damping", "gain", "tolerance", "plan_period", "min_singular_value",
-                     "path_tolerance")
-UNUSED_TRAJECTORY_FIELDS = {"exponential": ("kind", "times", "positions", "file", "end_velocity") + TASK_SPACE_FIELDS,
-                            "waypoints": ("offset", "rate", "amplitude", "file") + TASK_SPACE_FIELDS,
-                            "file": ("offset", "rate", "amplitude", "times", "positions") + TASK_SPACE_FIELDS,
-                            "task_space": ("offset", "rate", "amplitude", "times", "positions", "file",
-                                           "end_velocity")}
+TASK_SPACE_FIELDS = (
+    "null_space",
+    "paths",
+    "damping",
+    "gain",
+    "tolerance",
+    "plan_period",
+    "min_singular_value",
+    "path_tolerance",
+)
+UNUSED_TRAJECTORY_FIELDS = {
+    "exponential": ("kind", "times", "positions", "file", "end_velocity") + TASK_SPACE_FIELDS,
+    "waypoints": ("offset", "rate", "amplitude", "file") + TASK_SPACE_FIELDS,
+    "file": ("offset", "rate", "amplitude", "times", "positions") + TASK_SPACE_FIELDS,
+    "task_space": ("offset", "rate", "amplitude", "times", "positions", "file", "end_velocity"),
+}
 
 
 def expand(spec: SweepSpec) -> list[Case]:
@@ -418,7 +458,7 @@ def expand(spec: SweepSpec) -> list[Case]:
     variants = spec.variants or {"base": {}}
     keys = list(spec.grid)
     points = [dict(zip(keys, combo)) for combo in itertools.product(*(spec.grid[k] for k in keys))] or [{}]
-    drawn_for = {}   # offset lengths -> the draws (variants of equal lengths share them)
+    drawn_for = {}  # offset lengths -> the draws (variants of equal lengths share them)
     cases = []
     for vname, body in variants.items():
         scen = body.get("scenario", spec.scenario)
@@ -463,8 +503,10 @@ def expand(spec: SweepSpec) -> list[Case]:
                     case.resolved.name = f"{vname}"
                     case.id = case_id(case.resolved)
                 else:
-                    case.id = "invalid-" + hashlib.sha256(
-                        yaml_dump(_plain({"s": scen, "o": case.overrides})).encode()).hexdigest()[:12]
+                    case.id = (
+                        "invalid-"
+                        + hashlib.sha256(yaml_dump(_plain({"s": scen, "o": case.overrides})).encode()).hexdigest()[:12]
+                    )
                 cases.append(case)
     if not cases:
         raise ParameterError("spec", "has no cases")
@@ -477,10 +519,16 @@ def _check_joint_metrics(spec: SweepSpec, cases: list) -> None:
     most = max((c.resolved.robot().n for c in cases if c.resolved is not None), default=None)
     for name in spec.metrics:
         base, _, suffix = name.rpartition("_")
-        if most is not None and base in PER_JOINT_METRICS and suffix[:1] == "j" and suffix[1:].isdigit() \
-                and int(suffix[1:]) > most:
-            raise ParameterError("metrics", f"unknown metric {name!r}: the spec's models have at most {most} joints",
-                                 spec.metrics)
+        if (
+            most is not None
+            and base in PER_JOINT_METRICS
+            and suffix[:1] == "j"
+            and suffix[1:].isdigit()
+            and int(suffix[1:]) > most
+        ):
+            raise ParameterError(
+                "metrics", f"unknown metric {name!r}: the spec's models have at most {most} joints", spec.metrics
+            )
 
 
 def varied_keys(spec: SweepSpec) -> list[str]:
@@ -493,5 +541,3 @@ def describe(spec: SweepSpec) -> str:
     ng = int(np.prod([len(v) for v in spec.grid.values()])) if spec.grid else 1
     nr = spec.random["n"] if spec.random else 1
     return f"{nv} variant(s) x {ng} grid point(s) x {nr} draw(s) = {nv * ng * nr} cases"
-
-

@@ -14,14 +14,13 @@ Python API: ``sweep(spec, out=..., client=None)`` returns the summary as a DataF
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
 
 from ffsm.diagrams.files import atomic_write, check_writable
 from ffsm.diagrams.metrics import PER_JOINT_METRICS, RUN_KEYS
-from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
 from ffsm.diagrams.plots import subplots
+from ffsm.diagrams.provenance import METRICS_SCHEMA_VERSION, run_versions
 from ffsm.diagrams.scenario import load_scenario
 from ffsm.diagrams.sweeps.analysis import write_analysis
 from ffsm.diagrams.sweeps.engine import Outcome, Task, _cluster_client, is_complete, run_tasks
@@ -29,7 +28,7 @@ from ffsm.diagrams.sweeps.spec import SweepSpec, case_id, describe, expand, load
 from ffsm.systems.params import ParameterError
 
 MANIFEST_KEYS = ("ffsm", "git_commit", "drake", "python", "law")
-SKIP_METRICS = set(RUN_KEYS)   # metrics.json's keys that describe the run, not its result
+SKIP_METRICS = set(RUN_KEYS)  # metrics.json's keys that describe the run, not its result
 
 
 class Interrupted(Exception):
@@ -54,19 +53,25 @@ def check_manifest(out: Path, resume: bool) -> None:
         old = json.loads(path.read_text())
     except ValueError:
         old = None
-    if not isinstance(old, dict):   # not JSON, or JSON that is no mapping ([], null, a number)
-        raise ParameterError("--out", f"{path} is not a sweep manifest (a JSON mapping of the versions that made "
-                             "the cases); use another folder or --no-resume") from None
+    if not isinstance(old, dict):  # not JSON, or JSON that is no mapping ([], null, a number)
+        raise ParameterError(
+            "--out",
+            f"{path} is not a sweep manifest (a JSON mapping of the versions that made "
+            "the cases); use another folder or --no-resume",
+        ) from None
     new = manifest()
-    old.setdefault("law", "numpy")   # a manifest older than the compiled law: its cases ran uncompiled
+    old.setdefault("law", "numpy")  # a manifest older than the compiled law: its cases ran uncompiled
     diff = [k for k in (*MANIFEST_KEYS, "metrics_schema_version") if old.get(k) != new.get(k)]
     if diff:
         what = ", ".join(f"{k} {old.get(k)} -> {new.get(k)}" for k in diff)
-        raise ParameterError("--out", f"holds cases made by other versions ({what}); refusing to mix them: "
-                             "use another folder or --no-resume to recompute every case")
+        raise ParameterError(
+            "--out",
+            f"holds cases made by other versions ({what}); refusing to mix them: "
+            "use another folder or --no-resume to recompute every case",
+        )
 
 
-def flatten_metrics(m: Optional[dict]) -> dict:
+def flatten_metrics(m: dict | None) -> dict:
     """Scalar metrics by name; per-joint lists (``PER_JOINT_METRICS``, n entries) as name_j1 …
     name_j<n> plus name_max; nested dicts (simulator, invariants) as dotted names."""
     row = {}
@@ -78,8 +83,12 @@ def flatten_metrics(m: Optional[dict]) -> dict:
             row[name] = v
         elif isinstance(v, str):
             row[name] = v
-        elif name in PER_JOINT_METRICS and isinstance(v, list) and v and \
-                all(isinstance(x, (int, float)) or x is None for x in v):
+        elif (
+            name in PER_JOINT_METRICS
+            and isinstance(v, list)
+            and v
+            and all(isinstance(x, (int, float)) or x is None for x in v)
+        ):
             vals = [x for x in v if x is not None]
             for i, x in enumerate(v):
                 row[f"{name}_j{i + 1}"] = x
@@ -87,6 +96,7 @@ def flatten_metrics(m: Optional[dict]) -> dict:
         elif isinstance(v, dict):
             for k, sub in v.items():
                 put(f"{name}.{k}", sub)
+
     for key, value in m.items():
         if key not in SKIP_METRICS:
             put(key, value)
@@ -127,15 +137,27 @@ def summary_row(case, outcome) -> dict:
 
 def write_summary(df, out: Path) -> None:
     import io
+
     atomic_write(out / "summary.csv", df.to_csv(index=False))
     buf = io.BytesIO()
     df.to_parquet(buf, index=False)
     atomic_write(out / "summary.parquet", buf.getvalue())
 
 
-def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: Optional[str] = None,
-          logs: bool = True, resume: bool = True, plots: bool = True, label: str = "ffsm sweep",
-          connect_timeout: float = 10.0, report_only: bool = False):
+def sweep(
+    spec,
+    out,
+    *,
+    client=None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    logs: bool = True,
+    resume: bool = True,
+    plots: bool = True,
+    label: str = "ffsm sweep",
+    connect_timeout: float = 10.0,
+    report_only: bool = False,
+):
     """Runs every case of ``spec`` (a SweepSpec, a dict, a shipped study name or a YAML path)
     into ``out``; returns the summary DataFrame. A case that fails is a row, never the end
     of the sweep. Raises ParameterError for a bad spec (nothing written) and
@@ -177,14 +199,14 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
         spec = load_spec(spec)
     out = Path(out)
     check_writable(out, field="--out")
-    cases = expand(spec)                      # a bad spec fails here, before anything is written
+    cases = expand(spec)  # a bad spec fails here, before anything is written
     if report_only:
         return _report_only(spec, cases, out, logs, plots, label)
     check_manifest(out, resume)
     if workers is not None and scheduler is not None:
         raise ParameterError("--workers", "cannot be combined with --scheduler (the cluster has its own workers)")
     if client is None and scheduler is not None:
-        client, _ = _cluster_client(None, scheduler, connect_timeout)   # unreachable: ParameterError, nothing written
+        client, _ = _cluster_client(None, scheduler, connect_timeout)  # unreachable: ParameterError, nothing written
         own_client = client
     else:
         own_client = None
@@ -196,11 +218,15 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
         if c.invalid is None and c.id not in runnable:
             runnable[c.id] = Task(c.id, c.resolved.to_yaml(), out / "cases" / c.id, log=logs)
     on_disk = sum(resume and is_complete(t.out, t.log) for t in runnable.values())
-    print(f"{label}: {describe(spec)} ({len(runnable) - on_disk} to run, {on_disk} complete on disk, "
-          f"{sum(c.invalid is not None for c in cases)} invalid) -> {out}", flush=True)
+    print(
+        f"{label}: {describe(spec)} ({len(runnable) - on_disk} to run, {on_disk} complete on disk, "
+        f"{sum(c.invalid is not None for c in cases)} invalid) -> {out}",
+        flush=True,
+    )
     try:
-        outcomes, interrupted = run_tasks(list(runnable.values()), client=client, workers=workers,
-                                          resume=resume, label=label)
+        outcomes, interrupted = run_tasks(
+            list(runnable.values()), client=client, workers=workers, resume=resume, label=label
+        )
     finally:
         if own_client is not None:
             own_client.close()
@@ -209,8 +235,11 @@ def sweep(spec, out, *, client=None, workers: Optional[int] = None, scheduler: O
     write_summary(df, out)
     n_fail = int((df["status"] != "ok").sum())
     reused = sum(o.reused for o in outcomes)
-    print(f"{label}: {len(df)} cases, {int((df['status'] == 'ok').sum())} ok, {n_fail} failed or invalid, "
-          f"{reused} reused from {out / 'cases'}; wrote {out / 'summary.csv'}", flush=True)
+    print(
+        f"{label}: {len(df)} cases, {int((df['status'] == 'ok').sum())} ok, {n_fail} failed or invalid, "
+        f"{reused} reused from {out / 'cases'}; wrote {out / 'summary.csv'}",
+        flush=True,
+    )
     if plots and not interrupted:
         plot_summary(df, spec, out / "plots")
     if spec.analysis and not interrupted:
@@ -256,6 +285,7 @@ def _report_only(spec, cases, out, logs, plots, label):
 
 # ---------------------------------------------------------------------- plots
 
+
 def _metric_column(df, metric):
     for name in (f"{metric}_max", metric):  # a per-joint metric (its max) before a scalar of that name
         if name in df.columns:
@@ -288,7 +318,7 @@ def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
                 x = values.loc[sub.index]
                 if spec.random:  # a cloud of draws
                     ax.plot(x, sub[col], "o", ms=4, alpha=0.7, label=variant)
-                else:            # a grid: one line per variant (other grid fields pooled)
+                else:  # a grid: one line per variant (other grid fields pooled)
                     order = np.argsort(np.asarray(x, float), kind="stable")
                     ax.plot(np.asarray(x)[order], np.asarray(sub[col])[order], "o-", ms=4, label=variant)
             failed = df[(df["status"] != "ok")]
@@ -317,7 +347,7 @@ def plot_summary(df, spec: SweepSpec, folder: Path) -> list[Path]:
             ax.set_xlabel(col)
             ax.set_ylabel("cases")
             written.append(_save(fig, ax, folder / f"hist_{col}.png"))
-    for stale in set(folder.glob("*.png")) - set(written):   # of metrics or fields no longer in the spec
+    for stale in set(folder.glob("*.png")) - set(written):  # of metrics or fields no longer in the spec
         stale.unlink()
     return written
 
@@ -352,4 +382,3 @@ def describe_summary(df) -> str:
                 parts.append(f"{metric} median {v.median():.3g}, p90 {v.quantile(0.9):.3g}")
         lines.append("; ".join(parts))
     return "\n".join(lines)
-

@@ -32,13 +32,21 @@ def draw(run_dir: Path, out: Path) -> None:
         b.semilogy(t, np.maximum(np.abs(e1[:, i]), 1e-9), lw=0.8)
     b.semilogy(t, rho[:, 0], "k--", lw=1.2, label="ρ(t)")
     out_t, out_j = np.nonzero(np.abs(e1) >= rho)
-    if out_t.size:   # the crossings: the verdict the run's metrics give ("bound held: False")
+    if out_t.size:  # the crossings: the verdict the run's metrics give ("bound held: False")
         b.semilogy(t[out_t], np.abs(e1[out_t, out_j]), "o", color="r", ms=2.5, label="|e1| ≥ ρ (crossing)")
         first = out_t.min()
         joint = out_j[out_t == first][0]
         a.axvline(t[first], color="r", lw=0.8)
-        a.text(t[first], 0.3, f"first crossing, J{joint + 1}\nt = {t[first]:.3f} s ", color="r", fontsize=7,
-               ha="right", va="top", transform=a.get_xaxis_transform())
+        a.text(
+            t[first],
+            0.3,
+            f"first crossing, J{joint + 1}\nt = {t[first]:.3f} s ",
+            color="r",
+            fontsize=7,
+            ha="right",
+            va="top",
+            transform=a.get_xaxis_transform(),
+        )
     b.set(xlabel="t (s)", ylabel="|e1| (rad)", ylim=(1e-9, 0.5), title="|e1| against ρ(t), log scale")
     b.legend(fontsize=8, loc="upper right")
     fig.suptitle("saturated-proposed (Section 4.2): the proposed controller under the torque limits", fontsize=10)

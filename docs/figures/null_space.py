@@ -28,12 +28,10 @@ def draw(sweep_dir: Path, out: Path) -> None:
         ns = yaml.safe_load((case / "scenario.yaml").read_text())["trajectory"]["null_space"]
         logs = np.load(case / "log.npz")
         t, c = logs["t"], colours[ns]
-        a.semilogy(t, base_attitude_change(logs["base_planned"]) + 1e-12, "--", color=c, lw=1.0,
-                   label=f"{ns}, planned")
+        a.semilogy(t, base_attitude_change(logs["base_planned"]) + 1e-12, "--", color=c, lw=1.0, label=f"{ns}, planned")
         a.semilogy(t, base_attitude_change(logs["x"]) + 1e-12, color=c, lw=1.0, label=f"{ns}, closed loop")
         b.plot(t, np.abs(logs["dqd"]).max(axis=1), color=c, lw=1.1, label=f"{ns}: max |q̇_d| (rad/s)")
-        b.plot(t, np.abs(logs["u_plan"]).max(axis=1) / 10, ":", color=c, lw=1.1,
-               label=f"{ns}: max |u_plan| / 10 (N·m)")
+        b.plot(t, np.abs(logs["u_plan"]).max(axis=1) / 10, ":", color=c, lw=1.1, label=f"{ns}: max |u_plan| / 10 (N·m)")
     a.set(xlabel="t (s)", ylabel="base attitude change (rad)", title="the base's rotation", ylim=(1e-8, 1e-2))
     b.set(xlabel="t (s)", title="planned joint rates and torques")
     a.legend(fontsize=7)

@@ -20,10 +20,10 @@ from ffsm.systems.params import PER_JOINT, joint_vector, n_joints
 class ComputedTorqueParams:
     # per joint (one number for every joint); the defaults, 7 entries, are for the paper's arm
     Kp: list[float] = dc.field(default_factory=lambda: [100.0] * 7, metadata=PER_JOINT)  # 1/s², ω² with ω = 10 rad/s
-    Kd: list[float] = dc.field(default_factory=lambda: [20.0] * 7, metadata=PER_JOINT)   # 1/s, 2ζω with ζ = 1
+    Kd: list[float] = dc.field(default_factory=lambda: [20.0] * 7, metadata=PER_JOINT)  # 1/s, 2ζω with ζ = 1
 
     def validate(self, prefix: str = "controller.params.", n: int | None = None) -> "ComputedTorqueParams":
-        n = n_joints(n, self.Kp, self.Kd)   # the model's n (the scenario gives it), else the gains' length
+        n = n_joints(n, self.Kp, self.Kd)  # the model's n (the scenario gives it), else the gains' length
         joint_vector(prefix + "Kp", self.Kp, n, rule="positive")
         joint_vector(prefix + "Kd", self.Kd, n, rule="positive")
         return self
@@ -33,10 +33,10 @@ class ComputedTorqueController(JointSpaceController):
     """Computed-torque PD on the nominal model, u_c = H0 (q̈_d − Kd e2 − Kp e1) + c0 (no states)."""
 
     Params = ComputedTorqueParams
-    OUTPUTS = {"u_c": "n", "v_cmd": "n"}   # v_cmd: the commanded joint acceleration; "n": one per joint
+    OUTPUTS = {"u_c": "n", "v_cmd": "n"}  # v_cmd: the commanded joint acceleration; "n": one per joint
 
     def __init__(self, params: ComputedTorqueParams | None = None, **kwargs):
-        super().__init__(**kwargs)   # kwargs: nominal, sample_period, compute_delay; then self.n is known
+        super().__init__(**kwargs)  # kwargs: nominal, sample_period, compute_delay; then self.n is known
         self.params = (params or ComputedTorqueParams()).validate(n=self.n)
         self._Kp = joint_vector("controller.params.Kp", self.params.Kp, self.n)
         self._Kd = joint_vector("controller.params.Kd", self.params.Kd, self.n)

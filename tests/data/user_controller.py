@@ -32,8 +32,11 @@ class IntegralComputedTorque(JointSpaceController):
         q, v, e1, e2, z = self.errors(x, q_d, qdot_d, rho)
         H0, c0 = self.nominal_dynamics(x)
         # a mapping, without e1 and z: the base class fills them
-        return {"u_c": H0 @ (qddot_d - self.p.Kd * e2 - self.p.Kp * e1 - self.p.Ki * xc) + c0, "xi": xc,
-                "e1_for_state": e1}
+        return {
+            "u_c": H0 @ (qddot_d - self.p.Kd * e2 - self.p.Kp * e1 - self.p.Ki * xc) + c0,
+            "xi": xc,
+            "e1_for_state": e1,
+        }
 
     def state_derivative(self, law, xc, delta_c):
         return law.e1_for_state
@@ -41,7 +44,7 @@ class IntegralComputedTorque(JointSpaceController):
 
 @dc.dataclass
 class RequiredParams:
-    gain: float            # no default: must be given in controller.params
+    gain: float  # no default: must be given in controller.params
     Kd: float = 20.0
 
 
@@ -88,7 +91,7 @@ class BadStateSlice(IntegralComputedTorque):
 
 @dc.dataclass
 class ConstantParams:
-    tau: list[float] = dc.field(default_factory=lambda: [1.0])   # joint torques, joint order
+    tau: list[float] = dc.field(default_factory=lambda: [1.0])  # joint torques, joint order
 
 
 class ConstantTorque(JointSpaceController):

@@ -10,25 +10,51 @@ from ffsm.diagrams.sweeps.spec import load_spec
 
 
 def test_ratio_against_the_continuous_variant_of_the_same_scenario():
-    spec = SimpleNamespace(variants={
-        "a": {"scenario": "healthy-proposed"},
-        "a-fast": {"scenario": "healthy-proposed", "controller.sample_period": 1e-4},
-        "a-slow": {"scenario": "healthy-proposed", "controller.sample_period": 1e-3,
-                   "controller.adaptation": "continuous"},
-        "b": {"scenario": "saturated-proposed"},
-        "b-fast": {"scenario": "saturated-proposed", "controller.sample_period": 1e-4,
-                   "controller.adaptation": "discrete"}})
-    row = lambda v, iae, status="ok": {"variant": v, "status": status, "cause": "diverged", "t_fail": 2.5,  # noqa: E731
-                                       "IAE_sum1ms_j1": iae[0], "IAE_sum1ms_j2": iae[1]}
-    df = pd.DataFrame([row("a", (2.0, 4.0)), row("a-fast", (2.2, 4.0)), row("a-slow", (1.0, 6.0)),
-                       row("b", (1.0, 1.0)), row("b-fast", (0, 0), "failed")])
+    spec = SimpleNamespace(
+        variants={
+            "a": {"scenario": "healthy-proposed"},
+            "a-fast": {"scenario": "healthy-proposed", "controller.sample_period": 1e-4},
+            "a-slow": {
+                "scenario": "healthy-proposed",
+                "controller.sample_period": 1e-3,
+                "controller.adaptation": "continuous",
+            },
+            "b": {"scenario": "saturated-proposed"},
+            "b-fast": {
+                "scenario": "saturated-proposed",
+                "controller.sample_period": 1e-4,
+                "controller.adaptation": "discrete",
+            },
+        }
+    )
+
+    def row(v, iae, status="ok"):
+        return {
+            "variant": v,
+            "status": status,
+            "cause": "diverged",
+            "t_fail": 2.5,
+            "IAE_sum1ms_j1": iae[0],
+            "IAE_sum1ms_j2": iae[1],
+        }
+
+    df = pd.DataFrame(
+        [
+            row("a", (2.0, 4.0)),
+            row("a-fast", (2.2, 4.0)),
+            row("a-slow", (1.0, 6.0)),
+            row("b", (1.0, 1.0)),
+            row("b-fast", (0, 0), "failed"),
+        ]
+    )
     lines = adaptation(df, spec)
     table = {tuple(c.strip() for c in line.strip("|").split("|")[:4]) for line in lines if line.startswith("| ")}
-    assert ("a", "10000 Hz", "discrete", "1.1") in table       # max(2.2/2, 4/4); no adaptation given: discrete
-    assert ("a", "1000 Hz", "continuous", "1.5") in table      # max(1/2, 6/4)
+    assert ("a", "10000 Hz", "discrete", "1.1") in table  # max(2.2/2, 4/4); no adaptation given: discrete
+    assert ("a", "1000 Hz", "continuous", "1.5") in table  # max(1/2, 6/4)
     assert ("b", "continuous", "—", "—") in table
-    assert any(line.startswith("| b | 10000 Hz | discrete | — |") and "no: diverged at t = 2.5 s" in line
-               for line in lines)
+    assert any(
+        line.startswith("| b | 10000 Hz | discrete | — |") and "no: diverged at t = 2.5 s" in line for line in lines
+    )
 
 
 def test_the_shipped_study_pairs_every_sampled_variant_with_a_continuous_one():

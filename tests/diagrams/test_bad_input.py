@@ -40,6 +40,7 @@ def no_runs(monkeypatch):
 
 # ------------------------------------------------------------------ model.packages
 
+
 @pytest.mark.parametrize("how", ["file", "set"])
 def test_model_packages_that_is_no_mapping_is_named(how, tmp_path, capsys):
     if how == "file":
@@ -53,11 +54,12 @@ def test_model_packages_that_is_no_mapping_is_named(how, tmp_path, capsys):
     assert "must be a mapping of package name to folder" in err
     assert not (tmp_path / "out").exists()
     with pytest.raises(ParameterError, match="^model.packages: must be a mapping") as e:
-        load_scenario("healthy-proposed", {"model.packages": "{meshes: [a]}"})   # a folder that is no string
+        load_scenario("healthy-proposed", {"model.packages": "{meshes: [a]}"})  # a folder that is no string
     assert e.value.field == "model.packages"
 
 
 # ------------------------------------------------------------------ resumes
+
 
 @pytest.mark.parametrize("content", ["[]", "null", "3"])
 def test_a_sweep_resumed_on_a_manifest_that_is_no_mapping_is_exit_2(content, tmp_path, capsys, no_runs):
@@ -102,6 +104,7 @@ def test_a_run_that_ends_without_metrics_still_gets_its_report(tmp_path, monkeyp
 
     def unwritable(task):
         return engine.Outcome(task.key, task.out, 3, None, error=f"OSError: [Errno 20] Not a directory: '{task.out}'")
+
     monkeypatch.setattr(engine, "run_task", unwritable)
     out = tmp_path / "rep"
     assert reproduce(out, jobs=0, only=["healthy-afsmtc"], figures=False, run_plots=False) == 3
@@ -113,13 +116,16 @@ def test_a_run_that_ends_without_metrics_still_gets_its_report(tmp_path, monkeyp
 
 # ------------------------------------------------------------------ --study
 
+
 def damaged_studies(root: Path) -> dict:
     text = STUDY.read_text()
     header = text.splitlines()[0]
-    cut = {"corrupt parquet": ("summary.parquet", b"PAR1 not a parquet file"),
-           "binary csv": ("summary.csv", b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 8),   # a PNG by that name
-           "cut inside its header": ("summary.csv", header[:header.index(TREATMENT_KEY) + len(TREATMENT_KEY)].encode()),
-           "cut right after its header": ("summary.csv", (header + "\n").encode())}
+    cut = {
+        "corrupt parquet": ("summary.parquet", b"PAR1 not a parquet file"),
+        "binary csv": ("summary.csv", b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 8),  # a PNG by that name
+        "cut inside its header": ("summary.csv", header[: header.index(TREATMENT_KEY) + len(TREATMENT_KEY)].encode()),
+        "cut right after its header": ("summary.csv", (header + "\n").encode()),
+    }
     out = {}
     for label, (name, data) in cut.items():
         folder = root / label.replace(" ", "-")
@@ -129,17 +135,19 @@ def damaged_studies(root: Path) -> dict:
     return out
 
 
-@pytest.mark.parametrize("label, said", [
-    ("corrupt parquet", "summary.parquet cannot be read as a table (ArrowInvalid"),
-    ("binary csv", "summary.csv cannot be read as a table (UnicodeDecodeError"),
-    ("cut inside its header", "summary.csv has no column max_abs_z_any_step (a summary cut short"),
-    ("cut right after its header", "summary.csv holds no cases (only its header)"),
-])
+@pytest.mark.parametrize(
+    "label, said",
+    [
+        ("corrupt parquet", "summary.parquet cannot be read as a table (ArrowInvalid"),
+        ("binary csv", "summary.csv cannot be read as a table (UnicodeDecodeError"),
+        ("cut inside its header", "summary.csv has no column max_abs_z_any_step (a summary cut short"),
+        ("cut right after its header", "summary.csv holds no cases (only its header)"),
+    ],
+)
 def test_a_damaged_study_is_exit_2_before_any_run(label, said, tmp_path, capsys, no_runs):
     study = damaged_studies(tmp_path)[label]
     out = tmp_path / "rep"
-    assert main(["reproduce", "--out", str(out), "--only", "healthy-afsmtc", "--jobs", "0", "--study",
-                 str(study)]) == 2
+    assert main(["reproduce", "--out", str(out), "--only", "healthy-afsmtc", "--jobs", "0", "--study", str(study)]) == 2
     assert said in one_line_error(capsys, "--study")
     assert no_runs == [] and not out.exists()
 
@@ -151,13 +159,28 @@ def test_a_study_the_report_cannot_read_is_refused_before_any_run(tmp_path, caps
     df[ACCURACY_KEY] = "fast"
     (tmp_path / "study").mkdir()
     df.to_csv(tmp_path / "study" / "summary.csv", index=False)
-    assert main(["reproduce", "--out", str(tmp_path / "rep"), "--only", "healthy-afsmtc", "--jobs", "0",
-                 "--study", str(tmp_path / "study")]) == 2
+    assert (
+        main(
+            [
+                "reproduce",
+                "--out",
+                str(tmp_path / "rep"),
+                "--only",
+                "healthy-afsmtc",
+                "--jobs",
+                "0",
+                "--study",
+                str(tmp_path / "study"),
+            ]
+        )
+        == 2
+    )
     assert "its summary cannot be read as the treatment study (TypeError" in one_line_error(capsys, "--study")
     assert no_runs == []
 
 
 # ------------------------------------------------------------------ FFSM_JIT
+
 
 def _ffsm(env_update, *args):
     env = {k: v for k, v in os.environ.items() if k not in ("FFSM_JIT", "NUMBA_DISABLE_JIT")}
@@ -168,16 +191,20 @@ def _ffsm(env_update, *args):
 def test_ffsm_jit_other_than_0_or_1_is_exit_2_naming_it():
     p = _ffsm({"FFSM_JIT": "off"}, "-m", "ffsm.diagrams", "list")
     assert p.returncode == 2 and p.stdout == ""
-    assert p.stderr == ("ffsm: error: FFSM_JIT: must be 0 (the law as numpy) or 1 (compiled when numba is "
-                        "installed), or unset (the same as 1) (got 'off')\n")
+    assert p.stderr == (
+        "ffsm: error: FFSM_JIT: must be 0 (the law as numpy) or 1 (compiled when numba is "
+        "installed), or unset (the same as 1) (got 'off')\n"
+    )
 
 
 def test_ffsm_jit_unset_compiles_when_numba_is_installed():
     import importlib.util
+
     p = _ffsm({}, "-c", "from ffsm.models import jit; print(jit.MODE, jit.ENV_ERROR)")
     assert p.returncode == 0, p.stderr
     if importlib.util.find_spec("numba") is not None:
         import numba
+
         assert p.stdout == f"numba {numba.__version__} None\n"
     else:
         assert p.stdout == "numpy None\n"
@@ -186,6 +213,7 @@ def test_ffsm_jit_unset_compiles_when_numba_is_installed():
 def test_simulate_refuses_a_bad_ffsm_jit(monkeypatch):
     from ffsm.diagrams import simulate
     from ffsm.models import jit
+
     monkeypatch.setattr(jit, "ENV_ERROR", ParameterError("FFSM_JIT", "must be 0 or 1", "no"))
     with pytest.raises(ParameterError, match="^FFSM_JIT: "):
         simulate(load_scenario("healthy-afsmtc", {"horizon": 0.01}))
@@ -193,10 +221,14 @@ def test_simulate_refuses_a_bad_ffsm_jit(monkeypatch):
 
 # ------------------------------------------------------------------ replay
 
+
 def test_a_run_that_cannot_write_its_replay_says_why_in_its_summary_line(tmp_path, capsys):
     model = tmp_path / "nomesh.urdf"
-    model.write_text((DATA / "models" / "one_joint.urdf").read_text().replace(
-        '<box size="0.5 0.5 0.5"/>', '<mesh filename="nowhere.obj"/>'))
+    model.write_text(
+        (DATA / "models" / "one_joint.urdf")
+        .read_text()
+        .replace('<box size="0.5 0.5 0.5"/>', '<mesh filename="nowhere.obj"/>')
+    )
     scenario = tmp_path / "s.yaml"
     scenario.write_text(f"""model: {{url: {model}}}
 controller: {{kind: proposed, proposed: {{K1: 1.5, K2: 1.0, Gamma4: 2.0}}}}
@@ -207,8 +239,9 @@ horizon: 0.005
     summary = capsys.readouterr().out.strip().splitlines()
     assert len(summary) == 1 and summary[0].startswith("s: t_end = 0.005 s")
     said = "; no replay.html: ParameterError: model.url: cannot load the model: "
-    mesh = tmp_path / "nowhere.obj"   # the pre-pass makes the relative path absolute
+    mesh = tmp_path / "nowhere.obj"  # the pre-pass makes the relative path absolute
     assert said in summary[0] and summary[0].split(said)[1].startswith(
-        f"{model}:6: error: URI '{mesh}' resolved to '{mesh}' which does not exist. (got ")
+        f"{model}:6: error: URI '{mesh}' resolved to '{mesh}' which does not exist. (got "
+    )
     assert summary[0].endswith(f"; wrote {tmp_path / 'run'}")
     assert (tmp_path / "run" / "metrics.json").is_file() and not (tmp_path / "run" / "replay.html").exists()

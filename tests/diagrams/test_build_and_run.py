@@ -8,8 +8,14 @@ from numpy.testing import assert_allclose
 
 from ffsm.diagrams import build_diagram, load_scenario, shipped_scenarios, simulate
 
-SHIPPED = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturated-no-compensator",
-           "saturated-ftsmc", "saturated-anftsmc"]
+SHIPPED = [
+    "healthy-proposed",
+    "healthy-afsmtc",
+    "saturated-proposed",
+    "saturated-no-compensator",
+    "saturated-ftsmc",
+    "saturated-anftsmc",
+]
 
 
 # Section 4's six, and the four half-peak twins of the saturated ones (diagrams/halfpeak.py)
@@ -34,8 +40,7 @@ def test_loads_and_builds(name):
     assert s.name == name and s.horizon == 10.0 and s.log_period == 1e-3
     diagram, h = build_diagram(s)
     names = {sys.get_name() for sys in diagram.GetSystems()}
-    for required in ("plant", "trajectory", "bound", "saturation", "disturbance", "u_plus_d",
-                     h.controller.get_name()):
+    for required in ("plant", "trajectory", "bound", "saturation", "disturbance", "u_plus_d", h.controller.get_name()):
         assert required in names
     dot = diagram.GetGraphvizString(max_depth=1)
     for system in names:
@@ -55,11 +60,26 @@ def test_paper_defaults():
     assert load_scenario("saturated-no-compensator").controller.proposed.compensator is False
 
 
-COMMON = {"t": (None,), "x": (27,), "qd": (7,), "dqd": (7,), "ddqd": (7,), "u_c": (7,), "u": (7,),
-          "delta_c": (7,), "d": (7,), "s": (7,), "e1": (7,), "z": (7,), "rho": (7,)}
-OWN = {"proposed": {"chat": (3,), "Omega": (7,), "u_eq": (7,), "u_r": (7,), "u_s": (7,)},
-       "ftsmc": {"u1": (7,), "u2": (7,), "u3": (7,)},
-       "anftsmc": {"u1": (7,), "u2": (7,), "u3": (7,), "c_hat": (3,)}}
+COMMON = {
+    "t": (None,),
+    "x": (27,),
+    "qd": (7,),
+    "dqd": (7,),
+    "ddqd": (7,),
+    "u_c": (7,),
+    "u": (7,),
+    "delta_c": (7,),
+    "d": (7,),
+    "s": (7,),
+    "e1": (7,),
+    "z": (7,),
+    "rho": (7,),
+}
+OWN = {
+    "proposed": {"chat": (3,), "Omega": (7,), "u_eq": (7,), "u_r": (7,), "u_s": (7,)},
+    "ftsmc": {"u1": (7,), "u2": (7,), "u3": (7,)},
+    "anftsmc": {"u1": (7,), "u2": (7,), "u3": (7,), "c_hat": (3,)},
+}
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -72,8 +92,14 @@ def test_short_run_writes_every_file(tmp_path, name):
     assert r.ok, r.failure
     files = {p.name for p in out.iterdir()}
     assert {"log.npz", "scenario.yaml", "metrics.json"} <= files
-    pngs = {"position_errors.png", "joint_motion.png", "velocity_errors.png", "torques.png", "controller_states.png",
-            "base_drift.png"}
+    pngs = {
+        "position_errors.png",
+        "joint_motion.png",
+        "velocity_errors.png",
+        "torques.png",
+        "controller_states.png",
+        "base_drift.png",
+    }
     assert (pngs <= files) if plots else not (files & pngs)
     log = np.load(out / "log.npz")
     n = len(log["t"])
@@ -86,9 +112,23 @@ def test_short_run_writes_every_file(tmp_path, name):
         assert_allclose(log["Omega"], 0.0)  # Ω(0) = 0 stays 0 (notes point 4)
     assert_allclose(log["e1"], log["x"][:, 7:14] - log["qd"], atol=1e-15)
     m = json.loads((out / "metrics.json").read_text())
-    for key in ("bound_held", "first_violation_t", "time_outside_s", "max_abs_z", "peak_abs_u_c",
-                "peak_abs_u", "saturated_fraction", "partial", "failure", "simulator", "wall_time_s",
-                "IAE", "ITAE", "EC", "invariants"):
+    for key in (
+        "bound_held",
+        "first_violation_t",
+        "time_outside_s",
+        "max_abs_z",
+        "peak_abs_u_c",
+        "peak_abs_u",
+        "saturated_fraction",
+        "partial",
+        "failure",
+        "simulator",
+        "wall_time_s",
+        "IAE",
+        "ITAE",
+        "EC",
+        "invariants",
+    ):
         assert key in m, key
     assert len(m["max_abs_z"]) == 7 and m["partial"] is False and m["failure"] is None
     assert m["simulator"]["steps"] > 0
@@ -134,18 +174,26 @@ def test_no_sliver_steps_at_log_times():
     period Drake clips the stretched step and then takes a sliver, from t = 1.001 s on
     (this is the regression the default avoids). ANFTSMC at accuracy 1e-5, started at
     t = 0.9 s and run to 1.1 s, takes 1 ms steps only after its first millisecond."""
+
     def steps(max_step):
-        sc = load_scenario("saturated-anftsmc", overrides={
-            "horizon": 1.1, "simulator_config.start_time": 0.9, "simulator_config.accuracy": 1e-5,
-            "simulator_config.max_step_size": max_step})
+        sc = load_scenario(
+            "saturated-anftsmc",
+            overrides={
+                "horizon": 1.1,
+                "simulator_config.start_time": 0.9,
+                "simulator_config.accuracy": 1e-5,
+                "simulator_config.max_step_size": max_step,
+            },
+        )
         return simulate(sc).metrics["simulator"]["steps"]
+
     assert load_scenario("saturated-anftsmc").simulator_config.max_step_size > 1e-3
     n_default, n_equal = steps(2e-3), steps(1e-3)
     assert 200 <= n_default <= 203
-    assert n_equal >= n_default + 40   # slivers at 1.001, 1.003, ... (one per 2 ms)
+    assert n_equal >= n_default + 40  # slivers at 1.001, 1.003, ... (one per 2 ms)
 
 
-PLOTS_LEAVE_MATPLOTLIB_ALONE = r'''
+PLOTS_LEAVE_MATPLOTLIB_ALONE = r"""
 import sys
 from pathlib import Path
 from ffsm.diagrams.cli import main
@@ -160,7 +208,7 @@ sweep({"scenario": "planar-proposed", "overrides": {"horizon": 0.02}, "grid": {"
 print("backend:", matplotlib.get_backend(), "pyplot:", "matplotlib.pyplot" in sys.modules,
       "pngs:", len(list(Path(sys.argv[1], "b").glob("*.png"))),
       "sweep pngs:", len(list(Path(sys.argv[1], "c", "plots").glob("*.png"))) > 0)
-'''
+"""
 
 
 def test_plots_import_matplotlib_only_to_draw_and_keep_the_users_backend(tmp_path):
@@ -169,8 +217,10 @@ def test_plots_import_matplotlib_only_to_draw_and_keep_the_users_backend(tmp_pat
     backend stays the user's."""
     import subprocess
     import sys
-    p = subprocess.run([sys.executable, "-c", PLOTS_LEAVE_MATPLOTLIB_ALONE, str(tmp_path)], capture_output=True,
-                       text=True, timeout=300)
+
+    p = subprocess.run(
+        [sys.executable, "-c", PLOTS_LEAVE_MATPLOTLIB_ALONE, str(tmp_path)], capture_output=True, text=True, timeout=300
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     lines = p.stdout.splitlines()
     assert "matplotlib after --no-plots: False" in lines

@@ -13,8 +13,9 @@ from ffsm.diagrams.cli import main
 
 
 def ffsm(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "ffsm.diagrams", *args], capture_output=True, text=True,
-                          timeout=300, **kw)
+    return subprocess.run(
+        [sys.executable, "-m", "ffsm.diagrams", *args], capture_output=True, text=True, timeout=300, **kw
+    )
 
 
 def test_help_list_and_graph_ports(tmp_path, capsys):
@@ -31,11 +32,14 @@ def test_help_list_and_graph_ports(tmp_path, capsys):
     kinds = {ln.split()[0]: ln for ln in out[1].splitlines() if ln.strip()}
     from ffsm.diagrams.scenario import shipped_scenarios
     from ffsm.diagrams.sweeps.spec import shipped_studies
+
     assert scen == list(shipped_scenarios()) and len(scen) == 16 and "halfpeak-anftsmc" in scen
     assert studies == list(shipped_studies()) and {"barrier-margin", "robustness-mc", "sample-rate"} <= set(studies)
-    assert list(kinds)[:3] == ["proposed", "ftsmc", "anftsmc"]   # registered like any other, then entry points
-    assert "ffsm.systems.examples.computed_torque:ComputedTorqueController; entry point of ffsm" in \
-        kinds["computed-torque"]
+    assert list(kinds)[:3] == ["proposed", "ftsmc", "anftsmc"]  # registered like any other, then entry points
+    assert (
+        "ffsm.systems.examples.computed_torque:ComputedTorqueController; entry point of ffsm"
+        in kinds["computed-torque"]
+    )
     assert main(["graph", "saturated-proposed", "--ports", "--out", str(tmp_path / "g.dot")]) == 0
     stdout = capsys.readouterr().out
     assert "ppc_controller" in stdout and "in  delta_c" in stdout and "out u_c" in stdout
@@ -46,6 +50,7 @@ def test_console_script_installed():
     import shutil
     import sysconfig
     from pathlib import Path
+
     exe = Path(sysconfig.get_path("scripts")) / "ffsm"  # where pip puts console scripts
     exe = str(exe) if exe.exists() else shutil.which("ffsm")
     assert exe, "the `ffsm` console script is not installed (pip install -e .)"
@@ -72,24 +77,42 @@ BAD = [
     (["--set", "simulator_config.integration_scheme=rk9"], "simulator_config.integration_scheme: must be one of"),
     (["--set", "simulator_config.accuracy=-1"], "simulator_config.accuracy: must be > 0"),
     (["--set", "model.url=/nonexistent/robot.urdf"], "model.url: no such model file"),
-    (["--set", "controller.kind=pid"], "controller.kind: unknown kind; known: proposed, ftsmc, anftsmc, "
-                                        "computed-torque; or an import path"),
+    (
+        ["--set", "controller.kind=pid"],
+        "controller.kind: unknown kind; known: proposed, ftsmc, anftsmc, computed-torque; or an import path",
+    ),
     (["--set", "controller.kind=no_such_module:C"], "controller.kind: cannot import 'no_such_module'"),
     (["--set", "controller.kind=ffsm.systems.params:vector"], "controller.kind: must name a JointSpaceController"),
-    (["--set", "controller.kind=computed-torque", "--set", "controller.params.Kq=1"],
-     "controller.params.Kq: unknown key; allowed: Kp, Kd"),
-    (["--set", "controller.kind=computed-torque", "--set", "controller.params.Kp=[3, 3]"],
-     "controller.params.Kp: must be a list of 7 numbers"),
+    (
+        ["--set", "controller.kind=computed-torque", "--set", "controller.params.Kq=1"],
+        "controller.params.Kq: unknown key; allowed: Kp, Kd",
+    ),
+    (
+        ["--set", "controller.kind=computed-torque", "--set", "controller.params.Kp=[3, 3]"],
+        "controller.params.Kp: must be a list of 7 numbers",
+    ),
     (["--set", "controller.proposed.K1=[1, 1]"], "controller.proposed.K1: must be a list of 7 numbers"),
-    (["--set", "controller.kind=computed-torque", "--set", "controller.params.Kd=[1, 1, 1, 1, 1, 1, -1]"],
-     "controller.params.Kd: must be 7 numbers > 0"),
+    (
+        ["--set", "controller.kind=computed-torque", "--set", "controller.params.Kd=[1, 1, 1, 1, 1, 1, -1]"],
+        "controller.params.Kd: must be 7 numbers > 0",
+    ),
     (["--set", "controller.params.Kp=1"], "controller.params: is for kinds that are not shipped"),
     (["--set", "trajectory.kind=spline"], "trajectory.kind: must be one of exponential, waypoints, file"),
-    (["--set", "trajectory.kind=file", "--set", "trajectory.file=/nonexistent.npz"],
-     "trajectory.file: must name an existing .npz or .csv file"),
-    (["--set", "trajectory.kind=waypoints", "--set", "trajectory.times=[0, 1, 1]", "--set",
-      "trajectory.positions=[[0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0]]"],
-     "trajectory.times: times must increase strictly (t[2] = 1 after t[1] = 1)"),
+    (
+        ["--set", "trajectory.kind=file", "--set", "trajectory.file=/nonexistent.npz"],
+        "trajectory.file: must name an existing .npz or .csv file",
+    ),
+    (
+        [
+            "--set",
+            "trajectory.kind=waypoints",
+            "--set",
+            "trajectory.times=[0, 1, 1]",
+            "--set",
+            "trajectory.positions=[[0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0]]",
+        ],
+        "trajectory.times: times must increase strictly (t[2] = 1 after t[1] = 1)",
+    ),
     (["--set", "on_bound_violation=ignore"], "on_bound_violation: must be 'record' or 'stop'"),
     (["--set", "horizon"], "--set: must be key=value"),
 ]
@@ -108,8 +131,10 @@ def test_bad_input_exit_2_one_line_nothing_written(tmp_path, capsys, args, messa
 def test_bad_files(tmp_path, capsys):
     bad_urdf = tmp_path / "bad.urdf"
     bad_urdf.write_text("<robot name='x'><link name='B0'>")
-    cases = [(["run", "no-such-scenario"], "scenario: unknown scenario name"),
-             (["run", "saturated-proposed", "--set", f"model.url={bad_urdf}"], "model.url: cannot load the model")]
+    cases = [
+        (["run", "no-such-scenario"], "scenario: unknown scenario name"),
+        (["run", "saturated-proposed", "--set", f"model.url={bad_urdf}"], "model.url: cannot load the model"),
+    ]
     bad_yaml = tmp_path / "broken.yaml"
     bad_yaml.write_text("controller: [unclosed\n")
     cases.append((["run", str(bad_yaml)], "scenario:"))
@@ -140,8 +165,23 @@ def test_bad_input_through_a_real_subprocess(tmp_path):
 
 def test_run_then_sigint_keeps_partial_log(tmp_path):
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "ffsm.diagrams", "run", "healthy-afsmtc", "--out", str(out),
-                             "--horizon", "4", "--no-plots"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "ffsm.diagrams",
+            "run",
+            "healthy-afsmtc",
+            "--out",
+            str(out),
+            "--horizon",
+            "4",
+            "--no-plots",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     # wait for the first progress line (10 % of the horizon), then interrupt
     seen = []
     for line in proc.stderr:
@@ -175,10 +215,12 @@ def test_graph_svg_with_a_stand_in_dot_and_without_dot(tmp_path, capsys, monkeyp
     bindir = tmp_path / "bin"
     bindir.mkdir()
     fake = bindir / "dot"
-    fake.write_text("#!/bin/sh\n"
-                    "echo \"$@\" > \"$(dirname \"$0\")/args\"\n"
-                    "for last; do :; done\n"
-                    "printf '<svg xmlns=\"http://www.w3.org/2000/svg\">stand-in</svg>' > \"$last\"\n")
+    fake.write_text(
+        "#!/bin/sh\n"
+        'echo "$@" > "$(dirname "$0")/args"\n'
+        "for last; do :; done\n"
+        'printf \'<svg xmlns="http://www.w3.org/2000/svg">stand-in</svg>\' > "$last"\n'
+    )
     fake.chmod(0o755)
     monkeypatch.setenv("PATH", f"{bindir}:/usr/bin:/bin")
     assert main(["graph", "saturated-proposed", "--out", str(tmp_path / "g.svg")]) == 0
@@ -200,7 +242,9 @@ def test_committed_diagram_svg_is_the_shipped_diagram():
     """The architecture page's figure (docs/figures/saturated-proposed.svg) is the `ffsm graph
     saturated-proposed` output: every system is in it."""
     from pathlib import Path
+
     from ffsm.diagrams import build_diagram, load_scenario
+
     svg = (Path(__file__).resolve().parents[2] / "docs" / "figures" / "saturated-proposed.svg").read_text()
     diagram, _ = build_diagram(load_scenario("saturated-proposed"))
     for system in diagram.GetSystems():

@@ -3,8 +3,19 @@ synthetic study tables: one test per branch, the outcome and its stated reason."
 
 import pytest
 
-from ffsm.diagrams.paper.limit import (ABSENT, BELOW, FAILS, HOLDS, PRESENT, UNDECIDED, UNRESOLVED, Point,
-                                       decide, read, resolve)
+from ffsm.diagrams.paper.limit import (
+    ABSENT,
+    BELOW,
+    FAILS,
+    HOLDS,
+    PRESENT,
+    UNDECIDED,
+    UNRESOLVED,
+    Point,
+    decide,
+    read,
+    resolve,
+)
 
 MARGINS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 
@@ -21,8 +32,8 @@ def table(excess, tight=None, log=None, complete=None):
 def test_resolve_needs_both_accuracies_and_a_size_beyond_their_difference():
     assert resolve(2e-3, 1.9e-3) == (PRESENT, 1.9e-3, pytest.approx(1e-4))
     assert resolve(-1e-6, -2e-3)[0] == ABSENT
-    assert resolve(2e-3, -1e-6) == (BELOW, 2e-3, pytest.approx(2.001e-3))   # one accuracy only
-    assert resolve(3e-4, 1e-4)[0] == BELOW              # 1e-4 < |3e-4 - 1e-4|: within the error estimate
+    assert resolve(2e-3, -1e-6) == (BELOW, 2e-3, pytest.approx(2.001e-3))  # one accuracy only
+    assert resolve(3e-4, 1e-4)[0] == BELOW  # 1e-4 < |3e-4 - 1e-4|: within the error estimate
     assert resolve(None, 1.0)[0] == UNRESOLVED
 
 
@@ -46,8 +57,10 @@ def test_growing_crossing_does_not_hold():
 
 def test_stalled_early_is_not_decided_and_says_where_it_stalled():
     complete = [(True, True), (True, True), (True, False), (False, False), (False, False), (False, False)]
-    pts = [dc_replace(p, note="stalled at t = 4.37 s" if not all(c) else "")
-           for p, c in zip(table([0.1, 0.1, 2.9, 1.0, 1.0, 1.0], complete=complete), complete)]
+    pts = [
+        dc_replace(p, note="stalled at t = 4.37 s" if not all(c) else "")
+        for p, c in zip(table([0.1, 0.1, 2.9, 1.0, 1.0, 1.0], complete=complete), complete)
+    ]
     v = decide(pts)
     assert v.outcome == UNDECIDED
     assert "only 2 value(s)" in v.reason and "stop completing at 1e-05 (stalled at t = 4.37 s)" in v.reason
@@ -80,7 +93,7 @@ def test_the_inverted_direction_of_claim_c():
 
 def test_log_inside_while_the_steps_cross_counts_as_a_crossing_between_samples():
     steps = [5e-4, 5e-4, 4e-4, 3.2e-4, 3.2e-4, 3.3e-4]
-    log = [(-2e-7, -3e-7)] * 6           # the 1 ms log never outside
+    log = [(-2e-7, -3e-7)] * 6  # the 1 ms log never outside
     v = decide(table(steps, log=log))
     assert v.outcome == FAILS
     assert all(r.state == PRESENT and r.between_samples for r in v.readings)
@@ -112,6 +125,7 @@ def test_never_crossing_holds():
 
 def dc_replace(point, **kw):
     import dataclasses
+
     return dataclasses.replace(point, **kw)
 
 
@@ -133,7 +147,13 @@ def test_shrinking_is_judged_within_the_error_estimates():
     """Absent at the two tightest values; at 1e-4 a size 1.95e-3 (error 1e-4) after 1.9e-3
     (error 1e-4) at 1e-3: larger by 5e-5, within their errors (2e-4), so it shrinks steadily
     (holds in the limit); 2.3e-3 after it is beyond them (not decided)."""
-    v = decide(table([2.0e-3, 2.05e-3, 5e-4, 5e-5, -1e-8, -1e-8], tight=[1.9e-3, 1.95e-3, 4.9e-4, 4.9e-5, -1e-8, -1e-8]))
+    v = decide(
+        table([2.0e-3, 2.05e-3, 5e-4, 5e-5, -1e-8, -1e-8], tight=[1.9e-3, 1.95e-3, 4.9e-4, 4.9e-5, -1e-8, -1e-8])
+    )
     assert v.outcome == HOLDS and v.reason.startswith("it shrinks from 0.0019 at 0.001 to absent from 1e-07")
-    grew = decide(table([2.0e-3, 2.4e-3, 5e-4, 5e-5, -1e-8, -1e-8], tight=[1.9e-3, 2.3e-3, 4.9e-4, 4.9e-5, -1e-8, -1e-8]))
-    assert grew.outcome == UNDECIDED and "but larger at 0.0001 (0.0023) than at the looser 0.001 (0.0019)" in grew.reason
+    grew = decide(
+        table([2.0e-3, 2.4e-3, 5e-4, 5e-5, -1e-8, -1e-8], tight=[1.9e-3, 2.3e-3, 4.9e-4, 4.9e-5, -1e-8, -1e-8])
+    )
+    assert (
+        grew.outcome == UNDECIDED and "but larger at 0.0001 (0.0023) than at the looser 0.001 (0.0019)" in grew.reason
+    )

@@ -7,23 +7,56 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import section4
 from numpy.testing import assert_allclose
 
 from ffsm.diagrams import load_scenario, simulate
 from ffsm.diagrams.metrics import error_indices, settling_times
 
-import section4
-
 # docs/reference/outputs.md, "metrics.json": every key with its shape. "7": a list of 7 numbers.
-PER_JOINT = ["time_outside_per_joint_s", "max_abs_z", "max_excess_rad", "peak_abs_u_c",
-             "peak_abs_u_c_any_step", "peak_abs_u", "saturated_fraction", "IAE", "ITAE", "EC",
-             "IAE_paper", "ITAE_paper", "EC_paper", "IAE_sum1ms", "ITAE_sum1ms", "EC_sum1ms",
-             "settling_time_s", "final_abs_e1"]
-SIMULATOR = ["integrator", "accuracy", "max_step_size", "steps", "step_shrinkages",
-             "derivative_evaluations", "law_evaluations", "law_reused", "smallest_step_s", "largest_step_s"]
-INVARIANTS = ["angular_momentum_drift", "linear_momentum_drift", "momentum_scale",
-              "angular_momentum_drift_rel", "linear_momentum_drift_rel", "com_drift_m",
-              "quaternion_norm_drift", "base_attitude_drift_rad", "base_position_drift_m"]
+PER_JOINT = [
+    "time_outside_per_joint_s",
+    "max_abs_z",
+    "max_excess_rad",
+    "peak_abs_u_c",
+    "peak_abs_u_c_any_step",
+    "peak_abs_u",
+    "saturated_fraction",
+    "IAE",
+    "ITAE",
+    "EC",
+    "IAE_paper",
+    "ITAE_paper",
+    "EC_paper",
+    "IAE_sum1ms",
+    "ITAE_sum1ms",
+    "EC_sum1ms",
+    "settling_time_s",
+    "final_abs_e1",
+]
+SIMULATOR = [
+    "integrator",
+    "accuracy",
+    "max_step_size",
+    "steps",
+    "step_shrinkages",
+    "derivative_evaluations",
+    "law_evaluations",
+    "law_reused",
+    "smallest_step_s",
+    "largest_step_s",
+]
+INVARIANTS = [
+    "angular_momentum_drift",
+    "linear_momentum_drift",
+    "momentum_scale",
+    "angular_momentum_drift_rel",
+    "linear_momentum_drift_rel",
+    "com_drift_m",
+    "quaternion_norm_drift",
+    "base_attitude_drift_rad",
+    "base_position_drift_m",
+]
 
 
 def outside_measure(t, g):
@@ -62,7 +95,7 @@ def test_crossing_metrics_keys_and_shapes(crossing):
         assert isinstance(m[key], list) and len(m[key]) == 7, key
         assert all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in m[key]), key
     assert m["max_abs_z_after_1s"] is None  # no sample after 1 s in a 0.3 s run
-    assert m["u_max"] is None               # healthy actuators
+    assert m["u_max"] is None  # healthy actuators
     for key in ("bound_held", "partial"):
         assert isinstance(m[key], bool), key
     for key in ("first_violation_t", "time_outside_s", "max_abs_z_any_step", "wall_time_s", "realtime_factor"):
@@ -82,7 +115,7 @@ def test_crossing_metrics_against_the_log(crossing):
     e1 = L["x"][:, 7:14] - section4.reference(t)[0]
     rho = section4.rho(t)
     assert_allclose(L["e1"], e1, atol=1e-15)
-    g = np.abs(e1) - rho                    # ≥ 0: on or outside the bound
+    g = np.abs(e1) - rho  # ≥ 0: on or outside the bound
 
     assert m["bound_held"] is False
     per_joint = [outside_measure(t, g[:, i]) for i in range(7)]
@@ -115,6 +148,7 @@ def test_crossing_metrics_against_the_log(crossing):
     # the two differ by O(dt²), a rectangle rule or a missing dt by far more
     def simpson(y):
         return dt / 3 * (y[0] + 4 * y[1:-1:2].sum(axis=0) + 2 * y[2:-1:2].sum(axis=0) + y[-1])
+
     tt = t[:, None]
     assert_allclose(m["IAE"], simpson(np.abs(e1)), rtol=1e-5)
     assert_allclose(m["ITAE"], simpson(tt * np.abs(e1)), rtol=1e-5)
@@ -154,13 +188,13 @@ def test_error_indices_closed_form():
     u = np.outer(np.ones_like(t), b)
     got = error_indices(t, e1, u)
     aa = np.abs(a)
-    iae = aa * (0.1 ** 2 / 2 + 0.2 ** 2 / 2)
-    itae_exact = aa * (0.1 ** 3 / 6 + (0.3 ** 3 / 3 - 0.05 * 0.3 ** 2) - (0.1 ** 3 / 3 - 0.05 * 0.1 ** 2))
+    iae = aa * (0.1**2 / 2 + 0.2**2 / 2)
+    itae_exact = aa * (0.1**3 / 6 + (0.3**3 / 3 - 0.05 * 0.3**2) - (0.1**3 / 3 - 0.05 * 0.1**2))
     itae = itae_exact + aa * float(h * h / 12 * Fraction(1, 10) * 2)
     assert_allclose(got["IAE"], iae, rtol=1e-10, atol=1e-15)
     assert_allclose(got["ITAE"], itae, rtol=1e-10, atol=1e-15)
     assert_allclose(got["EC"], np.abs(b) * 0.3, rtol=1e-12)
-    sum_abs = sum(abs(k - 100) for k in range(301))               # Σ_k |k − 100| = 25150
+    sum_abs = sum(abs(k - 100) for k in range(301))  # Σ_k |k − 100| = 25150
     sum_t_abs = sum(Fraction(k, 1000) * abs(k - 100) for k in range(301))
     assert sum_abs == 25150
     assert_allclose(got["IAE_paper"], aa * float(h * sum_abs / 301), rtol=1e-12)

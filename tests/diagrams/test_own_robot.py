@@ -3,21 +3,18 @@ models, the proposed law by hand for n = 2, one joint, a prismatic joint, actuat
 another order, the per-joint fields (one number, wrong length, missing), the replay of
 several arms against Pinocchio, and sweeps across robots."""
 
-import json
 import math
 import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from test_replay import meshcat_commands, quat_xyzw_to_matrix
 
 from ffsm.diagrams import build_diagram, load_scenario, simulate
 from ffsm.diagrams.cli import main
 from ffsm.systems.params import ParameterError
-
-from test_replay import meshcat_commands, quat_xyzw_to_matrix
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 MODELS = DATA / "models"
@@ -76,9 +73,9 @@ def test_proposed_command_equals_eqs_26_to_30_by_hand_for_two_joints():
     # eq. (13)-(15): the NFTSS, both joints far from 0 (|e1i| > ε0: s_ρ = sig^(p/q)(e1))
     e1, e2 = [x[7] - qd[0], x[8] - qd[1]], [x[15] - dqd[0], x[16] - dqd[1]]
     K1, K2, a = [1.5, 1.5], [1.0, 1.0], 11 / 13
-    r = math.hypot(*e1)                          # 0.0762 < 1: σ1 = 0
-    N = 1 + 2 * 5 / math.pi * math.atan(2 * r ** 3)
-    Nd = 2 * 5 / math.pi * 2 * 3 * r * (e1[0] * e2[0] + e1[1] * e2[1]) / (1 + (2 * r ** 3) ** 2)
+    r = math.hypot(*e1)  # 0.0762 < 1: σ1 = 0
+    N = 1 + 2 * 5 / math.pi * math.atan(2 * r**3)
+    Nd = 2 * 5 / math.pi * 2 * 3 * r * (e1[0] * e2[0] + e1[1] * e2[1]) / (1 + (2 * r**3) ** 2)
     sig = [math.copysign(abs(e) ** a, e) for e in e1]
     sig_dot = [a * abs(e) ** (a - 1) * v for e, v in zip(e1, e2)]
     W = [K1[i] * e1[i] + K2[i] * sig[i] for i in range(2)]
@@ -86,29 +83,53 @@ def test_proposed_command_equals_eqs_26_to_30_by_hand_for_two_joints():
     sv = [e2[i] + N * W[i] for i in range(2)]
     ns = math.hypot(*sv)
     sigma2 = 0.0 if ns < 1 else 9 / 7
-    G = 1 + 0.3 - 0.3 * math.exp(-5 * ns ** 3)
+    G = 1 + 0.3 - 0.3 * math.exp(-5 * ns**3)
     q, v = x[7:9], x[15:17]
     Theta = [1.0, q @ q, (v @ v) ** 2]
-    adapt = sum(c * t for c, t in zip(chat, Theta)) / (2 * 0.4 ** 2)
+    adapt = sum(c * t for c, t in zip(chat, Theta)) / (2 * 0.4**2)
     z = [e1[i] / rho[i] for i in range(2)]
-    acc_eq = [ddqd[i] - N * A[i] - Nd * W[i] for i in range(2)]                        # eq. (24)/(27)
-    acc_r = [G * (0.8 * math.copysign(abs(sv[i]) ** (1 + sigma2), sv[i])
-                  + 0.5 * math.copysign(abs(sv[i]) ** (9 / 13), sv[i]) + 0.5 * sv[i])
-             + 2.0 * z[i] * math.tan(math.pi * z[i] / 2) * sv[i] + adapt * sv[i] for i in range(2)]   # eq. (28)
-    acc_s = [0.1 * Omega[i] + 0.5 * sv[i] for i in range(2)]                             # eq. (29)
-    u = c0 + H0 @ np.array(acc_eq) - H0 @ np.array(acc_r) - H0 @ np.array(acc_s)       # eq. (26)
+    acc_eq = [ddqd[i] - N * A[i] - Nd * W[i] for i in range(2)]  # eq. (24)/(27)
+    acc_r = [
+        G
+        * (
+            0.8 * math.copysign(abs(sv[i]) ** (1 + sigma2), sv[i])
+            + 0.5 * math.copysign(abs(sv[i]) ** (9 / 13), sv[i])
+            + 0.5 * sv[i]
+        )
+        + 2.0 * z[i] * math.tan(math.pi * z[i] / 2) * sv[i]
+        + adapt * sv[i]
+        for i in range(2)
+    ]  # eq. (28)
+    acc_s = [0.1 * Omega[i] + 0.5 * sv[i] for i in range(2)]  # eq. (29)
+    u = c0 + H0 @ np.array(acc_eq) - H0 @ np.array(acc_r) - H0 @ np.array(acc_s)  # eq. (26)
     assert_allclose(got, u, rtol=1e-12, atol=1e-12)
     assert abs(got).max() > 0.1
 
 
-@pytest.mark.parametrize("model, q0, traj", [
-    ("one_joint.urdf", [0.05], {"trajectory.offset": [0.3], "trajectory.amplitude": [[-0.2, 0.0, 0.0]]}),
-    ("prismatic.urdf", [0.2, 0.02], {"trajectory.offset": [0.3, 0.1], "trajectory.amplitude": [[-0.1, 0, 0], [-0.05, 0, 0]]}),
-])
+@pytest.mark.parametrize(
+    "model, q0, traj",
+    [
+        ("one_joint.urdf", [0.05], {"trajectory.offset": [0.3], "trajectory.amplitude": [[-0.2, 0.0, 0.0]]}),
+        (
+            "prismatic.urdf",
+            [0.2, 0.02],
+            {"trajectory.offset": [0.3, 0.1], "trajectory.amplitude": [[-0.1, 0, 0], [-0.05, 0, 0]]},
+        ),
+    ],
+)
 def test_one_joint_and_a_prismatic_joint_build_run_and_replay(model, q0, traj, tmp_path):
-    s = load_scenario("healthy-proposed", {"model.url": str(MODELS / model), "horizon": 0.3, "initial.q": q0,
-                                           "controller.proposed.K1": 1.5, "controller.proposed.K2": 1.0,
-                                           "controller.proposed.Gamma4": 2.0, **traj})
+    s = load_scenario(
+        "healthy-proposed",
+        {
+            "model.url": str(MODELS / model),
+            "horizon": 0.3,
+            "initial.q": q0,
+            "controller.proposed.K1": 1.5,
+            "controller.proposed.K2": 1.0,
+            "controller.proposed.Gamma4": 2.0,
+            **traj,
+        },
+    )
     r = simulate(s, tmp_path / "run", plots=True, replay=True)
     n = len(q0)
     assert r.ok and r.logs["x"].shape == (301, 13 + 2 * n) and r.metrics["bound_held"]
@@ -128,12 +149,19 @@ def test_commands_reach_the_right_joints_when_actuators_are_declared_in_another_
     the joints-to-actuators gain) gives the joint accelerations Pinocchio gives for those
     torques applied to the joints of the same names."""
     import pinocchio as pin
+
     monkeypatch.syspath_prepend(str(DATA))
     tau = [1.0, -2.0, 0.5]
-    s = load_scenario("healthy-proposed", {"model.url": str(MODELS / "reordered_actuators.urdf"),
-                                           "controller.kind": "user_controller:ConstantTorque",
-                                           "controller.params": {"tau": tau},
-                                           "trajectory.offset": 0.0, "trajectory.amplitude": [[0.0, 0.0, 0.0]]})
+    s = load_scenario(
+        "healthy-proposed",
+        {
+            "model.url": str(MODELS / "reordered_actuators.urdf"),
+            "controller.kind": "user_controller:ConstantTorque",
+            "controller.params": {"tau": tau},
+            "trajectory.offset": 0.0,
+            "trajectory.amplitude": [[0.0, 0.0, 0.0]],
+        },
+    )
     diagram, h = build_diagram(s)
     assert any(sys_.get_name() == "joints_to_actuators" for sys_ in diagram.GetSystems())
     ctx = diagram.CreateDefaultContext()
@@ -141,8 +169,8 @@ def test_commands_reach_the_right_joints_when_actuators_are_declared_in_another_
     x = np.zeros(19)
     x[0], x[7:10] = 1.0, [0.3, -0.5, 0.8]
     h.plant.SetPositionsAndVelocities(plant_ctx, x)
-    derivatives = h.plant.EvalTimeDerivatives(plant_ctx).CopyToVector()   # its input through the diagram
-    vdot = derivatives[10:]                                  # [q̇ (10), v̇ (9)]: v̇ = [base (6), joints]
+    derivatives = h.plant.EvalTimeDerivatives(plant_ctx).CopyToVector()  # its input through the diagram
+    vdot = derivatives[10:]  # [q̇ (10), v̇ (9)]: v̇ = [base (6), joints]
     model = pin.buildModelFromUrdf(str(MODELS / "reordered_actuators.urdf"), pin.JointModelFreeFlyer())
     model.gravity.linear = np.zeros(3)
     data = model.createData()
@@ -166,7 +194,9 @@ def test_one_number_stands_for_every_joint():
     b = planar({"controller.proposed.K1": [1.5, 1.5], "actuators.u_max": [80.0, 80.0], "bound.rho0": [0.2, 0.2]})
     assert a.controller.proposed.K1 == [1.5, 1.5] and a.actuators.u_max == [80.0, 80.0]
     assert a.bound.rho0 == [0.2, 0.2] and a.to_yaml() == b.to_yaml()
-    c = planar({"disturbance.enabled": True, "disturbance.amplitude": [0.1, 0.01], "disturbance.frequency": [1.0, 20.0]})
+    c = planar(
+        {"disturbance.enabled": True, "disturbance.amplitude": [0.1, 0.01], "disturbance.frequency": [1.0, 20.0]}
+    )
     assert c.disturbance.amplitude == [[0.1, 0.01], [0.1, 0.01]]
 
 
@@ -180,22 +210,29 @@ def test_defaults_for_a_model_of_another_number_of_joints():
     assert r.ok and np.all(r.logs["d"] == 0.0)
 
 
-@pytest.mark.parametrize("overrides, field, message", [
-    ({"controller.proposed.K1": [1.0, 1.0, 1.0]}, "controller.proposed.K1", "must be a list of 2 numbers"),
-    ({"initial.q": [0.4, 1.0, 0.0]}, "initial.q", "must be a list of 2 numbers"),
-    ({"actuators.u_max": [1, 2, 3]}, "actuators.u_max", "must be a list of 2 numbers"),
-    ({"trajectory.amplitude": [[0.1, 0, 0]] * 3}, "trajectory.amplitude", "must be a 2x3"),
-    ({"bound.rho0": [0.1, 0.1, 0.1]}, "bound.rho0", "must be a list of 2 numbers"),
-])
+@pytest.mark.parametrize(
+    "overrides, field, message",
+    [
+        ({"controller.proposed.K1": [1.0, 1.0, 1.0]}, "controller.proposed.K1", "must be a list of 2 numbers"),
+        ({"initial.q": [0.4, 1.0, 0.0]}, "initial.q", "must be a list of 2 numbers"),
+        ({"actuators.u_max": [1, 2, 3]}, "actuators.u_max", "must be a list of 2 numbers"),
+        ({"trajectory.amplitude": [[0.1, 0, 0]] * 3}, "trajectory.amplitude", "must be a 2x3"),
+        ({"bound.rho0": [0.1, 0.1, 0.1]}, "bound.rho0", "must be a list of 2 numbers"),
+    ],
+)
 def test_a_per_joint_field_of_the_wrong_length_is_bad_input(overrides, field, message):
     with pytest.raises(ParameterError, match=f"^{field}: {message}"):
         planar(overrides)
 
 
-@pytest.mark.parametrize("missing, field", [
-    ("trajectory.offset", "trajectory.offset"), ("controller.proposed.K1", "controller.proposed.K1"),
-    ("controller.proposed.Gamma4", "controller.proposed.Gamma4"),
-])
+@pytest.mark.parametrize(
+    "missing, field",
+    [
+        ("trajectory.offset", "trajectory.offset"),
+        ("controller.proposed.K1", "controller.proposed.K1"),
+        ("controller.proposed.Gamma4", "controller.proposed.Gamma4"),
+    ],
+)
 def test_a_missing_per_joint_field_is_exit_2_naming_it(missing, field, tmp_path, capsys):
     raw = (Path(__file__).resolve().parents[2] / "diagrams" / "scenarios" / "planar-proposed.yaml").read_text()
     key = missing.rsplit(".", 1)[1]
@@ -204,9 +241,11 @@ def test_a_missing_per_joint_field_is_exit_2_naming_it(missing, field, tmp_path,
     assert main(["run", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     head, *snippet = err.splitlines()
-    assert head.startswith(f"ffsm: error: {field}: must be given: the model package://ffsm_models/planar_two_link.urdf "
-                           "(2 joints) is not the paper's arm")
-    assert len(snippet) == len(field.split(".")) + 1   # the blocks, a comment, the field
+    assert head.startswith(
+        f"ffsm: error: {field}: must be given: the model package://ffsm_models/planar_two_link.urdf "
+        "(2 joints) is not the paper's arm"
+    )
+    assert len(snippet) == len(field.split(".")) + 1  # the blocks, a comment, the field
     assert snippet[-1].strip().startswith(f"{key}: [") and "Traceback" not in err
     assert not (tmp_path / "out").exists()
     # the baselines' gains likewise, for the kind that runs, both at once
@@ -221,21 +260,24 @@ def test_enabling_the_disturbance_without_amplitudes_is_bad_input():
 
 def test_dual_arm_replay_poses_equal_pinocchios_forward_kinematics(tmp_path):
     import pinocchio as pin
+
     r = simulate(dual(name="dual-arm-one-still"), tmp_path / "run", plots=False, replay=True)
     assert r.ok
     html = (tmp_path / "run" / "replay.html").read_text()
     cmds = meshcat_commands(html)
     objects = {c["path"] for c in cmds if c.get("type") == "set_object"}
-    assert {"/ffsm/end_effector_path", "/ffsm/end_effector_path_2"} <= objects   # one path per arm
+    assert {"/ffsm/end_effector_path", "/ffsm/end_effector_path_2"} <= objects  # one path per arm
     (anim,) = [c for c in cmds if c.get("type") == "set_animation"]
-    tracks = {a["path"].rsplit("/", 1)[-1]: {t["name"]: t["keys"] for t in a["clip"]["tracks"]}
-              for a in anim["animations"]}
-    model = pin.buildModelFromUrdf(str(Path(__file__).resolve().parents[2] / "models" / "dual_arm.urdf"),
-                                   pin.JointModelFreeFlyer())
+    tracks = {
+        a["path"].rsplit("/", 1)[-1]: {t["name"]: t["keys"] for t in a["clip"]["tracks"]} for a in anim["animations"]
+    }
+    model = pin.buildModelFromUrdf(
+        str(Path(__file__).resolve().parents[2] / "models" / "dual_arm.urdf"), pin.JointModelFreeFlyer()
+    )
     data = model.createData()
     robot = r.scenario.robot()
     L = np.load(tmp_path / "run" / "log.npz")
-    for frame in (3, 6):      # t = 0.1 s and 0.2 s at 30 fps
+    for frame in (3, 6):  # t = 0.1 s and 0.2 s at 30 fps
         x = L["x"][int(np.argmin(np.abs(L["t"] - frame / 30)))]
         q = np.zeros(model.nq)
         q[:3], q[3:6], q[6] = x[4:7], x[1:4], x[0]
@@ -262,22 +304,40 @@ def test_the_base_reaction_reaches_the_resting_arm():
 def test_a_sweep_across_robots_and_offsets_of_each_fields_length(dask_client, tmp_path):
     from ffsm.diagrams.sweeps.spec import expand, spec_from_dict
     from ffsm.diagrams.sweeps.sweep import sweep
-    spec = {"overrides": {"horizon": 0.05},
-            "variants": {"paper": {"scenario": "healthy-afsmtc"}, "planar": {"scenario": "planar-proposed"}},
-            "random": {"n": 2, "seed": 3, "fields": {"initial.base_velocity": {"offset": {"normal": {"std": 1e-3}}},
-                                                      "initial.q": {"offset": {"normal": {"std": 1e-3}}}}}}
+
+    spec = {
+        "overrides": {"horizon": 0.05},
+        "variants": {"paper": {"scenario": "healthy-afsmtc"}, "planar": {"scenario": "planar-proposed"}},
+        "random": {
+            "n": 2,
+            "seed": 3,
+            "fields": {
+                "initial.base_velocity": {"offset": {"normal": {"std": 1e-3}}},
+                "initial.q": {"offset": {"normal": {"std": 1e-3}}},
+            },
+        },
+    }
     cases = expand(spec_from_dict(spec))
     lengths = {c.variant: len(c.varied["initial.q.offset"]) for c in cases}
-    assert lengths == {"paper": 7, "planar": 2} and all(len(c.varied["initial.base_velocity.offset"]) == 6 for c in cases)
+    assert lengths == {"paper": 7, "planar": 2} and all(
+        len(c.varied["initial.base_velocity.offset"]) == 6 for c in cases
+    )
     df = sweep(spec, tmp_path / "sw", client=dask_client, plots=False)
     assert set(df["status"]) == {"ok"} and df["IAE_j7"].notna().sum() == 2 and df["IAE_j3"].isna().sum() == 2
     with pytest.raises(ParameterError, match="^random.fields.model.nominal_mass_scale: offset draws one number"):
-        expand(spec_from_dict({"scenario": "planar-proposed", "random": {
-            "n": 1, "fields": {"model.nominal_mass_scale": {"offset": {"uniform": [0, 0.1]}}}}}))
+        expand(
+            spec_from_dict(
+                {
+                    "scenario": "planar-proposed",
+                    "random": {"n": 1, "fields": {"model.nominal_mass_scale": {"offset": {"uniform": [0, 0.1]}}}},
+                }
+            )
+        )
 
 
 def test_a_case_id_hashes_the_model_files_bytes(tmp_path):
     from ffsm.diagrams.sweeps.spec import case_id
+
     copy = tmp_path / "planar.urdf"
     shutil.copy(Path(__file__).resolve().parents[2] / "models" / "planar_two_link.urdf", copy)
     a = case_id(planar({"model.url": str(copy)}))

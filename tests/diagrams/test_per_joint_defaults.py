@@ -11,7 +11,7 @@ from ffsm.diagrams.sweeps.spec import case_id
 from ffsm.systems.params import ParameterError
 
 MODELS = Path(__file__).resolve().parent.parent / "data" / "models"
-EIGHT = MODELS / "eight_joints.urdf"   # two 4-joint arms on one base: n = 8
+EIGHT = MODELS / "eight_joints.urdf"  # two 4-joint arms on one base: n = 8
 
 
 def eight_joint_scenario(tmp_path, gains="{K1: 1.5, K2: 1.0, Gamma4: 2.0}"):
@@ -58,6 +58,13 @@ def test_a_one_number_list_is_n_entries_when_loaded_and_in_the_case_id():
 def test_a_waypoint_of_one_number_is_n_entries_when_loaded():
     """planar-proposed (n = 2) with waypoints: a position of one number stands for both
     joints (the ``columns`` form), a list of two is kept."""
-    s = load_scenario("planar-proposed", {"trajectory.kind": "waypoints", "trajectory.times": "[0.0, 1.0]",
-                                          "trajectory.positions": "[0.4, [0.6, 0.9]]", "initial.q": "[0.4, 0.4]"})
+    s = load_scenario(
+        "planar-proposed",
+        {
+            "trajectory.kind": "waypoints",
+            "trajectory.times": "[0.0, 1.0]",
+            "trajectory.positions": "[0.4, [0.6, 0.9]]",
+            "initial.q": "[0.4, 0.4]",
+        },
+    )
     assert s.trajectory.positions == [[0.4, 0.4], [0.6, 0.9]]

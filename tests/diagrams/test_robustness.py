@@ -41,13 +41,16 @@ def test_fault_keeps_partial_log(tmp_path, monkeypatch, capsys, kind, cause):
     assert "simulation failed at t =" in err and cause in err
     m = json.loads((out / "metrics.json").read_text())
     assert m["partial"] is True and cause in m["failure"]["cause"]
-    if kind == "raise":   # raised in a system's Python: the line, and the traceback kept
-        line = next(i for i, text in enumerate(open(__file__).read().splitlines(), 1)
-                    if 'raise RuntimeError("injected integrator fault")' in text)
+    if kind == "raise":  # raised in a system's Python: the line, and the traceback kept
+        line = next(
+            i
+            for i, text in enumerate(open(__file__).read().splitlines(), 1)
+            if 'raise RuntimeError("injected integrator fault")' in text
+        )
         assert m["failure"]["where"] == f"{__file__}:{line} in faulty"
         assert f"(at test_robustness.py:{line} in faulty)" in err
         assert m["failure"]["traceback"].rstrip().endswith("RuntimeError: injected integrator fault")
-    else:                 # caught by the monitor at an accepted step: no Python frame to show
+    else:  # caught by the monitor at an accepted step: no Python frame to show
         assert "where" not in m["failure"]
     log = np.load(out / "log.npz")
     assert 0.02 < log["t"][-1] < 1.0
@@ -69,6 +72,7 @@ def test_stop_on_bound_violation(tmp_path):
     the crossing (t ≈ 0.018 s), and the state it stopped in is outside ρ(t) recomputed by
     hand from the tightened formula."""
     from section4 import reference
+
     common = {"horizon": 0.03, "on_bound_violation": "stop"}
     paper = simulate(load_scenario("healthy-proposed", common), handle_sigint=False)
     assert paper.ok and paper.metrics["bound_held"] is True and paper.metrics["t_end_s"] == pytest.approx(0.03)
@@ -195,11 +199,12 @@ def test_saturated_proposed_runs_past_the_old_stall():
     margin 1e-6 the stall guard ends it at t = 4.368 s (the barrier-margin study)."""
     import json
     from pathlib import Path
+
     from ffsm.diagrams import load_scenario, simulate
+
     data = json.loads((Path(__file__).parent.parent / "data" / "saturated-proposed-t4.3.json").read_text())
     over = {k: json.dumps(v) if isinstance(v, list) else v for k, v in data["overrides"].items()}
-    r = simulate(load_scenario("saturated-proposed", {**over, "horizon": 4.55}), None, plots=False,
-                 handle_sigint=False)
+    r = simulate(load_scenario("saturated-proposed", {**over, "horizon": 4.55}), None, plots=False, handle_sigint=False)
     assert r.ok, r.failure
     assert r.logs["t"][0] == 4.3 and r.logs["t"][-1] == 4.55
     assert r.scenario.controller.proposed.barrier_margin == 1e-4

@@ -26,8 +26,12 @@ FIRST_WINDOW_STEPS = N - 1 if COUNTS_INITIALIZE_CALL else N  # integrator steps 
 
 
 def fixed_steps(**overrides):
-    return {"horizon": HORIZON, "simulator_config.use_error_control": False,
-            "simulator_config.max_step_size": DT, **overrides}
+    return {
+        "horizon": HORIZON,
+        "simulator_config.use_error_control": False,
+        "simulator_config.max_step_size": DT,
+        **overrides,
+    }
 
 
 def test_fixed_step_baseline_steps_on_the_log_grid():
@@ -39,8 +43,9 @@ def test_fixed_step_baseline_steps_on_the_log_grid():
 
 def test_min_advance_just_below_the_window_advance_completes():
     advance = FIRST_WINDOW_STEPS * DT  # the smallest window advance of the run (later ones: N ms)
-    s = load_scenario("saturated-ftsmc", fixed_steps(**{"stall_guard.steps": N,
-                                                       "stall_guard.min_advance_s": advance * (1 - 1e-6)}))
+    s = load_scenario(
+        "saturated-ftsmc", fixed_steps(**{"stall_guard.steps": N, "stall_guard.min_advance_s": advance * (1 - 1e-6)})
+    )
     r = simulate(s, handle_sigint=False)
     assert r.ok, r.failure
     assert r.metrics["t_end_s"] == pytest.approx(HORIZON) and r.metrics["simulator"]["steps"] == 50
@@ -49,9 +54,25 @@ def test_min_advance_just_below_the_window_advance_completes():
 def test_min_advance_just_above_stops_at_the_window_end_exit_3(tmp_path, capsys):
     advance = FIRST_WINDOW_STEPS * DT
     out = tmp_path / "stall"
-    code = main(["run", "saturated-ftsmc", "--out", str(out), "--no-plots", "--horizon", str(HORIZON),
-                 "--set", "simulator_config.use_error_control=false", "--set", f"simulator_config.max_step_size={DT}",
-                 "--set", f"stall_guard.steps={N}", "--set", f"stall_guard.min_advance_s={advance * (1 + 1e-6)!r}"])
+    code = main(
+        [
+            "run",
+            "saturated-ftsmc",
+            "--out",
+            str(out),
+            "--no-plots",
+            "--horizon",
+            str(HORIZON),
+            "--set",
+            "simulator_config.use_error_control=false",
+            "--set",
+            f"simulator_config.max_step_size={DT}",
+            "--set",
+            f"stall_guard.steps={N}",
+            "--set",
+            f"stall_guard.min_advance_s={advance * (1 + 1e-6)!r}",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 3
     assert f"simulation failed at t = {advance:.6g} s" in err and "stalled" in err
@@ -66,13 +87,15 @@ def test_min_advance_just_above_stops_at_the_window_end_exit_3(tmp_path, capsys)
 def test_steps_zero_disables_the_guard():
     """min_advance 10 s cannot be met by any window: with steps 0 the run still completes,
     with steps N it stops at the end of the first window."""
-    off = simulate(load_scenario("saturated-ftsmc", fixed_steps(**{"stall_guard.steps": 0,
-                                                                   "stall_guard.min_advance_s": 10.0})),
-                   handle_sigint=False)
+    off = simulate(
+        load_scenario("saturated-ftsmc", fixed_steps(**{"stall_guard.steps": 0, "stall_guard.min_advance_s": 10.0})),
+        handle_sigint=False,
+    )
     assert off.ok and off.metrics["t_end_s"] == pytest.approx(HORIZON)
-    on = simulate(load_scenario("saturated-ftsmc", fixed_steps(**{"stall_guard.steps": N,
-                                                                  "stall_guard.min_advance_s": 10.0})),
-                  handle_sigint=False)
+    on = simulate(
+        load_scenario("saturated-ftsmc", fixed_steps(**{"stall_guard.steps": N, "stall_guard.min_advance_s": 10.0})),
+        handle_sigint=False,
+    )
     assert not on.ok and on.failure["t"] == pytest.approx(FIRST_WINDOW_STEPS * DT, abs=1e-12)
 
 
@@ -80,8 +103,9 @@ def test_every_window_of_n_integrator_steps_is_measured():
     """Documented: N steps advancing less than min_advance_s. Every 1 ms step advances 1 ms,
     so steps 1 / min_advance 0.5 ms must complete, and steps N / min just below N ms too."""
     for steps, min_advance in ((1, 0.5 * DT), (N, N * DT * (1 - 1e-6))):
-        s = load_scenario("saturated-ftsmc", fixed_steps(**{"stall_guard.steps": steps,
-                                                           "stall_guard.min_advance_s": min_advance}))
+        s = load_scenario(
+            "saturated-ftsmc", fixed_steps(**{"stall_guard.steps": steps, "stall_guard.min_advance_s": min_advance})
+        )
         r = simulate(s, handle_sigint=False)
         assert r.ok, (steps, r.failure)
 
@@ -103,8 +127,10 @@ def test_window_restarts_at_each_window_end(monkeypatch):
 
     monkeypatch.setattr(sim_mod._Watch, "__call__", observe)
     steps, min_advance = 100, 1e-3
-    s = load_scenario("healthy-proposed", {"horizon": 0.03, "bound.l0": 20.0, "stall_guard.steps": steps,
-                                           "stall_guard.min_advance_s": min_advance})
+    s = load_scenario(
+        "healthy-proposed",
+        {"horizon": 0.03, "bound.l0": 20.0, "stall_guard.steps": steps, "stall_guard.min_advance_s": min_advance},
+    )
     r = simulate(s, handle_sigint=False)
     assert not r.ok and "stalled" in r.failure["cause"]
     calls = np.array(times)  # calls[0] is the Initialize() call at t = 0
@@ -113,9 +139,9 @@ def test_window_restarts_at_each_window_end(monkeypatch):
     advances = np.diff(np.r_[0.0, ends])
     k = int(np.argmax(advances < min_advance))
     assert advances[k] < min_advance and k >= 1  # a later window, not the first
-    assert np.all(ends > min_advance)            # a window that never restarts would not fire
+    assert np.all(ends > min_advance)  # a window that never restarts would not fire
     assert r.failure["t"] == ends[k]
-    assert r.failure["t"] == calls[-1]           # the run ended there
+    assert r.failure["t"] == calls[-1]  # the run ended there
     reported = float(re.search(r"advanced only ([0-9.e+-]+) s", r.failure["cause"]).group(1))
     assert reported == pytest.approx(advances[k], rel=5e-3)
     assert 0.01 < r.failure["t"] < 0.025

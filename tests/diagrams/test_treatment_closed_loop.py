@@ -15,8 +15,9 @@ STATE = json.loads((Path(__file__).parent.parent / "data" / "healthy-proposed-t2
 
 
 def run(margin):
-    scenario = load_scenario("healthy-proposed", {**STATE, "horizon": 2.4,
-                                                  "controller.proposed.barrier_margin": margin})
+    scenario = load_scenario(
+        "healthy-proposed", {**STATE, "horizon": 2.4, "controller.proposed.barrier_margin": margin}
+    )
     assert scenario.simulator_config.accuracy == 1e-6
     return simulate(scenario, None, plots=False, handle_sigint=False).metrics
 
@@ -27,7 +28,7 @@ def test_the_first_crossing_follows_the_margin():
     assert loose["first_excursion_start_t"] == pytest.approx(2.29596, abs=5e-5)
     assert loose["first_excursion_end_t"] > loose["first_excursion_start_t"]
     over = loose["first_excursion_max_abs_z"] - 1.0
-    assert 1e-4 < over < 20e-4                    # a few times the margin (measured 6.8e-4)
+    assert 1e-4 < over < 20e-4  # a few times the margin (measured 6.8e-4)
     assert loose["max_abs_z_after_first_excursion"] < 1.0
     assert tight["bound_held"] is True and tight["excursions_any_step"] == 0
     assert tight["first_excursion_start_t"] is None and tight["first_excursion_max_abs_z"] is None

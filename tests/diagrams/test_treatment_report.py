@@ -15,14 +15,38 @@ from ffsm.diagrams.paper.treatment import ACCURACY_KEY
 MARGINS = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]
 
 
-def _row(variant, margin, accuracy, z, *, status="ok", peak=10.0, start=None, first=None, before=0.99, after=None,
-         cause=None, t_fail=None):
+def _row(
+    variant,
+    margin,
+    accuracy,
+    z,
+    *,
+    status="ok",
+    peak=10.0,
+    start=None,
+    first=None,
+    before=0.99,
+    after=None,
+    cause=None,
+    t_fail=None,
+):
     """A summary row; ``start``/``first``: the first excursion's start and largest |z|."""
-    r = {"variant": variant, TREATMENT_KEY: margin, ACCURACY_KEY: accuracy, "status": status, "cause": cause,
-         "t_fail": t_fail, "max_abs_z_any_step": z, "max_abs_z_max": min(z, 0.9999), "bound_held": z < 1.0,
-         "first_excursion_start_t": start, "first_excursion_max_abs_z": first,
-         "max_abs_z_before_first_excursion": before if start is not None else z,
-         "max_abs_z_after_first_excursion": after, "t_end_s": 10.0 if status == "ok" else t_fail}
+    r = {
+        "variant": variant,
+        TREATMENT_KEY: margin,
+        ACCURACY_KEY: accuracy,
+        "status": status,
+        "cause": cause,
+        "t_fail": t_fail,
+        "max_abs_z_any_step": z,
+        "max_abs_z_max": min(z, 0.9999),
+        "bound_held": z < 1.0,
+        "first_excursion_start_t": start,
+        "first_excursion_max_abs_z": first,
+        "max_abs_z_before_first_excursion": before if start is not None else z,
+        "max_abs_z_after_first_excursion": after,
+        "t_end_s": 10.0 if status == "ok" else t_fail,
+    }
     for i in range(7):
         r[f"peak_abs_u_c_any_step_j{i + 1}"] = peak
         r[f"peak_abs_u_c_j{i + 1}"] = 1.0
@@ -37,18 +61,38 @@ def synthetic_study(folder):
         for acc in (1e-6, 1e-7):
             # healthy: a crossing at t = 2.296 s of a few times the margin, gone below 1e-6 (the clamp's)
             z = 1.0 + 7 * m if m >= 1e-5 else 0.99999998
-            rows.append(_row("healthy-proposed", m, acc, z, start=2.296 if z > 1 else None, first=z if z > 1 else None,
-                             after=0.9999 if z > 1 else None))
+            rows.append(
+                _row(
+                    "healthy-proposed",
+                    m,
+                    acc,
+                    z,
+                    start=2.296 if z > 1 else None,
+                    first=z if z > 1 else None,
+                    after=0.9999 if z > 1 else None,
+                )
+            )
             # saturated: the same first crossing, then crossings that grow as the margin tightens (from 1e-6
             # the first excursion is one of those, at 3.2 s); the commands grow too
             later = 1.1 + 3.0 * (1e-3 / m) ** 0.1
             clamp = m >= 1e-5
-            rows.append(_row("saturated-proposed", m, acc, later, peak=10.0 / m ** 0.5, start=2.296 if clamp else 3.2,
-                             first=1.0 + 7 * m if clamp else later, before=0.999 if clamp else 0.99999998,
-                             after=later if clamp else 0.9))
+            rows.append(
+                _row(
+                    "saturated-proposed",
+                    m,
+                    acc,
+                    later,
+                    peak=10.0 / m**0.5,
+                    start=2.296 if clamp else 3.2,
+                    first=1.0 + 7 * m if clamp else later,
+                    before=0.999 if clamp else 0.99999998,
+                    after=later if clamp else 0.9,
+                )
+            )
             # without the compensator: the crossing stays, of the same size
-            rows.append(_row("saturated-no-compensator", m, acc, 2.0 + (1e-9 if acc < 1e-6 else 0.0), start=2.295,
-                             first=2.0))
+            rows.append(
+                _row("saturated-no-compensator", m, acc, 2.0 + (1e-9 if acc < 1e-6 else 0.0), start=2.295, first=2.0)
+            )
     df = pd.DataFrame(rows)
     # without the compensator the run stalls from the second margin on: (c) is not decided
     bad = (df["variant"] == "saturated-no-compensator") & (df[TREATMENT_KEY] <= 1e-4)
@@ -67,13 +111,28 @@ def _row_of(md, start):
 
 def test_reproduce_with_a_study_renders_every_outcome_in_its_row(tmp_path, capsys):
     from ffsm.diagrams.cli import main
+
     synthetic_study(tmp_path / "study")
     out = tmp_path / "rep"
-    code = main(["reproduce", "--out", str(out), "--jobs", "0", "--horizon", "0.05", "--only", "healthy-proposed",
-                 "--no-run-plots", "--study", str(tmp_path / "study")])
+    code = main(
+        [
+            "reproduce",
+            "--out",
+            str(out),
+            "--jobs",
+            "0",
+            "--horizon",
+            "0.05",
+            "--only",
+            "healthy-proposed",
+            "--no-run-plots",
+            "--study",
+            str(tmp_path / "study"),
+        ]
+    )
     assert code == 0, capsys.readouterr()
     md = (out / "report.md").read_text()
-    assert broken_tables(md) == []       # the per-margin tables included
+    assert broken_tables(md) == []  # the per-margin tables included
     limit = md.split("## Claims in the limit of the barrier treatment")[1]
     healthy = _row_of(limit, "| (a) proposed keeps \\|e1i\\| < ρi, healthy | healthy-proposed |")
     assert healthy[2] == "**holds in the limit**" and "absent from 1e-06" in healthy[3]
@@ -97,8 +156,10 @@ def test_reproduce_with_a_study_renders_every_outcome_in_its_row(tmp_path, capsy
     assert _row_of(per_margin, "| (c) without the compensator")[1] == "holds"
     # the claims of Section 4 at the reproduction's own treatment: 0.05 s, before any crossing
     claims = md.split("## Claims of Section 4")[1].split("## ")[0]
-    assert _row_of(claims, "| (a) proposed: |e1i| < ρi(t) at all times, healthy".replace("|e1i|", "\\|e1i\\|"))[1] \
+    assert (
+        _row_of(claims, "| (a) proposed: |e1i| < ρi(t) at all times, healthy".replace("|e1i|", "\\|e1i\\|"))[1]
         == "**holds**"
+    )
     assert "at barrier_margin 0.0001" in md
     # Tables 4-6 across the margins: IAE = 40 + 1e3 m moves by (41 - 40.0001)/40.0001 = 2.5 %
     assert "IAE by at most 2.5 %" in limit and "EC by at most 0 %" in limit
@@ -107,6 +168,7 @@ def test_reproduce_with_a_study_renders_every_outcome_in_its_row(tmp_path, capsy
 
 def test_a_study_without_an_accuracy_axis_decides_nothing_and_says_why(tmp_path):
     from ffsm.diagrams.paper.treatment import limit_claims
+
     df = synthetic_study(tmp_path / "s")
     one = df[np.isclose(df[ACCURACY_KEY], 1e-6)].drop(columns=[ACCURACY_KEY])
     for d in limit_claims(one):
@@ -119,16 +181,34 @@ def test_claim_c_is_the_event_in_its_rows_of_the_claims_tables(tmp_path):
     to absent makes it fail, in the main claims table's cell and in the limit table's row."""
     from ffsm.diagrams.paper.claims import claims
     from ffsm.diagrams.paper.writer import limit_column, treatment_section
+
     claim_c = next(c for c, _, _ in claims({}) if c.startswith("(c)"))
 
     def study(z_of_margin):
-        return pd.DataFrame([_row("saturated-no-compensator", m, acc, z_of_margin(m) + (1e-9 if acc < 1e-6 else 0.0),
-                                  start=2.295 if z_of_margin(m) > 1 else None, first=z_of_margin(m))
-                             for m in MARGINS for acc in (1e-6, 1e-7)])
-    for z, word in ((lambda m: 2.0, "**holds in the limit**"),
-                    (lambda m: 1.0 + 7 * m if m >= 1e-5 else 0.9, "**does not hold**")):
+        return pd.DataFrame(
+            [
+                _row(
+                    "saturated-no-compensator",
+                    m,
+                    acc,
+                    z_of_margin(m) + (1e-9 if acc < 1e-6 else 0.0),
+                    start=2.295 if z_of_margin(m) > 1 else None,
+                    first=z_of_margin(m),
+                )
+                for m in MARGINS
+                for acc in (1e-6, 1e-7)
+            ]
+        )
+
+    for z, word in (
+        (lambda m: 2.0, "**holds in the limit**"),
+        (lambda m: 1.0 + 7 * m if m >= 1e-5 else 0.9, "**does not hold**"),
+    ):
         df = study(z)
         assert limit_column(df)(claim_c) == word
-        rows = [ln for ln in treatment_section(df, {}) if ln.startswith("| (c) without the compensator the bound is "
-                                                                        "crossed | saturated-no-compensator |")]
+        rows = [
+            ln
+            for ln in treatment_section(df, {})
+            if ln.startswith("| (c) without the compensator the bound is crossed | saturated-no-compensator |")
+        ]
         assert len(rows) == 1 and rows[0].split(" | ")[2] == word

@@ -16,18 +16,24 @@ import math
 
 import numpy as np
 import pytest
+import section4
 from numpy.testing import assert_allclose
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
-import section4
 from ffsm.diagrams import build_diagram, load_scenario, simulate
 from ffsm.diagrams.build import collect_logs
 from ffsm.models import ReducedDynamics, initial_state, make_nominal_plant, make_plant
 from ffsm.systems.baselines import ANFTSMCController, FTSMCController
 from ffsm.systems.ppc_controller import FixedTimePPCController
 
-SHIPPED = ["healthy-proposed", "healthy-afsmtc", "saturated-proposed", "saturated-no-compensator",
-           "saturated-ftsmc", "saturated-anftsmc"]
+SHIPPED = [
+    "healthy-proposed",
+    "healthy-afsmtc",
+    "saturated-proposed",
+    "saturated-no-compensator",
+    "saturated-ftsmc",
+    "saturated-anftsmc",
+]
 
 
 def sig(x, p):
@@ -55,7 +61,7 @@ def test_plant_actuation_is_saturated_command_plus_disturbance():
         d = section4.disturbance(tk)
         act = h.plant.get_actuation_input_port().Eval(plant_ctx)
         assert_allclose(act, u + d, rtol=0, atol=1e-12)
-        logs = collect_logs(h, root)   # u_c comes through the controller's stacked log port
+        logs = collect_logs(h, root)  # u_c comes through the controller's stacked log port
         for name, value in (("u", u), ("d", d), ("u_c", u_c)):
             assert logs["t"][-1] == pytest.approx(tk, abs=1e-15)
             assert_allclose(logs[name][-1], value, rtol=0, atol=1e-12)
@@ -92,39 +98,39 @@ def hand_u_c0(scenario, e2=np.zeros(7)):
     kind = scenario.controller.kind
     if kind == "proposed":
         p = scenario.controller.proposed
-        N = 1 + 10 / math.pi * math.atan(2 * np.linalg.norm(e1) ** 3)      # σ1 = 0 (‖e1‖ < 1)
-        s = N * (K1 * e1 + K2 * sig(e1, 11 / 13))                        # e2 = 0, s_ρ = sig^(p/q)
+        N = 1 + 10 / math.pi * math.atan(2 * np.linalg.norm(e1) ** 3)  # σ1 = 0 (‖e1‖ < 1)
+        s = N * (K1 * e1 + K2 * sig(e1, 11 / 13))  # e2 = 0, s_ρ = sig^(p/q)
         ns = np.linalg.norm(s)
-        assert ns < 1                                                     # σ2 = 0
-        G = 1.3 - 0.3 * math.exp(-5 * ns ** 3)
-        acc = ddqd - G * (0.8 * s + 0.5 * sig(s, 9 / 13) + 0.5 * s)     # u_eq (Ṅ = 0, A = 0) + u_r
+        assert ns < 1  # σ2 = 0
+        G = 1.3 - 0.3 * math.exp(-5 * ns**3)
+        acc = ddqd - G * (0.8 * s + 0.5 * sig(s, 9 / 13) + 0.5 * s)  # u_eq (Ṅ = 0, A = 0) + u_r
         if p.ppc_term:
             z = e1 / 0.15
             acc = acc - GAMMA4 * z * np.tan(math.pi * z / 2) * s
         if p.compensator:
-            acc = acc - 0.5 * s                                           # u_s with Ω = 0
+            acc = acc - 0.5 * s  # u_s with Ω = 0
         return c0 + H0 @ acc
     if kind == "anftsmc":
-        s = KA * e1 + KB * sig(e1, 11 / 13)      # k1 = 1, s_ρ = sig^(p1/q1)
-        assert np.linalg.norm(s) < 1                                      # k2 = 1
-        return c0 + H0 @ (ddqd - (0.8 * s + 0.5 * sig(s, 9 / 13)))        # u3 = 0: ĉ(0) = 0
+        s = KA * e1 + KB * sig(e1, 11 / 13)  # k1 = 1, s_ρ = sig^(p1/q1)
+        assert np.linalg.norm(s) < 1  # k2 = 1
+        return c0 + H0 @ (ddqd - (0.8 * s + 0.5 * sig(s, 9 / 13)))  # u3 = 0: ĉ(0) = 0
     if kind == "ftsmc":
         p = scenario.controller.ftsmc
         a, gamma = 9 / 7, 9 / 5 - 7 / 9
         sigma = 1 / (ALPHA1 * np.abs(e1) ** gamma + BETA1)
-        s = e1 + sig(sigma * e2, a)                                       # = e1 up to 1e-21
+        s = e1 + sig(sigma * e2, a)  # = e1 up to 1e-21
         R = 2 * sig(s, 5 / 3) + 2 * sig(s, 5 / 9)
-        if p.u2_form == "fixed_time":   # |σe2|^(1−a) μ_τ, μ_τ = sin(π g/(2τ)) with g = |e2|^(a−1) ≤ τ
+        if p.u2_form == "fixed_time":  # |σe2|^(1−a) μ_τ, μ_τ = sin(π g/(2τ)) with g = |e2|^(a−1) ≤ τ
             g = np.abs(e2) ** (a - 1)
-            assert np.all(g <= TAU)     # the sine branch of eq. (57) on every joint
+            assert np.all(g <= TAU)  # the sine branch of eq. (57) on every joint
             w = np.array([(math.pi / (2 * TAU)) if gi == 0 else math.sin(math.pi * gi / (2 * TAU)) / gi for gi in g])
-            acc2 = -(7 / 9) * sigma ** (1 - a) * w / sigma * R      # σ^(1−a) sin(πg/2τ)/g → π/(2τ) at e2 = 0
-        elif p.u2_form == "abs_2ma":    # |σe2|^(2−a) μ_τ = 0 at e2 = 0
+            acc2 = -(7 / 9) * sigma ** (1 - a) * w / sigma * R  # σ^(1−a) sin(πg/2τ)/g → π/(2τ) at e2 = 0
+        elif p.u2_form == "abs_2ma":  # |σe2|^(2−a) μ_τ = 0 at e2 = 0
             acc2 = np.zeros(7)
         else:
             raise AssertionError(f"no hand formula for u2_form {p.u2_form!r}")
         acc3 = -(0.2 + 0.1 * np.linalg.norm(section4.Q0)) * s / max(np.linalg.norm(s), 1e-3)
-        return c0 + H0 @ (ddqd + acc2 + acc3)                             # u1 = c0 + H0 q̈_d
+        return c0 + H0 @ (ddqd + acc2 + acc3)  # u1 = c0 + H0 q̈_d
     raise AssertionError(kind)
 
 
@@ -170,8 +176,11 @@ def loop_by_hand(scenario, T, h):
 
 # (T, RK4 step, tolerance on q, on q̇). FTSMC's u2 factor |e2|^(2/7) is not smooth at the
 # start (e2 = 0), so RK4 converges slowly there: measured agreement 3.5e-6 rad/s at 5 ms.
-STATE_CHECK = {"proposed": (0.01, 1e-4, 1e-9, 1e-7), "anftsmc": (0.01, 1e-4, 1e-9, 1e-7),
-               "ftsmc": (0.005, 2e-5, 2e-7, 3e-5)}
+STATE_CHECK = {
+    "proposed": (0.01, 1e-4, 1e-9, 1e-7),
+    "anftsmc": (0.01, 1e-4, 1e-9, 1e-7),
+    "ftsmc": (0.005, 2e-5, 2e-7, 3e-5),
+}
 
 
 @pytest.mark.parametrize("name", SHIPPED)

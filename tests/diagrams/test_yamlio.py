@@ -56,15 +56,17 @@ def test_every_shipped_scenario_as_written_loads_the_same():
 
 
 def test_tags_private_keys_anchors_and_scalars():
-    text = ("_template: &t {rate: 2.0}\nx: *t\nd: !Gaussian {mean: 2.0, std: 4.0}\n"
-            "s: [.inf, -.inf, .nan, 1e-3, 1.0e-3, 0x1f, 07, yes, null, ~, '1', 2026-12-22]\n"
-            "m: {<<: *t, k: v}\n")
+    text = (
+        "_template: &t {rate: 2.0}\nx: *t\nd: !Gaussian {mean: 2.0, std: 4.0}\n"
+        "s: [.inf, -.inf, .nan, 1e-3, 1.0e-3, 0x1f, 07, yes, null, ~, '1', 2026-12-22]\n"
+        "m: {<<: *t, k: v}\n"
+    )
     for private in (False, True):
         ours, theirs = yamlio.yaml_load(data=text, private=private), drake_yaml_load(data=text, private=private)
         assert same(ours, theirs), (ours, theirs)
     ours = yamlio.yaml_load(data=text)
     assert "_template" not in ours and ours["d"] == {"mean": 2.0, "std": 4.0, "_tag": "!Gaussian"}
-    assert ours["m"] == {"rate": 2.0, "k": "v"} and ours["s"][3:5] == ["1e-3", 1e-3]   # YAML 1.1's floats
+    assert ours["m"] == {"rate": 2.0, "k": "v"} and ours["s"][3:5] == ["1e-3", 1e-3]  # YAML 1.1's floats
     with pytest.raises(RuntimeError, match="Exactly one"):
         yamlio.yaml_load()
 
@@ -75,6 +77,7 @@ def test_what_pydrake_rejects_is_rejected(tmp_path):
     message that names it."""
     from ffsm.diagrams.scenario import load_raw
     from ffsm.systems.params import ParameterError
+
     for text in ("a: 1\t# c\n", "a:\tb\n", "a: b\tc\n", "a: [1, 2]\t\n", "1: 2\n", "a: [1, 2\n"):
         with pytest.raises(Exception) as theirs:
             drake_yaml_load(data=text)
@@ -92,13 +95,17 @@ def test_every_shipped_scenario_and_sweep_case_dumps_the_same():
     """The text of a scenario (typed) and of its plain form (what a case id hashes), for every
     shipped scenario, the cases of a shipped sweep, and a controller kind with params."""
     from ffsm.diagrams.sweeps.spec import expand, load_spec
+
     scenarios = [load_scenario(name) for name in shipped_scenarios()]
     scenarios += [c.resolved for c in expand(load_spec("omega-init"))]
-    scenarios.append(load_scenario("saturated-ftsmc", {"controller.kind": "computed-torque",
-                                                       "description": "a long description " * 9}))
+    scenarios.append(
+        load_scenario(
+            "saturated-ftsmc", {"controller.kind": "computed-torque", "description": "a long description " * 9}
+        )
+    )
     assert len(scenarios) > 25
     for sc in scenarios:
-        if sc.controller.params is None:   # to_yaml dumps a kind's params apart (pydrake cannot type them)
+        if sc.controller.params is None:  # to_yaml dumps a kind's params apart (pydrake cannot type them)
             assert yamlio.yaml_dump_typed(sc) == drake_yaml_dump_typed(sc), sc.name
         raw = drake_yaml_load(data=sc.to_yaml())
         assert yamlio.yaml_dump(raw) == drake_yaml_dump(raw), sc.name
@@ -109,6 +116,7 @@ def test_typed_load_gives_pydrakes_dataclasses_and_errors():
     it); a document pydrake rejects (an unknown key, a wrong type, a root that is no mapping)
     raises pydrake's exception with pydrake's message."""
     from ffsm.diagrams.scenario import Scenario
+
     n = 0
     for name in shipped_scenarios():
         sc = load_scenario(name)
@@ -116,13 +124,21 @@ def test_typed_load_gives_pydrakes_dataclasses_and_errors():
             continue
         text = drake_yaml_dump_typed(sc)
         theirs = drake_yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
-        for ours in (yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario()),
-                     yamlio.yaml_load_typed(schema=Scenario, data=text)):   # as scenario_from_dict calls it
+        for ours in (
+            yamlio.yaml_load_typed(schema=Scenario, data=text, defaults=Scenario()),
+            yamlio.yaml_load_typed(schema=Scenario, data=text),
+        ):  # as scenario_from_dict calls it
             assert type(ours) is Scenario and drake_yaml_dump_typed(ours) == drake_yaml_dump_typed(theirs) == text, name
         n += 1
     assert n >= 12
-    for text in ("horizon: 0.1\nbogus: 1\n", "horizon: [0.1]\n", "- 1\n", "disturbance: {scale: abc}\n",
-                 "horizon: !Gaussian {mean: 1.0}\n", "horizon: 1\n_private: 2\n"):
+    for text in (
+        "horizon: 0.1\nbogus: 1\n",
+        "horizon: [0.1]\n",
+        "- 1\n",
+        "disturbance: {scale: abc}\n",
+        "horizon: !Gaussian {mean: 1.0}\n",
+        "horizon: 1\n_private: 2\n",
+    ):
         try:
             theirs = drake_yaml_dump_typed(drake_yaml_load_typed(schema=Scenario, data=text, defaults=Scenario()))
         except Exception as err:
@@ -135,8 +151,37 @@ def test_typed_load_gives_pydrakes_dataclasses_and_errors():
 
 
 ASCII = string.ascii_letters + string.digits + " -_:#,[]{}'\"!&*?|>%@`.+=~/\\"
-WORDS = ["yes", "no", "on", "null", "~", "True", "1e3", "0x1F", "0o17", "1_000", "12:30", ".inf", "-.nan",
-         "2001-12-14", "+1", "-0", ".5", "<<", "-", "?", ":", "#", "- a", "a: b", "a #b", " a", "a ", "'", '"']
+WORDS = [
+    "yes",
+    "no",
+    "on",
+    "null",
+    "~",
+    "True",
+    "1e3",
+    "0x1F",
+    "0o17",
+    "1_000",
+    "12:30",
+    ".inf",
+    "-.nan",
+    "2001-12-14",
+    "+1",
+    "-0",
+    ".5",
+    "<<",
+    "-",
+    "?",
+    ":",
+    "#",
+    "- a",
+    "a: b",
+    "a #b",
+    " a",
+    "a ",
+    "'",
+    '"',
+]
 SPECIAL = ["", "é", "ρ(t) ± ĉm", "x\ny", "a \nb", "\ty", "\x7f", "\ufeff", "\u2028", "ρ " * 50, "\n" * 3]
 
 
@@ -147,14 +192,31 @@ def _random_document(r, depth=0):
         if r.random() < 0.4:
             return r.choice(WORDS)
         return "".join(r.choice(ASCII) for _ in range(r.choice(lengths)))
+
     k = r.randrange(4) if depth < 3 else 0
     if k == 0:
-        return r.choice([text(), text(), r.randrange(-10**6, 10**6), 10**20, r.uniform(-1e3, 1e3), 1e-300, -0.0,
-                         math.inf, math.nan, 1 / 3, True, None])
+        return r.choice(
+            [
+                text(),
+                text(),
+                r.randrange(-(10**6), 10**6),
+                10**20,
+                r.uniform(-1e3, 1e3),
+                1e-300,
+                -0.0,
+                math.inf,
+                math.nan,
+                1 / 3,
+                True,
+                None,
+            ]
+        )
     if k == 1:
         return [_random_document(r, depth + 1) for _ in range(r.randrange(6))]
-    d = {text((1, 5, 30, 80, 119) if r.random() < 0.97 else (128,)): _random_document(r, depth + 1)
-         for _ in range(r.randrange(6))}
+    d = {
+        text((1, 5, 30, 80, 119) if r.random() < 0.97 else (128,)): _random_document(r, depth + 1)
+        for _ in range(r.randrange(6))
+    }
     if k == 3 and r.random() < 0.3:
         d["_tag"] = r.choice(["!Gaussian", "!Uniform"])
     return d
@@ -170,6 +232,7 @@ def test_random_documents_dump_the_same(monkeypatch):
     def counting(data, *args, **kwargs):
         fast[0] += kwargs.get("Dumper") is yamlio._Dumper
         return dump(data, *args, **kwargs)
+
     monkeypatch.setattr(yaml, "dump", counting)
     r = random.Random(20261222)
     for _ in range(150):
@@ -182,8 +245,7 @@ def test_what_the_emitters_write_differently_goes_to_pydrake():
     """Long double-quoted strings (the emitters fold them differently), an empty key, a key of
     128 characters, a root scalar (pydrake's ends with '...'), a union's explicit scalar tag."""
     long = "the proposed law keeps e1 within ±ρ(t) " * 4
-    for doc in ({"d": long}, {"d": "a\tb " * 40}, {"": 1}, {"k" * 128: 1}, 1.5, "x", None,
-                {"a": [{"b": long}]}):
+    for doc in ({"d": long}, {"d": "a\tb " * 40}, {"": 1}, {"k" * 128: 1}, 1.5, "x", None, {"a": [{"b": long}]}):
         assert not yamlio._emitters_agree(doc) or not isinstance(doc, dict)
         assert yamlio.yaml_dump(doc) == drake_yaml_dump(doc)
     assert yamlio.yaml_dump({"d": long}) != yaml.dump({"d": long}, Dumper=yamlio._Dumper, default_flow_style=None)
@@ -191,10 +253,10 @@ def test_what_the_emitters_write_differently_goes_to_pydrake():
     assert yamlio.yaml_dump_typed(sc) == drake_yaml_dump_typed(sc)
 
     import dataclasses
-    import typing
 
     @dataclasses.dataclass
     class Variant:
-        value: typing.Union[str, float] = 2.5     # a float here takes pydrake's explicit '!!float' tag
+        value: str | float = 2.5  # a float here takes pydrake's explicit '!!float' tag
+
     text = yamlio.yaml_dump_typed(Variant())
     assert text == drake_yaml_dump_typed(Variant()) and text.startswith("value: !!float")

@@ -36,7 +36,7 @@ LINKED = ("models", "diagrams", "systems", "docs", "tests")
 @dataclass
 class Block:
     path: Path
-    line: int          # 1-based line of the opening fence
+    line: int  # 1-based line of the opening fence
     lang: str
     code: str
 
@@ -64,7 +64,7 @@ def blocks(path: Path) -> list[Block]:
         body = []
         i += 1
         while i < len(lines) and not lines[i].strip().startswith(fence):
-            body.append(lines[i][len(m.group("indent")):])
+            body.append(lines[i][len(m.group("indent")) :])
             i += 1
         lang = info.split()[0] if info else ""
         out.append(Block(Path(path), start + 1, lang, "\n".join(body) + "\n"))
@@ -102,11 +102,15 @@ def scratch(folder: Path):
 def module_code(path: Path) -> str:
     """A Python file's code after its module docstring."""
     import ast
+
     src = (ROOT / path).read_text()
     tree = ast.parse(src)
     first = tree.body[0]
-    start = first.end_lineno if isinstance(first, ast.Expr) and isinstance(getattr(first, "value", None),
-                                                                           ast.Constant) else 0
+    start = (
+        first.end_lineno
+        if isinstance(first, ast.Expr) and isinstance(getattr(first, "value", None), ast.Constant)
+        else 0
+    )
     return "\n".join(src.splitlines()[start:]).strip("\n") + "\n"
 
 
@@ -114,6 +118,7 @@ def module_code(path: Path) -> str:
 def plots_not_drawn():
     """``ffsm.diagrams.plots.plot_run`` writes no figure (and says it wrote none) meanwhile."""
     from ffsm.diagrams import plots
+
     draw = plots.plot_run
     plots.plot_run = lambda scenario, logs, out, figures=None: []
     try:
@@ -150,6 +155,7 @@ def shell_commands(code: str) -> list[list[str]]:
 def run_shell(code: str) -> None:
     """Runs each command of a shell block in this process; AssertionError on a non-zero exit."""
     from ffsm.diagrams import cli
+
     for argv in shell_commands(code):
         with plots_not_drawn():
             rc = cli.main(argv)
@@ -195,7 +201,7 @@ def broken_links(path: Path) -> list[str]:
     Links inside code blocks and URLs are not checked, nor anchors into other kinds of files."""
     path = Path(path)
     code = _code_lines(path)
-    targets = {}   # anchors of each page linked to with a fragment, read once
+    targets = {}  # anchors of each page linked to with a fragment, read once
     bad = []
     for n, line in enumerate(path.read_text().splitlines(), 1):
         if n in code:

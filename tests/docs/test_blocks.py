@@ -2,9 +2,8 @@
 visible skip marker; the README's copy of the example controller is the file; the runner
 fails on a block that raises or a command that fails."""
 
-import pytest
-
 import blocks as B
+import pytest
 
 RUNNABLE = B.runnable()
 
@@ -17,8 +16,9 @@ def test_block_runs(block, tmp_path):
         pytest.skip(f"{block.id}: {marker[1]}")
     if marker and marker[0] == "file":
         shown = block.code.split("\n", 1)[1]
-        assert shown.strip("\n") + "\n" == B.module_code(marker[1]), \
+        assert shown.strip("\n") + "\n" == B.module_code(marker[1]), (
             f"{block.id} differs from {marker[1]}: copy the file's code after its docstring"
+        )
         return
     with B.scratch(tmp_path):
         if block.lang == "python":
@@ -58,6 +58,7 @@ def test_blocks_run_without_drawing_the_plots(tmp_path):
     """A run in a block writes its log, metrics and scenario but no PNG (blocks.plots_not_drawn);
     the drawing function is ffsm's again afterwards."""
     from ffsm.diagrams import plots
+
     draw = plots.plot_run
     with B.scratch(tmp_path):
         B.run_shell("ffsm run healthy-afsmtc --horizon 0.02 --out o\n")

@@ -3,11 +3,10 @@ tests/data/cff-schema-1.2.0.json), names this version, and cites the paper; an i
 
 import json
 
+import blocks as B
 import jsonschema
 import pytest
 import yaml
-
-import blocks as B
 
 SCHEMA = json.loads((B.ROOT / "tests" / "data" / "cff-schema-1.2.0.json").read_text())
 
@@ -18,6 +17,7 @@ def validate(data):
 
 def test_citation_file_is_valid_cff():
     from importlib.metadata import version
+
     data = yaml.safe_load((B.ROOT / "CITATION.cff").read_text())
     validate(data)
     assert data["cff-version"] == "1.2.0" and data["version"] == version("ffsm") and data["license"] == "BSD-3-Clause"

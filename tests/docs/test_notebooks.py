@@ -15,9 +15,16 @@ NOTEBOOKS = sorted((B.ROOT / "docs" / "tutorials").glob("*.md"))
 def client(path: Path, cwd: Path):
     import jupytext
     import nbclient
+
     # no timing in the cells' metadata: jupyter-cache hashes it, and the site's notebook has none
-    return nbclient.NotebookClient(jupytext.read(path), timeout=600, kernel_name="python3", record_timing=False,
-                                   resources={"metadata": {"path": str(cwd)}}, allow_errors=False)
+    return nbclient.NotebookClient(
+        jupytext.read(path),
+        timeout=600,
+        kernel_name="python3",
+        record_timing=False,
+        resources={"metadata": {"path": str(cwd)}},
+        allow_errors=False,
+    )
 
 
 def execute_all(paths, folder: Path) -> dict:
@@ -30,6 +37,7 @@ def execute_all(paths, folder: Path) -> dict:
 
     async def run():
         return await asyncio.gather(*(c.async_execute() for c in clients.values()), return_exceptions=True)
+
     return dict(zip(clients, asyncio.run(run())))
 
 
@@ -51,6 +59,7 @@ def cache_executed(results: dict, cache_path: Path):
     their outputs into the pages instead of executing the tutorials. Returns the cache."""
     from jupyter_cache import get_cache
     from jupyter_cache.base import CacheBundleIn
+
     cache = get_cache(str(cache_path))
     for path, nb in results.items():
         cache.cache_notebook_bundle(CacheBundleIn(nb, str(path)), check_validity=True, overwrite=True)
@@ -63,9 +72,12 @@ def test_the_tutorials_exist():
 
 def test_a_cell_that_raises_fails(tmp_path):
     import nbclient
+
     page = tmp_path / "nb.md"
     header = (B.ROOT / "docs" / "tutorials" / "first-run.md").read_text().split("\n---\n")[0] + "\n---\n"
-    page.write_text(header + "\n# t\n\n```{code-cell} ipython3\nx = 1\n```\n\n"
-                    "```{code-cell} ipython3\nraise ValueError('cell fails')\n```\n")
+    page.write_text(
+        header + "\n# t\n\n```{code-cell} ipython3\nx = 1\n```\n\n"
+        "```{code-cell} ipython3\nraise ValueError('cell fails')\n```\n"
+    )
     results = execute_all([page], tmp_path / "run")
     assert isinstance(results[page], nbclient.exceptions.CellExecutionError) and "cell fails" in str(results[page])

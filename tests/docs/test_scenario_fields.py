@@ -3,9 +3,9 @@ dataclasses; every field has a meaning, and every key it lists is a key ``--set`
 
 import json
 
+import blocks as B
 import pytest
 
-import blocks as B
 from ffsm.diagrams import load_scenario
 from ffsm.diagrams.scenario_fields import markdown, rows
 from ffsm.systems.params import ParameterError
@@ -14,8 +14,9 @@ PAGE = B.ROOT / "docs" / "guides" / "scenario-fields.md"
 
 
 def test_page_is_generated_from_the_dataclasses():
-    assert PAGE.read_text() == markdown(), \
+    assert PAGE.read_text() == markdown(), (
         "regenerate it: python -m ffsm.diagrams.scenario_fields > docs/guides/scenario-fields.md"
+    )
 
 
 def test_every_field_has_a_meaning():
@@ -26,8 +27,14 @@ def test_every_field_has_a_meaning():
 def test_the_page_lists_the_fields_a_scenario_has():
     keys = [key for key, *_ in rows()]
     assert len(keys) == len(set(keys)) > 100
-    for key in ("controller.proposed.barrier_margin", "controller.ftsmc.u2_form", "bound.rho_inf",
-                "simulator_config.accuracy", "model.end_effectors[].point", "stall_guard.steps"):
+    for key in (
+        "controller.proposed.barrier_margin",
+        "controller.ftsmc.u2_form",
+        "bound.rho_inf",
+        "simulator_config.accuracy",
+        "model.end_effectors[].point",
+        "stall_guard.steps",
+    ):
         assert key in keys
 
 
@@ -51,6 +58,7 @@ def test_each_listed_key_is_accepted_by_set():
 
 def test_the_cli_reference_names_every_shipped_scenario():
     from ffsm.diagrams import shipped_scenarios
+
     page = (B.ROOT / "docs" / "reference" / "cli.md").read_text().split("## Every option")[0]
     missing = [name for name in shipped_scenarios() if f"`{name}`" not in page]
     assert len(shipped_scenarios()) >= 14 and missing == [], f"docs/reference/cli.md does not name {missing}"
@@ -63,10 +71,16 @@ def test_the_api_page_lists_every_parameter_field_with_the_pages_meaning():
     import importlib
 
     from ffsm.diagrams.scenario_fields import PARAMETER_CLASSES, _rst_inline, field_list_rst
+
     page = {key: meaning for key, _, _, meaning in rows()}
-    blocks = {"PPCParams": "controller.proposed.", "FTSMCParams": "controller.ftsmc.",
-              "ANFTSMCParams": "controller.anftsmc.", "BoundParams": "bound.", "DisturbanceParams": "disturbance.",
-              "ActuatorParams": "actuators."}
+    blocks = {
+        "PPCParams": "controller.proposed.",
+        "FTSMCParams": "controller.ftsmc.",
+        "ANFTSMCParams": "controller.anftsmc.",
+        "BoundParams": "bound.",
+        "DisturbanceParams": "disturbance.",
+        "ActuatorParams": "actuators.",
+    }
     api = (B.ROOT / "docs" / "reference" / "api.md").read_text()
     for dotted in PARAMETER_CLASSES:
         module, name = dotted.rsplit(".", 1)
@@ -84,4 +98,5 @@ def test_the_api_page_lists_every_parameter_field_with_the_pages_meaning():
 
 def test_rst_inline_escapes_markup_and_keeps_code():
     from ffsm.diagrams.scenario_fields import _rst_inline
+
     assert _rst_inline("max |z| of u_eq: `null` *or* 1") == "max \\|z\\| of u\\_eq\\: ``null`` \\*or\\* 1"

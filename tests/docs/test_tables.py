@@ -4,13 +4,15 @@ HTML and the site read them, have no table-looking paragraph (a line of ``|``-se
 that did not become a table). The whole report is checked where it is built
 (tests/diagrams/test_report.py, test_treatment_report.py)."""
 
+import blocks as B
 import pytest
 
-import blocks as B
 from ffsm.diagrams.markdown import broken_tables, cell, table
 
-COMMITTED = sorted(p for p in (B.ROOT / "docs").rglob("*.md") if "_build" not in p.parts) + \
-    [B.ROOT / "README.md", B.ROOT / "models" / "README.md"]
+COMMITTED = sorted(p for p in (B.ROOT / "docs").rglob("*.md") if "_build" not in p.parts) + [
+    B.ROOT / "README.md",
+    B.ROOT / "models" / "README.md",
+]
 
 
 def test_every_committed_table_renders():
@@ -29,14 +31,16 @@ def test_a_broken_table_in_a_file_fails(tmp_path):
     page.write_text("| x | max |z| |\n|---|---|\n| 1 | 2 |\n")
     assert [n for n, _ in broken_tables(page.read_text())] == [1, 2, 3]
     # the same tables written by ffsm's writer render; so does a code block of pipes
-    page.write_text("\n".join(table(["a", "b", "c"], [[1, 2, 3]]) + [""] + table(["x", "max |z|"], [[1, 2]]))
-                    + "\n\n```\n| not | a | table |\n```\n")
+    page.write_text(
+        "\n".join(table(["a", "b", "c"], [[1, 2, 3]]) + [""] + table(["x", "max |z|"], [[1, 2]]))
+        + "\n\n```\n| not | a | table |\n```\n"
+    )
     assert broken_tables(page.read_text()) == []
 
 
 def test_cells_are_escaped_once_and_stay_on_their_row():
     assert cell("max |z| − 1") == "max \\|z\\| − 1"
-    assert cell("max \\|z\\|") == "max \\|z\\|"                          # escaped already: kept
+    assert cell("max \\|z\\|") == "max \\|z\\|"  # escaped already: kept
     assert cell("failed: line one\nline two") == "failed: line one line two"
     lines = table(["cause", "t"], [["non-finite u_c (NaN | inf)\nat an accepted step", 1.5]])
     assert lines == ["| cause | t |", "|---|---|", "| non-finite u_c (NaN \\| inf) at an accepted step | 1.5 |"]
@@ -52,6 +56,7 @@ def test_the_written_analyses_and_pages_render():
     from ffsm.diagrams.scenario_fields import markdown
     from ffsm.diagrams.sweeps.analysis import ANALYSES
     from ffsm.diagrams.sweeps.spec import load_spec, shipped_studies
+
     for name in ("sample-rate", "robustness-mc", "gamma4-rho-inf"):
         spec = load_spec(shipped_studies()[name])
         df = pd.read_csv(B.ROOT / "docs" / "studies" / name / "summary.csv")

@@ -35,12 +35,12 @@ def test_a_missing_mesh_and_an_unmapped_package_fail_naming_them(tmp_path, capsy
     out = capsys.readouterr().out.splitlines()
     geometry = [ln for ln in out if ln.startswith("geometry")]
     assert len(geometry) == 1 and ": fail (" in geometry[0]
-    base = tmp_path / "robot" / "meshes" / "base.obj"   # the pre-pass makes the relative path absolute
+    base = tmp_path / "robot" / "meshes" / "base.obj"  # the pre-pass makes the relative path absolute
     assert f"arm.urdf:6: error: URI '{base}' resolved to '{base}' which does not exist" in geometry[0]
     assert out[-1] == "check-model: fail"
     (tmp_path / "robot" / "meshes").mkdir()
     (tmp_path / "robot" / "meshes" / "base.obj").write_text(TRIANGLE)
-    report = check_model(str(urdf))                      # the base's mesh is there; the package is not mapped
+    report = check_model(str(urdf))  # the base's mesh is there; the package is not mapped
     g = report["checks"]["geometry"]
     assert g["status"] == "fail" and "unknown package 'arm_meshes'" in g["why"] and "--package" in g["why"]
     assert report["status"] == "fail"
@@ -56,6 +56,7 @@ def test_a_continuous_joint_is_compared_as_pinocchio_stores_it():
     """shoulder continuous (Pinocchio: nq 2, (cos q, sin q)), elbow revolute: Pinocchio's nq is
     Drake's + 1, nv the same, and H* and the accelerations agree to rounding."""
     import pinocchio as pin
+
     model = pin.buildModelFromUrdf(str(DATA / "continuous.urdf"), pin.JointModelFreeFlyer())
     assert (model.nq, model.nv) == (7 + 2 + 1, 6 + 2)
     report = check_model(str(DATA / "continuous.urdf"), samples=8)
@@ -65,17 +66,20 @@ def test_a_continuous_joint_is_compared_as_pinocchio_stores_it():
     assert report["status"] == "pass"
 
 
-@pytest.mark.parametrize("flags, field, allowed", [
-    (["--samples", "0"], "--samples", "from 1 to 10,000"),
-    (["--samples", "100000000000"], "--samples", "from 1 to 10,000"),
-    (["--seed", "-1"], "--seed", "from 0 to 9,223,372,036,854,775,807"),
-    (["--seed", str(2**63)], "--seed", "from 0 to 9,223,372,036,854,775,807"),
-])
+@pytest.mark.parametrize(
+    "flags, field, allowed",
+    [
+        (["--samples", "0"], "--samples", "from 1 to 10,000"),
+        (["--samples", "100000000000"], "--samples", "from 1 to 10,000"),
+        (["--seed", "-1"], "--seed", "from 0 to 9,223,372,036,854,775,807"),
+        (["--seed", str(2**63)], "--seed", "from 0 to 9,223,372,036,854,775,807"),
+    ],
+)
 def test_samples_and_seed_out_of_range_are_exit_2_in_one_line(flags, field, allowed, capsys):
     assert main(["check-model", str(DATA / "one_joint.urdf"), *flags]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith(f"ffsm: error: {field}: must be an integer {allowed} (got ")
-    check.check_sampling(check.MAX_SAMPLES, check.MAX_SEED)     # the bounds themselves are allowed
+    check.check_sampling(check.MAX_SAMPLES, check.MAX_SEED)  # the bounds themselves are allowed
     with pytest.raises(check.ParameterError, match="^samples: "):
         check_model(str(DATA / "one_joint.urdf"), samples=True)
 
@@ -84,8 +88,9 @@ def test_a_model_that_fails_only_the_linear_momentum_fails(monkeypatch, capsys):
     """Under gravity (a uniform field acting at the centre of mass) the linear momentum grows
     by m g t while the angular momentum about the centre of mass stays: only one of the two
     drifts is beyond the tolerance, and that fails the check and the model."""
-    monkeypatch.setattr(check, "build_plant", lambda url, packages, **kw: build_plant(url, packages, **kw,
-                                                                               gravity=(0.0, 0.0, -9.81)))
+    monkeypatch.setattr(
+        check, "build_plant", lambda url, packages, **kw: build_plant(url, packages, **kw, gravity=(0.0, 0.0, -9.81))
+    )
     assert main(["check-model", str(DATA / "continuous.urdf"), "--json"]) == 3
     report = json.loads(capsys.readouterr().out)
     m = report["checks"]["momentum"]
@@ -98,6 +103,7 @@ def test_a_difference_of_1e_6_relative_from_pinocchio_fails(monkeypatch):
     """Pinocchio's model with the forearm's mass and inertia scaled by 1 + 2e-6: H* differs by
     ~1e-6 relative, beyond PIN_RTOL (1e-8)."""
     import pinocchio as pin
+
     real = check._pinocchio_model
 
     def perturbed(robot, plant=None):
@@ -106,6 +112,7 @@ def test_a_difference_of_1e_6_relative_from_pinocchio_fails(monkeypatch):
         inertia = model.inertias[i]
         model.inertias[i] = pin.Inertia(inertia.mass * (1 + 2e-6), inertia.lever, inertia.inertia * (1 + 2e-6))
         return model, why
+
     monkeypatch.setattr(check, "_pinocchio_model", perturbed)
     p = check_model(str(DATA / "continuous.urdf"), samples=3)["checks"]["pinocchio"]
     assert 1e-7 < p["max_rel_diff_H_star"] < 1e-5
@@ -117,11 +124,16 @@ def test_a_nearly_singular_H_star_fails_the_spd_check(tmp_path):
     """The continuous model with the forearm's inertia about its own (elbow, y) axis 1e-9
     kg m^2 and its centre of mass on that axis: H*'s smallest eigenvalue is ~1e-9 of the
     largest's order 0.1-1, so the ratio is below SPD_RTOL (1e-9) though H* is not singular."""
-    text = (DATA / "continuous.urdf").read_text().replace(
-        '<inertial><origin xyz="0.3 0 0"/><mass value="3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.09" iyz="0" '
-        'izz="0.09"/>',
-        '<inertial><origin xyz="0 0 0"/><mass value="3"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="1e-10" iyz="0" '
-        'izz="0.05"/>')
+    text = (
+        (DATA / "continuous.urdf")
+        .read_text()
+        .replace(
+            '<inertial><origin xyz="0.3 0 0"/><mass value="3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.09" iyz="0" '
+            'izz="0.09"/>',
+            '<inertial><origin xyz="0 0 0"/><mass value="3"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="1e-10" iyz="0" '
+            'izz="0.05"/>',
+        )
+    )
     assert 'iyy="1e-10"' in text
     (tmp_path / "thin.urdf").write_text(text)
     s = check_model(str(tmp_path / "thin.urdf"), samples=3)["checks"]["H_star_spd"]
@@ -132,6 +144,7 @@ def test_joint_accelerations_that_differ_by_1e_6_relative_fail(monkeypatch):
     """H* equal to rounding, Pinocchio's joint accelerations scaled by 1 + 1e-6: the check
     compares the accelerations too, so it fails."""
     import pinocchio as pin
+
     real = pin.aba
     monkeypatch.setattr(pin, "aba", lambda *args: real(*args) * (1 + 1e-6))
     p = check_model(str(DATA / "continuous.urdf"), samples=3)["checks"]["pinocchio"]
@@ -144,8 +157,9 @@ def test_random_states_spread_over_the_joints_spans(rng):
     values across ±π (so H* and the accelerations are compared away from q = 0)."""
     from ffsm.models.check import random_state
     from ffsm.models.robot import load_robot
+
     robot = load_robot(str(DATA / "continuous.urdf"))
     q = np.array([random_state(robot, rng)[7:9] for _ in range(200)])
     assert np.all(np.abs(q) <= np.pi)
     assert np.all(q.min(axis=0) < -2.5) and np.all(q.max(axis=0) > 2.5)
-    assert abs(np.corrcoef(q.T)[0, 1]) < 0.3                     # drawn independently per joint
+    assert abs(np.corrcoef(q.T)[0, 1]) < 0.3  # drawn independently per joint

@@ -2,8 +2,8 @@
 
 import numpy as np
 from numpy.testing import assert_allclose
-from pydrake.math import RotationMatrix
 from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
 
 from ffsm.models import ReducedDynamics, initial_state, make_plant, reduced_dynamics, system_momentum
 from ffsm.models.plant import package_map_dir
@@ -56,8 +56,9 @@ def pinocchio_state(x):
 def test_cross_check_with_pinocchio(rng):
     import pinocchio  # `pip install pin`; required by the test extra, a missing one fails
 
-    model = pinocchio.buildModelFromUrdf(str(package_map_dir() / "space_manipulator.urdf"),
-                                         pinocchio.JointModelFreeFlyer())
+    model = pinocchio.buildModelFromUrdf(
+        str(package_map_dir() / "space_manipulator.urdf"), pinocchio.JointModelFreeFlyer()
+    )
     model.gravity.linear = np.zeros(3)
     data = model.createData()
     assert model.nq == 14 and model.nv == 13
@@ -82,11 +83,11 @@ def test_cross_check_with_pinocchio(rng):
 
 
 def _momentum_drift(accuracy):
-    from pydrake.systems.analysis import Simulator, SimulatorConfig, ApplySimulatorConfig
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+
     plant = make_plant()
     sim = Simulator(plant)
-    ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", accuracy=accuracy,
-                                         max_step_size=0.01), sim)
+    ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", accuracy=accuracy, max_step_size=0.01), sim)
     ctx = sim.get_mutable_context()
     plant.SetPositionsAndVelocities(ctx, initial_state())
     plant.get_actuation_input_port().FixValue(ctx, np.array([0.3, -0.2, 0.15, 0.1, -0.1, 0.05, 0.02]))
@@ -140,7 +141,7 @@ def test_nominal_model_is_the_plant_at_90_percent_masses(rng):
         assert_allclose(c0, cp, rtol=1e-9, atol=1e-9)
         H, c = true(x)
         assert_allclose(H, pinocchio_reduced(at_100, x)[0], rtol=1e-9, atol=1e-9)
-        assert np.abs(H0 - H).max() > 1e-3 * np.abs(H).max()   # the controller's model is not the plant
+        assert np.abs(H0 - H).max() > 1e-3 * np.abs(H).max()  # the controller's model is not the plant
         assert np.abs(c0 - c).max() > 1e-3 * np.abs(c).max()
         H_wrong = pinocchio_reduced(scaled_inertia, x)[0]
         assert np.abs(H_wrong - H0).max() > 1e-3 * np.abs(H0).max()

@@ -14,8 +14,10 @@ from ffsm.models.jacobian import base_drift, base_response, drift_velocity, gene
 from ffsm.models.plant import MODEL_URL
 from ffsm.models.robot import build_plant
 
-CASES = [(MODEL_URL, [("B7", (0.0, 0.0, 0.6))]),
-         ("package://ffsm_models/dual_arm.urdf", [("left_tool", (0.05, 0.0, 0.0)), ("right_tool", (0.0, 0.0, 0.0))])]
+CASES = [
+    (MODEL_URL, [("B7", (0.0, 0.0, 0.6))]),
+    ("package://ffsm_models/dual_arm.urdf", [("left_tool", (0.05, 0.0, 0.0)), ("right_tool", (0.0, 0.0, 0.0))]),
+]
 
 
 def _momentum(plant, ctx, v):
@@ -48,12 +50,12 @@ def test_jstar_qdot_is_the_point_velocity_at_zero_momentum(url, points, rng):
     ctx = plant.CreateDefaultContext()
     for _ in range(5):
         x = random_state(robot, rng)
-        plant.SetPositions(ctx, x[:robot.nq])
+        plant.SetPositions(ctx, x[: robot.nq])
         qdot = rng.uniform(-1.0, 1.0, robot.n)
         vb = base_velocity_for(plant, ctx, qdot)
         assert_allclose(base_response(plant, ctx) @ qdot, vb, rtol=0, atol=1e-10)
         plant.SetVelocities(ctx, np.concatenate([vb, qdot]))
-        assert np.abs(_momentum(plant, ctx, np.concatenate([vb, qdot]))).max() < 1e-9   # zero momentum indeed
+        assert np.abs(_momentum(plant, ctx, np.concatenate([vb, qdot]))).max() < 1e-9  # zero momentum indeed
         for body, point in points:
             Js = generalized_jacobian(plant, ctx, body, point)
             assert Js.shape == (6, robot.n)
@@ -66,18 +68,18 @@ def test_a_nonzero_momentum_needs_the_drift_term(url, points, rng):
     ctx = plant.CreateDefaultContext()
     for _ in range(3):
         x = random_state(robot, rng)
-        plant.SetPositions(ctx, x[:robot.nq])
+        plant.SetPositions(ctx, x[: robot.nq])
         qdot = rng.uniform(-1.0, 1.0, robot.n)
-        h = rng.uniform(-20.0, 20.0, 6)          # [L about the World origin (N m s); P (N s)]
+        h = rng.uniform(-20.0, 20.0, 6)  # [L about the World origin (N m s); P (N s)]
         vb = base_velocity_for(plant, ctx, qdot, h)
         plant.SetVelocities(ctx, np.concatenate([vb, qdot]))
         assert_allclose(base_response(plant, ctx) @ qdot + base_drift(plant, ctx, h), vb, rtol=0, atol=1e-10)
-        assert_allclose(base_drift(plant, ctx), base_drift(plant, ctx, h), rtol=0, atol=1e-10)   # the state's own
+        assert_allclose(base_drift(plant, ctx), base_drift(plant, ctx, h), rtol=0, atol=1e-10)  # the state's own
         for body, point in points:
             actual = point_velocity(plant, ctx, body, point)
             zero_momentum = generalized_jacobian(plant, ctx, body, point) @ qdot
             drift = drift_velocity(plant, ctx, body, point, h)
-            assert np.linalg.norm(actual - zero_momentum) > 1e-3      # J* q̇ alone misses it
+            assert np.linalg.norm(actual - zero_momentum) > 1e-3  # J* q̇ alone misses it
             assert_allclose(zero_momentum + drift, actual, rtol=0, atol=1e-10)
 
 
@@ -86,7 +88,9 @@ def test_jstar_against_pinocchio_on_the_7dof_arm(rng):
     free flyer's velocity in the base frame), then B7's frame velocity (LOCAL_WORLD_ALIGNED)
     shifted to the point: equal to J* q̇ (1e-10)."""
     import pinocchio as pin
+
     from ffsm.models.plant import package_map_dir
+
     model = pin.buildModelFromUrdf(str(package_map_dir() / "space_manipulator.urdf"), pin.JointModelFreeFlyer())
     data = model.createData()
     frame = model.getFrameId("B7")
@@ -95,9 +99,9 @@ def test_jstar_against_pinocchio_on_the_7dof_arm(rng):
     point = np.array([0.0, 0.0, 0.6])
     for _ in range(4):
         x = random_state(robot, rng)
-        plant.SetPositions(ctx, x[:robot.nq])
+        plant.SetPositions(ctx, x[: robot.nq])
         qdot = rng.uniform(-1.0, 1.0, robot.n)
-        q = np.concatenate([x[4:7], x[1:4], x[:1], x[7:14]])      # [p, qx qy qz qw, joints]
+        q = np.concatenate([x[4:7], x[1:4], x[:1], x[7:14]])  # [p, qx qy qz qw, joints]
         Ag = pin.ccrba(model, data, q, np.zeros(model.nv))
         v = np.concatenate([-np.linalg.solve(Ag[:, :6], Ag[:, 6:] @ qdot), qdot])
         pin.forwardKinematics(model, data, q, v)

@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ffsm.models import (BASE_POSE0, PAPER_Q0, initial_state, make_nominal_plant, make_plant,
-                         state_layout)
+from ffsm.models import BASE_POSE0, PAPER_Q0, initial_state, make_nominal_plant, make_plant, state_layout
 
 # Table 1 as reconstructed in models/README.md: mass, a_i (joint i -> CoM_i, link frame),
 # principal inertias (Ixx, Iyy, Izz) about the CoM; all products of inertia are zero.
@@ -84,7 +83,7 @@ def test_effort_limits_removed_1000_Nm_applied():
     plant.get_applied_generalized_force_input_port().FixValue(b, np.concatenate([np.zeros(6), u]))
     da = plant.EvalTimeDerivatives(a).CopyToVector()
     db = plant.EvalTimeDerivatives(b).CopyToVector()
-    assert np.abs(da[14 + 6:]).max() > 100  # the command really acts
+    assert np.abs(da[14 + 6 :]).max() > 100  # the command really acts
     assert_allclose(da, db, rtol=1e-12, atol=1e-9)
 
 

@@ -30,14 +30,27 @@ MODEL_TESTS = ["tests/models/test_robot_models.py", "tests/models/test_check_mod
 SUITES = {
     "models/robot.py": MODEL_TESTS,
     "models/check.py": MODEL_TESTS,
-    "diagrams/per_joint.py": ["tests/diagrams/test_per_joint_defaults.py", "tests/diagrams/test_own_robot.py", "-k",
-                              "per_joint or one_number or defaults or missing or disturbance or case_id or eight"],
+    "diagrams/per_joint.py": [
+        "tests/diagrams/test_per_joint_defaults.py",
+        "tests/diagrams/test_own_robot.py",
+        "-k",
+        "per_joint or one_number or defaults or missing or disturbance or case_id or eight",
+    ],
     "diagrams/paper/limit.py": ["tests/diagrams/test_limit_rule.py", "tests/diagrams/test_treatment_report.py"],
-    "diagrams/paper/treatment.py": ["tests/diagrams/test_treatment_report.py", "tests/diagrams/test_verdicts.py",
-                                    "tests/diagrams/test_bad_input.py", "-k", "not ffsm_jit"],
+    "diagrams/paper/treatment.py": [
+        "tests/diagrams/test_treatment_report.py",
+        "tests/diagrams/test_verdicts.py",
+        "tests/diagrams/test_bad_input.py",
+        "-k",
+        "not ffsm_jit",
+    ],
     "diagrams/paper/claims.py": ["tests/diagrams/test_verdicts.py", "tests/diagrams/test_treatment_report.py"],
-    "diagrams/paper/reproduce.py": ["tests/diagrams/test_report.py", "tests/diagrams/test_bad_input.py", "-k",
-                                    "not short_horizon and not ffsm_jit"],
+    "diagrams/paper/reproduce.py": [
+        "tests/diagrams/test_report.py",
+        "tests/diagrams/test_bad_input.py",
+        "-k",
+        "not short_horizon and not ffsm_jit",
+    ],
 }
 
 #: (id, file, the line's text as it is, as the bug makes it, what the bug does); P1, P2, C3, C4,
@@ -45,125 +58,376 @@ SUITES = {
 #: default, is models/jit.py's and decided by tests/diagrams/test_bad_input.py in a subprocess)
 MUTANTS = [
     # ---- the model rules (models/robot.py)
-    ("R1", "models/robot.py", "plant.world_body().index() and j.num_velocities() < 6:",
-     "plant.world_body().index() and j.num_velocities() < 0:", "a joint to the world is allowed"),
-    ("R2", "models/robot.py", "if j.type_name() not in JOINT_TYPES:", "if j.type_name() in ():",
-     "any joint type is allowed"),
+    (
+        "R1",
+        "models/robot.py",
+        "plant.world_body().index() and j.num_velocities() < 6:",
+        "plant.world_body().index() and j.num_velocities() < 0:",
+        "a joint to the world is allowed",
+    ),
+    (
+        "R2",
+        "models/robot.py",
+        "if j.type_name() not in JOINT_TYPES:",
+        "if j.type_name() in ():",
+        "any joint type is allowed",
+    ),
     ("R3", "models/robot.py", "if len(floating) > 1:", "if len(floating) > 2:", "two floating bodies allowed"),
-    ("R4", "models/robot.py", "if len(cols) > 1 or B[k, cols[0]] != 1.0:", "if len(cols) > 1:",
-     "an actuator of gear ratio other than 1 allowed"),
-    ("R5", "models/robot.py", "if len(actuators) != n or len(set(actuator_of)) != n:", "if len(actuators) != n:",
-     "one actuator driving two joints allowed"),
-    ("R6", "models/robot.py", "mass < 0 or (mass <= 0 and not welded):", "mass < 0 or (mass < 0 and not welded):",
-     "a massless moving body allowed"),
-    ("R7", "models/robot.py", "if mass > 0 and not central.CouldBePhysicallyValid():",
-     "if mass < 0 and not central.CouldBePhysicallyValid():", "the triangle inequality unchecked"),
-    ("R8", "models/robot.py", 'JOINT_TYPES = {"revolute": "rad", "prismatic": "m"}',
-     'JOINT_TYPES = {"revolute": "rad", "prismatic": "rad"}', "a prismatic joint in rad"),
+    (
+        "R4",
+        "models/robot.py",
+        "if len(cols) > 1 or B[k, cols[0]] != 1.0:",
+        "if len(cols) > 1:",
+        "an actuator of gear ratio other than 1 allowed",
+    ),
+    (
+        "R5",
+        "models/robot.py",
+        "if len(actuators) != n or len(set(actuator_of)) != n:",
+        "if len(actuators) != n:",
+        "one actuator driving two joints allowed",
+    ),
+    (
+        "R6",
+        "models/robot.py",
+        "mass < 0 or (mass <= 0 and not welded):",
+        "mass < 0 or (mass < 0 and not welded):",
+        "a massless moving body allowed",
+    ),
+    (
+        "R7",
+        "models/robot.py",
+        "if mass > 0 and not central.CouldBePhysicallyValid():",
+        "if mass < 0 and not central.CouldBePhysicallyValid():",
+        "the triangle inequality unchecked",
+    ),
+    (
+        "R8",
+        "models/robot.py",
+        'JOINT_TYPES = {"revolute": "rad", "prismatic": "m"}',
+        'JOINT_TYPES = {"revolute": "rad", "prismatic": "rad"}',
+        "a prismatic joint in rad",
+    ),
     ("R9", "models/robot.py", "        parser.SetStrictParsing()", "        pass", "lenient parsing"),
-    ("R10", "models/robot.py", "if b.name not in children and b.name != base.name())",
-     "if b.name in children and b.name != base.name())", "the end of each arm: the wrong bodies"),
-    ("R11", "models/robot.py", "        actuator_of.append(int(cols[0]))", "        actuator_of.append(k)",
-     "actuators taken in joint order"),
+    (
+        "R10",
+        "models/robot.py",
+        "if b.name not in children and b.name != base.name())",
+        "if b.name in children and b.name != base.name())",
+        "the end of each arm: the wrong bodies",
+    ),
+    (
+        "R11",
+        "models/robot.py",
+        "        actuator_of.append(int(cols[0]))",
+        "        actuator_of.append(k)",
+        "actuators taken in joint order",
+    ),
     ("R12", "models/robot.py", "    if declared == 0:", "    if declared == -1:", "no actuators added"),
     # ---- check-model (models/check.py)
-    ("C1", "models/check.py", "ok = asym < 1e-12 and worst > SPD_RTOL", "ok = asym < 1e-12 or worst > SPD_RTOL",
-     "a singular H* passes when symmetric"),
+    (
+        "C1",
+        "models/check.py",
+        "ok = asym < 1e-12 and worst > SPD_RTOL",
+        "ok = asym < 1e-12 or worst > SPD_RTOL",
+        "a singular H* passes when symmetric",
+    ),
     ("C2", "models/check.py", "SPD_RTOL = 1e-9", "SPD_RTOL = 1e-30", "the SPD tolerance far too loose"),
     ("C3", "models/check.py", "PIN_RTOL = 1e-8", "PIN_RTOL = 1e-3", "issue item 4: Pinocchio tolerance loose"),
-    ("C4", "models/check.py", "ok = rel_L < MOMENTUM_RTOL and rel_P < MOMENTUM_RTOL",
-     "ok = rel_L < MOMENTUM_RTOL or rel_P < MOMENTUM_RTOL", "issue item 3: one momentum suffices"),
-    ("C5", "models/check.py", "ok = worst_H < PIN_RTOL and (worst_a < PIN_RTOL if accelerations else True)",
-     "ok = worst_H < PIN_RTOL", "the accelerations not compared"),
-    ("C6", "models/check.py", "qp[j.idx_q], qp[j.idx_q + 1] = math.cos(qk), math.sin(qk)",
-     "qp[j.idx_q], qp[j.idx_q + 1] = math.sin(qk), math.cos(qk)", "a continuous joint as (sin, cos)"),
-    ("C7", "models/check.py", "continuous = sum(j.nq == 2 and j.nv == 1 for j in joints)", "continuous = 0",
-     "continuous joints not counted"),
-    ("C8", "models/check.py", "qp[:3], qp[3:6], qp[6] = x[4:7], x[1:4], x[0]",
-     "qp[:3], qp[3:6], qp[6] = x[4:7], x[0:3], x[3]", "the quaternion read as (x, y, z, w)"),
-    ("C9", "models/check.py", "vp[:3], vp[3:6] = R.T @ x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]",
-     "vp[:3], vp[3:6] = x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]", "the base velocity in the world frame"),
-    ("C10", "models/check.py", "Hp = M[np.ix_(order, order)] - Mbm.T @ np.linalg.solve(Mb, Mbm)",
-     "Hp = M[np.ix_(order, order)] + Mbm.T @ np.linalg.solve(Mb, Mbm)", "the Schur complement's sign"),
-    ("C11", "models/check.py", '("geometry", lambda: check_geometry(robot)),',
-     '("geometry", lambda: {"status": "pass", "geometries": 0, "meshes": 0}),', "the meshes unchecked"),
-    ("C12", "models/check.py", "not isinstance(value, (int, np.integer)) or not low <= value <= high:",
-     "not isinstance(value, (int, np.integer)) or not low <= value:", "--samples and --seed unbounded above"),
-    ("C13", "models/check.py", 'status = "fail" if any(c["status"] == "fail" for c in checks.values()) else "pass"',
-     'status = "fail" if all(c["status"] == "fail" for c in checks.values()) else "pass"',
-     "the model passes unless every check fails"),
-    ("C14", "models/check.py", "x[7:7 + n] = rng.uniform(-1.0, 1.0, n) * span", "x[7:7 + n] = 0.0 * span",
-     "every random configuration at q = 0"),
+    (
+        "C4",
+        "models/check.py",
+        "ok = rel_L < MOMENTUM_RTOL and rel_P < MOMENTUM_RTOL",
+        "ok = rel_L < MOMENTUM_RTOL or rel_P < MOMENTUM_RTOL",
+        "issue item 3: one momentum suffices",
+    ),
+    (
+        "C5",
+        "models/check.py",
+        "ok = worst_H < PIN_RTOL and (worst_a < PIN_RTOL if accelerations else True)",
+        "ok = worst_H < PIN_RTOL",
+        "the accelerations not compared",
+    ),
+    (
+        "C6",
+        "models/check.py",
+        "qp[j.idx_q], qp[j.idx_q + 1] = math.cos(qk), math.sin(qk)",
+        "qp[j.idx_q], qp[j.idx_q + 1] = math.sin(qk), math.cos(qk)",
+        "a continuous joint as (sin, cos)",
+    ),
+    (
+        "C7",
+        "models/check.py",
+        "continuous = sum(j.nq == 2 and j.nv == 1 for j in joints)",
+        "continuous = 0",
+        "continuous joints not counted",
+    ),
+    (
+        "C8",
+        "models/check.py",
+        "qp[:3], qp[3:6], qp[6] = x[4:7], x[1:4], x[0]",
+        "qp[:3], qp[3:6], qp[6] = x[4:7], x[0:3], x[3]",
+        "the quaternion read as (x, y, z, w)",
+    ),
+    (
+        "C9",
+        "models/check.py",
+        "vp[:3], vp[3:6] = R.T @ x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]",
+        "vp[:3], vp[3:6] = x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]",
+        "the base velocity in the world frame",
+    ),
+    (
+        "C10",
+        "models/check.py",
+        "Hp = M[np.ix_(order, order)] - Mbm.T @ np.linalg.solve(Mb, Mbm)",
+        "Hp = M[np.ix_(order, order)] + Mbm.T @ np.linalg.solve(Mb, Mbm)",
+        "the Schur complement's sign",
+    ),
+    (
+        "C11",
+        "models/check.py",
+        '("geometry", lambda: check_geometry(robot)),',
+        '("geometry", lambda: {"status": "pass", "geometries": 0, "meshes": 0}),',
+        "the meshes unchecked",
+    ),
+    (
+        "C12",
+        "models/check.py",
+        "not isinstance(value, (int, np.integer)) or not low <= value <= high:",
+        "not isinstance(value, (int, np.integer)) or not low <= value:",
+        "--samples and --seed unbounded above",
+    ),
+    (
+        "C13",
+        "models/check.py",
+        'status = "fail" if any(c["status"] == "fail" for c in checks.values()) else "pass"',
+        'status = "fail" if all(c["status"] == "fail" for c in checks.values()) else "pass"',
+        "the model passes unless every check fails",
+    ),
+    (
+        "C14",
+        "models/check.py",
+        "x[7:7 + n] = rng.uniform(-1.0, 1.0, n) * span",
+        "x[7:7 + n] = 0.0 * span",
+        "every random configuration at q = 0",
+    ),
     # ---- the per-joint rules (diagrams/per_joint.py)
-    ("P1", "diagrams/per_joint.py", "other = n != PAPER_N", "other = n < PAPER_N",
-     "issue item 1: a model of more than 7 joints gets the paper's defaults"),
-    ("P2", "diagrams/per_joint.py", "and len(value) == 1 and _is_number(value[0]) and n != 1:",
-     "and len(value) == 1 and _is_number(value[0]) and n == 0:",
-     "issue item 2: a one-number list not expanded"),
-    ("P3", "diagrams/per_joint.py", "            return [list(value) for _ in range(n)]",
-     "            return [list(value)]", "one row not expanded to n rows"),
-    ("P4", "diagrams/per_joint.py", "            return [value] * n", "            return [value]",
-     "one number not expanded"),
-    ("P5", "diagrams/per_joint.py", '"controller.proposed.Omega_init": 0.0}', '"controller.proposed.Omega_init": 1.0}',
-     "Omega(0) = 1 for another model"),
-    ("P6", "diagrams/per_joint.py", '_set(raw, "disturbance.enabled", False)', '_set(raw, "disturbance.enabled", True)',
-     "the disturbance on for another model"),
-    ("P7", "diagrams/per_joint.py", 'if _get(raw, "disturbance.enabled") is True:',
-     'if _get(raw, "disturbance.enabled") is False:', "an enabled disturbance without amplitudes allowed"),
-    ("P8", "diagrams/per_joint.py", 'start_on_trajectory = other and _get(raw, "initial.q") is _MISSING',
-     'start_on_trajectory = other and _get(raw, "initial.q") is not _MISSING', "q(0) not on the trajectory"),
-    ("P9", "diagrams/per_joint.py", "if len(default) == n or len(default) == 1:", "if len(default) == n:",
-     "a one-entry default not expanded"),
-    ("P10", "diagrams/per_joint.py", 'return [expand(v, "vector", n) for v in value]', "return value",
-     "a column field not expanded"),
+    (
+        "P1",
+        "diagrams/per_joint.py",
+        "other = n != PAPER_N",
+        "other = n < PAPER_N",
+        "issue item 1: a model of more than 7 joints gets the paper's defaults",
+    ),
+    (
+        "P2",
+        "diagrams/per_joint.py",
+        "and len(value) == 1 and _is_number(value[0]) and n != 1:",
+        "and len(value) == 1 and _is_number(value[0]) and n == 0:",
+        "issue item 2: a one-number list not expanded",
+    ),
+    (
+        "P3",
+        "diagrams/per_joint.py",
+        "            return [list(value) for _ in range(n)]",
+        "            return [list(value)]",
+        "one row not expanded to n rows",
+    ),
+    (
+        "P4",
+        "diagrams/per_joint.py",
+        "            return [value] * n",
+        "            return [value]",
+        "one number not expanded",
+    ),
+    (
+        "P5",
+        "diagrams/per_joint.py",
+        '"controller.proposed.Omega_init": 0.0}',
+        '"controller.proposed.Omega_init": 1.0}',
+        "Omega(0) = 1 for another model",
+    ),
+    (
+        "P6",
+        "diagrams/per_joint.py",
+        '_set(raw, "disturbance.enabled", False)',
+        '_set(raw, "disturbance.enabled", True)',
+        "the disturbance on for another model",
+    ),
+    (
+        "P7",
+        "diagrams/per_joint.py",
+        'if _get(raw, "disturbance.enabled") is True:',
+        'if _get(raw, "disturbance.enabled") is False:',
+        "an enabled disturbance without amplitudes allowed",
+    ),
+    (
+        "P8",
+        "diagrams/per_joint.py",
+        'start_on_trajectory = other and _get(raw, "initial.q") is _MISSING',
+        'start_on_trajectory = other and _get(raw, "initial.q") is not _MISSING',
+        "q(0) not on the trajectory",
+    ),
+    (
+        "P9",
+        "diagrams/per_joint.py",
+        "if len(default) == n or len(default) == 1:",
+        "if len(default) == n:",
+        "a one-entry default not expanded",
+    ),
+    (
+        "P10",
+        "diagrams/per_joint.py",
+        'return [expand(v, "vector", n) for v in value]',
+        "return value",
+        "a column field not expanded",
+    ),
     # ---- the decision rule (diagrams/paper/limit.py)
-    ("L1", "diagrams/paper/limit.py", "if last.size >= prev.size - (last.error + prev.error):",
-     "if last.size >= prev.size:", "issue item 5: stays or grows without the error estimates"),
-    ("L2", "diagrams/paper/limit.py", "if a > 0 and b > 0 and min(a, b) > err:",
-     "if a > 0 and b > 0 and max(a, b) > err:", "present though within the error estimate"),
+    (
+        "L1",
+        "diagrams/paper/limit.py",
+        "if last.size >= prev.size - (last.error + prev.error):",
+        "if last.size >= prev.size:",
+        "issue item 5: stays or grows without the error estimates",
+    ),
+    (
+        "L2",
+        "diagrams/paper/limit.py",
+        "if a > 0 and b > 0 and min(a, b) > err:",
+        "if a > 0 and b > 0 and max(a, b) > err:",
+        "present though within the error estimate",
+    ),
     ("L3", "diagrams/paper/limit.py", "MIN_COMPLETE = 3", "MIN_COMPLETE = 2", "two values make a trend"),
-    ("L4", "diagrams/paper/limit.py", "if b[1] > a[1] + a[2] + b[2]]", "if b[1] > a[1]]",
-     "shrinking judged without the error estimates"),
-    ("L5", "diagrams/paper/limit.py", "outcome = FAILS if claim_is_the_event else HOLDS",
-     "outcome = HOLDS if claim_is_the_event else FAILS", "shrinks to absent: the direction inverted"),
-    ("L6", "diagrams/paper/limit.py", "pts = sorted(points, key=lambda p: -p.treatment)",
-     "pts = sorted(points, key=lambda p: p.treatment)", "the trend read the wrong way"),
-    ("L7", "diagrams/paper/limit.py", "if a <= 0 and b <= 0:", "if a <= 0 or b <= 0:",
-     "absent where one accuracy shows it"),
+    (
+        "L4",
+        "diagrams/paper/limit.py",
+        "if b[1] > a[1] + a[2] + b[2]]",
+        "if b[1] > a[1]]",
+        "shrinking judged without the error estimates",
+    ),
+    (
+        "L5",
+        "diagrams/paper/limit.py",
+        "outcome = FAILS if claim_is_the_event else HOLDS",
+        "outcome = HOLDS if claim_is_the_event else FAILS",
+        "shrinks to absent: the direction inverted",
+    ),
+    (
+        "L6",
+        "diagrams/paper/limit.py",
+        "pts = sorted(points, key=lambda p: -p.treatment)",
+        "pts = sorted(points, key=lambda p: p.treatment)",
+        "the trend read the wrong way",
+    ),
+    (
+        "L7",
+        "diagrams/paper/limit.py",
+        "if a <= 0 and b <= 0:",
+        "if a <= 0 or b <= 0:",
+        "absent where one accuracy shows it",
+    ),
     # ---- the treatment study (diagrams/paper/treatment.py)
-    ("T1", "diagrams/paper/treatment.py", '     lambda r: z_excess(r, "max_abs_z_max"), True),',
-     '     lambda r: z_excess(r, "max_abs_z_max"), False),', "issue item 6: claim (c)'s direction inverted"),
-    ("T2", "diagrams/paper/treatment.py", "max(p / u for p, u in zip(peaks, u_max)) - 1.0",
-     "min(p / u for p, u in zip(peaks, u_max)) - 1.0", "the commands' excess on the least loaded joint"),
-    ("T3", "diagrams/paper/treatment.py", 'keep = df.groupby("variant")[ACCURACY_KEY].transform("max")',
-     'keep = df.groupby("variant")[ACCURACY_KEY].transform("min")', "the base rows at the tighter accuracy"),
-    ("T4", "diagrams/paper/treatment.py", 'lambda r: not bool(r["bound_held"])', 'lambda r: bool(r["bound_held"])',
-     "claim (c) at each margin inverted"),
-    ("T5", "diagrams/paper/treatment.py", "np.all(peak <= np.array(PAPER_U_MAX))",
-     "np.any(peak <= np.array(PAPER_U_MAX))", "feasible when one joint is"),
+    (
+        "T1",
+        "diagrams/paper/treatment.py",
+        '     lambda r: z_excess(r, "max_abs_z_max"), True),',
+        '     lambda r: z_excess(r, "max_abs_z_max"), False),',
+        "issue item 6: claim (c)'s direction inverted",
+    ),
+    (
+        "T2",
+        "diagrams/paper/treatment.py",
+        "max(p / u for p, u in zip(peaks, u_max)) - 1.0",
+        "min(p / u for p, u in zip(peaks, u_max)) - 1.0",
+        "the commands' excess on the least loaded joint",
+    ),
+    (
+        "T3",
+        "diagrams/paper/treatment.py",
+        'keep = df.groupby("variant")[ACCURACY_KEY].transform("max")',
+        'keep = df.groupby("variant")[ACCURACY_KEY].transform("min")',
+        "the base rows at the tighter accuracy",
+    ),
+    (
+        "T4",
+        "diagrams/paper/treatment.py",
+        'lambda r: not bool(r["bound_held"])',
+        'lambda r: bool(r["bound_held"])',
+        "claim (c) at each margin inverted",
+    ),
+    (
+        "T5",
+        "diagrams/paper/treatment.py",
+        "np.all(peak <= np.array(PAPER_U_MAX))",
+        "np.any(peak <= np.array(PAPER_U_MAX))",
+        "feasible when one joint is",
+    ),
     ("T6", "diagrams/paper/treatment.py", "if df.empty:", "if df is None:", "a study with no rows read"),
     # ---- the claims (diagrams/paper/claims.py)
-    ("K1", "diagrams/paper/claims.py", "v = None if crossed is None else (not crossed)",
-     "v = None if crossed is None else crossed", "claim (a) inverted"),
-    ("K2", "diagrams/paper/claims.py", "if not (P[m][i] < F[m][i] and P[m][i] < A[m][i])]",
-     "if not (P[m][i] < F[m][i] or P[m][i] < A[m][i])]", "(d): lower than one baseline suffices"),
-    ("K3", "diagrams/paper/claims.py", "if cb is None or ca != cb:", "if cb is None:",
-     "two accuracies that disagree decide"),
-    ("K4", "diagrams/paper/claims.py", 'rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", not over,',
-     'rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", bool(over),', "claim (f) inverted"),
+    (
+        "K1",
+        "diagrams/paper/claims.py",
+        "v = None if crossed is None else (not crossed)",
+        "v = None if crossed is None else crossed",
+        "claim (a) inverted",
+    ),
+    (
+        "K2",
+        "diagrams/paper/claims.py",
+        "if not (P[m][i] < F[m][i] and P[m][i] < A[m][i])]",
+        "if not (P[m][i] < F[m][i] or P[m][i] < A[m][i])]",
+        "(d): lower than one baseline suffices",
+    ),
+    (
+        "K3",
+        "diagrams/paper/claims.py",
+        "if cb is None or ca != cb:",
+        "if cb is None:",
+        "two accuracies that disagree decide",
+    ),
+    (
+        "K4",
+        "diagrams/paper/claims.py",
+        'rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", not over,',
+        'rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", bool(over),',
+        "claim (f) inverted",
+    ),
     # ---- the reproduction (diagrams/paper/reproduce.py)
-    ("X1", "diagrams/paper/reproduce.py",
-     "return on_disk == yaml_load(data=task.scenario_yaml) and written == run_versions()",
-     "return on_disk == yaml_load(data=task.scenario_yaml)", "issue item 8: a resume keeps another version's runs"),
-    ("X2", "diagrams/paper/reproduce.py", 'check_writable(out / "runs", field="--out")   # every run writes under it',
-     "pass", "DIR/runs a file found only by the runs"),
-    ("X3", "diagrams/paper/reproduce.py",
-     "treatment = check_study(load_treatment_study(study), study) if study is not None else None",
-     "treatment = load_treatment_study(study) if study is not None else None", "the study read only after the runs"),
-    ("X4", "diagrams/paper/reproduce.py", "return 3 if any(o.failed for o in outcomes) else 0", "return 0",
-     "a failed run exits 0"),
-    ("X5", "diagrams/paper/reproduce.py", "kept = [t for t in tasks if resume and reusable(t)]",
-     "kept = [t for t in tasks if resume]", "a resume keeps every run"),
+    (
+        "X1",
+        "diagrams/paper/reproduce.py",
+        "return on_disk == yaml_load(data=task.scenario_yaml) and written == run_versions()",
+        "return on_disk == yaml_load(data=task.scenario_yaml)",
+        "issue item 8: a resume keeps another version's runs",
+    ),
+    (
+        "X2",
+        "diagrams/paper/reproduce.py",
+        'check_writable(out / "runs", field="--out")   # every run writes under it',
+        "pass",
+        "DIR/runs a file found only by the runs",
+    ),
+    (
+        "X3",
+        "diagrams/paper/reproduce.py",
+        "treatment = check_study(load_treatment_study(study), study) if study is not None else None",
+        "treatment = load_treatment_study(study) if study is not None else None",
+        "the study read only after the runs",
+    ),
+    (
+        "X4",
+        "diagrams/paper/reproduce.py",
+        "return 3 if any(o.failed for o in outcomes) else 0",
+        "return 0",
+        "a failed run exits 0",
+    ),
+    (
+        "X5",
+        "diagrams/paper/reproduce.py",
+        "kept = [t for t in tasks if resume and reusable(t)]",
+        "kept = [t for t in tasks if resume]",
+        "a resume keeps every run",
+    ),
 ]
 
 
@@ -189,8 +453,9 @@ def run_one(mid, path, old, new, timeout) -> dict:
         git("checkout", "--", path)
     wall = time.monotonic() - t0
     result = "survived" if code == 0 else "killed" if code in (1, -1) else f"error (pytest exit {code})"
-    failed = next((ln.split(" ")[1] for ln in (p.stdout.splitlines() if code > 0 else []) if ln.startswith("FAILED")),
-                  "")
+    failed = next(
+        (ln.split(" ")[1] for ln in (p.stdout.splitlines() if code > 0 else []) if ln.startswith("FAILED")), ""
+    )
     return {"id": mid, "result": result, "wall_s": round(wall, 1), "by": failed, "pytest": tail}
 
 
@@ -208,19 +473,28 @@ def main(argv=None) -> int:
         return 0
     dirty = sorted({path for _, path, *_ in chosen if git("diff", "--quiet", "HEAD", "--", path).returncode != 0})
     if dirty:
-        print(f"run_mutants: uncommitted changes in {', '.join(dirty)}: commit them first (each mutant is "
-              "undone with git checkout)", file=sys.stderr)
+        print(
+            f"run_mutants: uncommitted changes in {', '.join(dirty)}: commit them first (each mutant is "
+            "undone with git checkout)",
+            file=sys.stderr,
+        )
         return 2
     results = []
     for mid, path, old, new, what in chosen:
         r = {**run_one(mid, path, old, new, args.timeout), "file": path, "what": what}
         results.append(r)
-        print(f"{mid:4s} {r['result']:9s} {r.get('wall_s', 0):6.1f} s  {path}: {what}"
-              + (f"  [{r['by']}]" if r.get("by") else "") + (f"  ({r['why']})" if "why" in r else ""), flush=True)
+        print(
+            f"{mid:4s} {r['result']:9s} {r.get('wall_s', 0):6.1f} s  {path}: {what}"
+            + (f"  [{r['by']}]" if r.get("by") else "")
+            + (f"  ({r['why']})" if "why" in r else ""),
+            flush=True,
+        )
     decided = [r for r in results if r["result"] in ("killed", "survived")]
     killed = sum(r["result"] == "killed" for r in decided)
-    print(f"score: {killed} of {len(decided)} killed"
-          + "".join(f"; survived: {r['id']} ({r['what']})" for r in decided if r["result"] == "survived"))
+    print(
+        f"score: {killed} of {len(decided)} killed"
+        + "".join(f"; survived: {r['id']} ({r['what']})" for r in decided if r["result"] == "survived")
+    )
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2) + "\n")
     return 0

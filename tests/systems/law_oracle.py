@@ -23,16 +23,28 @@ import argparse
 import numpy as np
 
 N_JOINTS = 7
-NX = 7 + N_JOINTS + 6 + N_JOINTS           # the plant state: base pose, joints, base twist, joint rates
+NX = 7 + N_JOINTS + 6 + N_JOINTS  # the plant state: base pose, joints, base twist, joint rates
 JQ, JV = slice(7, 7 + N_JOINTS), slice(20, 20 + N_JOINTS)
-KINDS = ("small", "large", "unit", "on_target", "near_eps0", "e2_zero", "near_clamp", "past_bound",
-         "fast", "omega_out", "nonfinite")
+KINDS = (
+    "small",
+    "large",
+    "unit",
+    "on_target",
+    "near_eps0",
+    "e2_zero",
+    "near_clamp",
+    "past_bound",
+    "fast",
+    "omega_out",
+    "nonfinite",
+)
 
 
 def configs():
     """name -> (controller kind, params): the configurations whose laws are compared."""
     from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
     from ffsm.systems.params import PPCParams
+
     return {
         "proposed": ("proposed", PPCParams()),
         "proposed_margin1e-8": ("proposed", PPCParams(barrier_margin=1e-8)),
@@ -49,6 +61,7 @@ def configs():
 def controller(kind, params):
     from ffsm.systems.baselines import ANFTSMCController, FTSMCController
     from ffsm.systems.ppc_controller import FixedTimePPCController
+
     return {"proposed": FixedTimePPCController, "ftsmc": FTSMCController, "anftsmc": ANFTSMCController}[kind](params)
 
 
@@ -84,11 +97,11 @@ def draw_inputs(rng: np.random.Generator, kind: str, margin: float, n_state: int
     q_d = x[JQ] - e1
     qdot_d = x[JV] - e2
     qddot_d = rng.normal(scale=0.5, size=n)
-    if kind == "unit":                      # ‖e1‖ = 1 exactly: one joint at ±1, the others on target
+    if kind == "unit":  # ‖e1‖ = 1 exactly: one joint at ±1, the others on target
         q_d = x[JQ].copy()
         i = rng.integers(n)
         x[JQ.start + i], q_d[i] = rng.choice([-1.0, 1.0]), 0.0
-    elif kind == "on_target":               # e1i = q − q_d = +0.0 (q_d = q) or −0.0 (−0.0 − 0.0)
+    elif kind == "on_target":  # e1i = q − q_d = +0.0 (q_d = q) or −0.0 (−0.0 − 0.0)
         for i in np.flatnonzero(rng.random(n) < 0.6):
             if rng.random() < 0.5:
                 q_d[i] = x[JQ.start + i]
@@ -104,8 +117,8 @@ def draw_inputs(rng: np.random.Generator, kind: str, margin: float, n_state: int
     delta_c = rng.normal(scale=0.5, size=n) * (rng.random(n) < 0.5)
     inputs = [x, q_d, qdot_d, qddot_d, rho, xc, delta_c]
     if kind == "nonfinite":
-        which = rng.integers(len(inputs) - 1)        # never δc alone: it reaches no output
-        target = inputs[which] if which != 5 or n_state else x   # FTSMC has no state
+        which = rng.integers(len(inputs) - 1)  # never δc alone: it reaches no output
+        target = inputs[which] if which != 5 or n_state else x  # FTSMC has no state
         target[rng.integers(len(target))] = rng.choice([np.nan, np.inf, -np.inf])
     return inputs
 

@@ -6,11 +6,10 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from test_ppc_controller import NOMINAL, a_point, fixed_context
 
 from ffsm.models import ReducedDynamics, initial_state
 from ffsm.systems.baselines import ANFTSMCController, ANFTSMCParams, FTSMCController, FTSMCParams
-
-from test_ppc_controller import NOMINAL, a_point, fixed_context
 
 
 def sgn(x):
@@ -27,7 +26,7 @@ def hand_ftsmc(x, qd, dqd, ddqd, H0, c0, form="fixed_time", tau=0.01, width=1e-3
     s, acc1, acc2 = [], [], []
     for i in range(7):
         sigma = 1 / (a1[i] * abs(e1[i]) ** g + b1[i])
-        Phi = -a1[i] * g * abs(e1[i]) ** (g - 1) * sgn(e1[i]) * sigma ** 2 * e2[i]
+        Phi = -a1[i] * g * abs(e1[i]) ** (g - 1) * sgn(e1[i]) * sigma**2 * e2[i]
         se = sigma * e2[i]
         s.append(e1[i] + abs(se) ** a * sgn(se))
         acc1.append(ddqd[i] - Phi / sigma * e2[i] - 7 / 9 * abs(se) ** (1 - a) * e2[i] / sigma if se else ddqd[i])
@@ -49,8 +48,15 @@ def hand_ftsmc(x, qd, dqd, ddqd, H0, c0, form="fixed_time", tau=0.01, width=1e-3
     u1 = c0 + H0 @ np.array(acc1)
     u2 = -H0 @ np.array(acc2)
     u3 = -H0 @ (gain * np.array(s) / max(ns, width)) if max(ns, width) > 0 else np.zeros(7)
-    return dict(s=np.array(s), u1=u1, u2=u2, u3=u3, u_c=u1 + u2 + u3, acc2=np.array(acc2),
-                acc3=gain * np.array(s) / max(ns, width) if max(ns, width) > 0 else np.zeros(7))
+    return dict(
+        s=np.array(s),
+        u1=u1,
+        u2=u2,
+        u3=u3,
+        u_c=u1 + u2 + u3,
+        acc2=np.array(acc2),
+        acc3=gain * np.array(s) / max(ns, width) if max(ns, width) > 0 else np.zeros(7),
+    )
 
 
 def hand_anftsmc(x, qd, dqd, ddqd, H0, c0, chat):
@@ -87,7 +93,9 @@ def hand_anftsmc(x, qd, dqd, ddqd, H0, c0, chat):
 
 
 @pytest.mark.parametrize("form", ["fixed_time", "abs_2ma"])
-@pytest.mark.parametrize("e1", [None, [0.9, -0.6, 0.3, 0.2, -0.5, 0.1, 0.4], [5e-4, -2e-4, 0.0, 1e-2, -1e-5, 3e-3, -9e-4]])
+@pytest.mark.parametrize(
+    "e1", [None, [0.9, -0.6, 0.3, 0.2, -0.5, 0.1, 0.4], [5e-4, -2e-4, 0.0, 1e-2, -1e-5, 3e-3, -9e-4]]
+)
 def test_ftsmc_against_hand(rng, e1, form):
     c = FTSMCController(FTSMCParams(u2_form=form, tau=0.01), nominal=NOMINAL)
     x, qd, dqd, ddqd = a_point(rng, e1=e1)
@@ -118,7 +126,9 @@ def test_ftsmc_finite_at_zero_velocity_error(form):
         assert np.all(np.abs(want["acc2"]) > 1.0)  # the limit is large (π/(2τ) = 157), not 0
 
 
-@pytest.mark.parametrize("e1", [None, [0.9, -0.6, 0.3, 0.2, -0.5, 0.1, 0.4], [5e-4, -2e-4, 0.0, 1e-2, -1e-5, 3e-3, -9e-4]])
+@pytest.mark.parametrize(
+    "e1", [None, [0.9, -0.6, 0.3, 0.2, -0.5, 0.1, 0.4], [5e-4, -2e-4, 0.0, 1e-2, -1e-5, 3e-3, -9e-4]]
+)
 def test_anftsmc_against_hand(rng, e1):
     c = ANFTSMCController(nominal=NOMINAL)
     x, qd, dqd, ddqd = a_point(rng, e1=e1)
@@ -142,17 +152,20 @@ def test_common_interface_and_no_feedthrough_from_delta_c():
         assert not any(c.HasDirectFeedthrough(dc, j) for j in range(c.num_output_ports()))
 
 
-@pytest.mark.parametrize("cls,params,field", [
-    (FTSMCController, FTSMCParams(q1=15), "controller.ftsmc.q1"),
-    (FTSMCController, FTSMCParams(m1=7, n1=5), "controller.ftsmc.m1"),
-    (FTSMCController, FTSMCParams(alpha1=[1.0] * 6), "controller.ftsmc.alpha1"),
-    (FTSMCController, FTSMCParams(tau=0.0), "controller.ftsmc.tau"),
-    (FTSMCController, FTSMCParams(boundary_layer=-1.0), "controller.ftsmc.boundary_layer"),
-    (FTSMCController, FTSMCParams(u2_form="sig_2ma"), "controller.ftsmc.u2_form"),
-    (ANFTSMCController, ANFTSMCParams(p2=13), "controller.anftsmc.p2"),
-    (ANFTSMCController, ANFTSMCParams(eta1=[1.0, 1.0]), "controller.anftsmc.eta1"),
-    (ANFTSMCController, ANFTSMCParams(epsilon=0.0), "controller.anftsmc.epsilon"),
-])
+@pytest.mark.parametrize(
+    "cls,params,field",
+    [
+        (FTSMCController, FTSMCParams(q1=15), "controller.ftsmc.q1"),
+        (FTSMCController, FTSMCParams(m1=7, n1=5), "controller.ftsmc.m1"),
+        (FTSMCController, FTSMCParams(alpha1=[1.0] * 6), "controller.ftsmc.alpha1"),
+        (FTSMCController, FTSMCParams(tau=0.0), "controller.ftsmc.tau"),
+        (FTSMCController, FTSMCParams(boundary_layer=-1.0), "controller.ftsmc.boundary_layer"),
+        (FTSMCController, FTSMCParams(u2_form="sig_2ma"), "controller.ftsmc.u2_form"),
+        (ANFTSMCController, ANFTSMCParams(p2=13), "controller.anftsmc.p2"),
+        (ANFTSMCController, ANFTSMCParams(eta1=[1.0, 1.0]), "controller.anftsmc.eta1"),
+        (ANFTSMCController, ANFTSMCParams(epsilon=0.0), "controller.anftsmc.epsilon"),
+    ],
+)
 def test_invalid(cls, params, field):
     with pytest.raises(ValueError, match=field.replace(".", r"\.")):
         cls(params, nominal=NOMINAL)

@@ -32,11 +32,16 @@ def test_custom_params_and_autodiff():
     assert rho(BoundParams(rho0=1.0, rho_inf=0.1, l0=1.0), 2.0)[0] == pytest.approx(0.9 * math.exp(-2) + 0.1, rel=1e-15)
 
 
-@pytest.mark.parametrize("kwargs,field", [
-    (dict(rho0=0.1, rho_inf=0.1), "bound.rho0"), (dict(rho0=1e-7), "bound.rho0"),
-    (dict(rho_inf=0.0), "bound.rho_inf"), (dict(l0=-1.0), "bound.l0"),
-    (dict(rho0=float("inf")), "bound.rho0"),
-])
+@pytest.mark.parametrize(
+    "kwargs,field",
+    [
+        (dict(rho0=0.1, rho_inf=0.1), "bound.rho0"),
+        (dict(rho0=1e-7), "bound.rho0"),
+        (dict(rho_inf=0.0), "bound.rho_inf"),
+        (dict(l0=-1.0), "bound.l0"),
+        (dict(rho0=float("inf")), "bound.rho0"),
+    ],
+)
 def test_invalid(kwargs, field):
     with pytest.raises(ValueError, match=field.replace(".", r"\.")):
         PerformanceBound(BoundParams(**kwargs), 7)

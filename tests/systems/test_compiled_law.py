@@ -17,7 +17,7 @@ import pytest
 
 from ffsm.models import jit
 
-if importlib.util.find_spec("numba") is None:   # found, not imported: this process runs uncompiled
+if importlib.util.find_spec("numba") is None:  # found, not imported: this process runs uncompiled
     pytest.skip("numba is not installed (pip install -e '.[fast]')", allow_module_level=True)
 NUMBA_VERSION = importlib.metadata.version("numba")
 
@@ -26,11 +26,12 @@ HERE = Path(__file__).resolve().parent
 
 def run(code, env_extra, cwd, *args):
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")]), **env_extra}
-    return subprocess.run([sys.executable, "-c", code, *args], cwd=cwd, env=env, capture_output=True, text=True,
-                          timeout=900)
+    return subprocess.run(
+        [sys.executable, "-c", code, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=900
+    )
 
 
-CLOSED_LOOP = r'''
+CLOSED_LOOP = r"""
 import sys, numpy as np
 from ffsm.diagrams import load_scenario, simulate
 def closed_loop():
@@ -46,9 +47,10 @@ def closed_loop():
     return out
 if __name__ == "__main__":
     np.savez(sys.argv[1], **closed_loop())
-'''
+"""
 
-UNWRITABLE_THEN_ALL = r'''
+UNWRITABLE_THEN_ALL = (
+    r"""
 import sys
 import numba.core.caching as caching
 def refuse(self):
@@ -57,7 +59,9 @@ caching._CacheLocator.ensure_cache_path = refuse     # no folder numba may write
 from ffsm.diagrams import load_scenario, simulate
 r = simulate(load_scenario("saturated-computed-torque", {"horizon": 0.02}), out=None)
 print("run", "ok" if r.ok else "failed")
-''' + CLOSED_LOOP + r'''
+"""
+    + CLOSED_LOOP
+    + r"""
 import pytest
 from ffsm.models import jit
 print("oracle", pytest.main(["-q", "-p", "no:cacheprovider", "-n", "0", sys.argv[2]]))
@@ -79,7 +83,8 @@ pairs = [(jit.where(c, a, b), np.where(c, a, b)), (jit.where_sa(c, -0.0, b), np.
          (jit.where_as(c, a, np.nan), np.where(c, a, np.nan)), (jit.msub(A, B), A - B),
          (jit.augment(A, a[:4]), np.column_stack((A, a[:4]))), (jit.padded(b[:3], 7), np.r_[b[:3], np.zeros(4)])]
 print("primitives", all(x.shape == y.shape and x.tobytes() == y.tobytes() for x, y in pairs))
-'''
+"""
+)
 
 
 def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompiled_loop(tmp_path):
@@ -100,8 +105,13 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
     fastmath off (checked on every kernel) LLVM's optimizations keep IEEE results bit for bit
     (the 82 logged arrays of these closed loops are byte-identical at -O0 and -O3, measured).
     The cache test below compiles at the default level."""
-    p = run(UNWRITABLE_THEN_ALL, {"FFSM_JIT": "1", "NUMBA_OPT": "0"}, tmp_path, str(tmp_path / "compiled.npz"),
-            str(HERE / "test_law_oracle.py"))
+    p = run(
+        UNWRITABLE_THEN_ALL,
+        {"FFSM_JIT": "1", "NUMBA_OPT": "0"},
+        tmp_path,
+        str(tmp_path / "compiled.npz"),
+        str(HERE / "test_law_oracle.py"),
+    )
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-3000:]
     lines = p.stdout.splitlines()
     assert "run ok" in lines and f"mode numba {NUMBA_VERSION}" in lines, p.stdout[-2000:]
@@ -112,7 +122,7 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
     opt = next(l for l in lines if l.startswith("opt ")).split()
     assert opt[1] == "0" and int(opt[3]) >= 20 and opt[5] == "True", opt
 
-    if jit.MODE == "numpy":   # tests/conftest.py: FFSM_JIT=0 unless the suite is run with FFSM_JIT=1
+    if jit.MODE == "numpy":  # tests/conftest.py: FFSM_JIT=0 unless the suite is run with FFSM_JIT=1
         namespace = {"__name__": "uncompiled"}
         exec(CLOSED_LOOP, namespace)
         b = namespace["closed_loop"]()
@@ -127,10 +137,10 @@ def test_compiled_law_with_an_unwritable_cache_equals_the_oracle_and_the_uncompi
         assert np.max(np.abs(a[k] - b[k])) <= 1e-9 * scale, k
 
 
-CACHED = r'''
+CACHED = r"""
 from ffsm.systems.kernels import switch_power
 print(switch_power(1.5, 0.25), len(switch_power.stats.cache_hits), len(switch_power.stats.cache_misses))
-'''
+"""
 
 
 def test_the_cache_is_written_then_read(tmp_path):
@@ -139,14 +149,17 @@ def test_the_cache_is_written_then_read(tmp_path):
     env = {"FFSM_JIT": "1", "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
     first, second = (run(CACHED, env, tmp_path) for _ in range(2))
     assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
-    assert first.stdout.split() == ["0.5", "0", "1"] and second.stdout.split() == ["0.5", "1", "0"], \
-        (first.stdout, second.stdout)
+    assert first.stdout.split() == ["0.5", "0", "1"] and second.stdout.split() == ["0.5", "1", "0"], (
+        first.stdout,
+        second.stdout,
+    )
     assert any((tmp_path / "cache").rglob("*.nbi")) and "warning" not in first.stderr + second.stderr
 
 
 def test_a_failed_cache_write_warns_once_and_keeps_the_code():
     """The cache's save failing (disk full, permissions changed) after compiling: one warning,
     no exception (``jit._tolerant`` on a stand-in dispatcher)."""
+
     class Cache:
         def save_overload(self, sig, data):
             raise OSError(28, "No space left on device")
@@ -162,4 +175,4 @@ def test_a_failed_cache_write_warns_once_and_keeps_the_code():
         d._cache.save_overload("sig", "data")
     finally:
         jit._warn_once = old
-    assert len(warned) == 2 and "No space left on device" in warned[0]   # _warn_once prints the first only
+    assert len(warned) == 2 and "No space left on device" in warned[0]  # _warn_once prints the first only

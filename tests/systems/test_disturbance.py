@@ -11,10 +11,17 @@ from ffsm.systems.params import DisturbanceParams
 
 def paper_d(t):
     S, w = math.sin, 200 * math.pi
-    return np.array([0.03 * S(t) + 0.005 * S(w * t), 0.03 * S(2 * t) + 0.005 * S(w * t),
-                     0.01 * S(t) + 0.002 * S(w * t), 0.01 * S(2 * t) + 0.001 * S(w * t),
-                     0.02 * S(t) + 0.002 * S(w * t), 0.01 * S(3 * t) + 0.001 * S(w * t),
-                     0.02 * S(3 * t) + 0.003 * S(w * t)])
+    return np.array(
+        [
+            0.03 * S(t) + 0.005 * S(w * t),
+            0.03 * S(2 * t) + 0.005 * S(w * t),
+            0.01 * S(t) + 0.002 * S(w * t),
+            0.01 * S(2 * t) + 0.001 * S(w * t),
+            0.02 * S(t) + 0.002 * S(w * t),
+            0.01 * S(3 * t) + 0.001 * S(w * t),
+            0.02 * S(3 * t) + 0.003 * S(w * t),
+        ]
+    )
 
 
 @pytest.mark.parametrize("t", [0.0, 0.0012, 0.7, 3.3])
@@ -69,7 +76,7 @@ def test_one_row_for_every_joint_and_any_n():
     ctx = s.CreateDefaultContext()
     ctx.SetTime(0.3)
     assert_allclose(s.get_output_port(0).Eval(ctx), [0.5 * math.sin(0.3) + 0.25 * math.sin(0.9)] * 2, rtol=1e-15)
-    off = Disturbance(DisturbanceParams(enabled=False), n=2)   # the paper's 7 rows are not needed when off
+    off = Disturbance(DisturbanceParams(enabled=False), n=2)  # the paper's 7 rows are not needed when off
     c = off.CreateDefaultContext()
     c.SetTime(0.3)
     assert off.get_output_port(0).size() == 2 and np.all(off.get_output_port(0).Eval(c) == 0.0)

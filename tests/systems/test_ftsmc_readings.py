@@ -10,17 +10,16 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from test_baselines import hand_ftsmc
+from test_ppc_controller import NOMINAL, fixed_context
 
 from ffsm.diagrams import load_scenario, simulate
 from ffsm.models import ReducedDynamics, initial_state
 from ffsm.systems.baselines import FTSMCController, FTSMCParams
 from ffsm.systems.params import ParameterError
 
-from test_baselines import hand_ftsmc
-from test_ppc_controller import NOMINAL, fixed_context
-
-A = 9 / 7                       # q1/p1
-GAMMA = 9 / 5 - 7 / 9           # m1/n1 − p1/q1
+A = 9 / 7  # q1/p1
+GAMMA = 9 / 5 - 7 / 9  # m1/n1 − p1/q1
 ALPHA1 = [0.5, 0.6, 0.5, 0.6, 1.2, 0.8, 0.8]
 BETA1 = [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2]
 
@@ -47,8 +46,7 @@ def evaluate(params, e1=E1, e2=E2):
     with np.errstate(divide="raise", invalid="raise", over="raise"):  # no 0·∞, 1/0 or inf
         out = {n: c.GetOutputPort(n).Eval(ctx) for n in ("s", "u1", "u2", "u3", "u_c")}
     H0, c0 = ReducedDynamics(*NOMINAL)(x)
-    want = hand_ftsmc(x, qd, dqd, ddqd, H0, c0, form=params.u2_form, tau=params.tau,
-                      width=params.boundary_layer)
+    want = hand_ftsmc(x, qd, dqd, ddqd, H0, c0, form=params.u2_form, tau=params.tau, width=params.boundary_layer)
     return out, want, H0
 
 
@@ -65,13 +63,13 @@ def test_u2_at_hand_state(form):
     for name in ("s", "u1", "u3", "u_c"):
         assert_allclose(out[name], want[name], rtol=1e-11, atol=1e-12)
     acc2 = -np.linalg.solve(H0, out["u2"])  # the per-joint acceleration (7/9) w μ R/σ
-    sigma3 = 1 / (ALPHA1[2] * 0.2 ** GAMMA + BETA1[2])
-    reach3 = 2 * 0.2 ** (5 / 3) + 2 * 0.2 ** (5 / 9)     # s3 = e13 = 0.2 at e23 = 0
+    sigma3 = 1 / (ALPHA1[2] * 0.2**GAMMA + BETA1[2])
+    reach3 = 2 * 0.2 ** (5 / 3) + 2 * 0.2 ** (5 / 9)  # s3 = e13 = 0.2 at e23 = 0
     if form == "fixed_time":  # e2 = 0: the limit (π/(2τ)) σ^(1−a), 157 σ^(−2/7)
         assert acc2[2] == pytest.approx(7 / 9 * sigma3 ** (1 - A) * math.pi / 0.02 / sigma3 * reach3, rel=1e-9)
         # e2 = 1e-300 is the limit to rounding (sinc(1e-84) = 1), not 0·∞ = NaN
         s6 = E1[5]
-        sigma6 = 1 / (ALPHA1[5] * s6 ** GAMMA + BETA1[5])
+        sigma6 = 1 / (ALPHA1[5] * s6**GAMMA + BETA1[5])
         reach6 = 2 * s6 ** (5 / 3) + 2 * s6 ** (5 / 9)
         assert acc2[5] == pytest.approx(7 / 9 * sigma6 ** (1 - A) * math.pi / 0.02 / sigma6 * reach6, rel=1e-9)
     else:  # |σe2|^(2−a) = 0 at e2 = 0, and 1e-300^(5/7) = 1e-214 ≈ 0
@@ -83,7 +81,7 @@ def test_forms_differ_where_they_should():
     ab, _, _ = evaluate(FTSMCParams(u2_form="abs_2ma", tau=0.01))
     a_ft, a_ab = np.linalg.solve(H0, ft["u2"]), np.linalg.solve(H0, ab["u2"])
     # outside the branch they differ by the factor |σe2| (joint 1: σ = 1.2145, e2 = 0.3: ratio 0.3643)
-    sigma1 = 1 / (ALPHA1[0] * 0.05 ** GAMMA + BETA1[0])
+    sigma1 = 1 / (ALPHA1[0] * 0.05**GAMMA + BETA1[0])
     assert a_ab[0] / a_ft[0] == pytest.approx(sigma1 * 0.3, rel=1e-9)
     assert_allclose(ft["u1"], ab["u1"]) and assert_allclose(ft["u3"], ab["u3"])
 
@@ -122,7 +120,7 @@ def test_boundary_layer_zero_is_the_printed_unit_vector():
     ns = math.sqrt(sum(v * v for v in e1))
     out, want, H0 = evaluate(FTSMCParams(boundary_layer=0.0, tau=0.01), e1=e1, e2=np.zeros(7))
     assert_allclose(out["u3"], want["u3"], rtol=1e-12, atol=1e-15)
-    assert_allclose(np.linalg.solve(H0, out["u3"]), -gain * e1 / ns, rtol=1e-9)   # s = e1 at e2 = 0
+    assert_allclose(np.linalg.solve(H0, out["u3"]), -gain * e1 / ns, rtol=1e-9)  # s = e1 at e2 = 0
     default = evaluate(FTSMCParams(tau=0.01), e1=e1, e2=np.zeros(7))[0]
     assert_allclose(np.linalg.solve(H0, default["u3"]), -gain * e1 / 1e-3, rtol=1e-9)
     # s = 0 exactly: u3 = 0, the whole law finite
@@ -152,7 +150,9 @@ def test_u2_form_validated():
     with pytest.raises(ParameterError, match=r"controller\.ftsmc\.u2_form"):
         load_scenario("saturated-ftsmc", {"controller.ftsmc.u2_form": "abs"})
     assert load_scenario("saturated-ftsmc").controller.ftsmc.u2_form == "fixed_time"
-    assert load_scenario("saturated-ftsmc", {"controller.ftsmc.u2_form": "abs_2ma"}).controller.ftsmc.u2_form == "abs_2ma"
+    assert (
+        load_scenario("saturated-ftsmc", {"controller.ftsmc.u2_form": "abs_2ma"}).controller.ftsmc.u2_form == "abs_2ma"
+    )
 
 
 def sig(v, p):
@@ -180,8 +180,14 @@ def test_closed_loop_reaching_law(form):
     seen through the 2 ms difference). That is < 5e-5 of max|ṡ| under fixed_time. Samples
     before 20 ms are left out: e2(0) = 0, so |y|^(a−1) ~ t^(2/7) and s‴ ~ t^(−12/7) there.
     Both wrong predictions (the other form; u3 left out) miss by > 1000× the tolerance."""
-    overrides = {"actuators.u_max": None, "disturbance.enabled": False, "model.nominal_mass_scale": 1.0,
-                 "controller.ftsmc.u2_form": form, "controller.ftsmc.tau": 0.01, "horizon": 0.1}
+    overrides = {
+        "actuators.u_max": None,
+        "disturbance.enabled": False,
+        "model.nominal_mass_scale": 1.0,
+        "controller.ftsmc.u2_form": form,
+        "controller.ftsmc.tau": 0.01,
+        "horizon": 0.1,
+    }
     r = simulate(load_scenario("saturated-ftsmc", overrides), None, plots=False, handle_sigint=False)
     assert r.ok, r.failure
     L = r.logs
@@ -201,10 +207,10 @@ def test_closed_loop_reaching_law(form):
     reach = {"fixed_time": -mu * R, "abs_2ma": -np.abs(y) * mu * R}
     sdot = reach[form] + from_u3
 
-    k = np.arange(20, len(t) - 2)             # interior samples, t = 20 ... 98 ms
+    k = np.arange(20, len(t) - 2)  # interior samples, t = 20 ... 98 ms
     fd = (s[k + 1] - s[k - 1]) / (2 * h)
-    third = (s[k + 2] - 3 * s[k + 1] + 3 * s[k] - s[k - 1]) / h ** 3
-    trunc = h ** 2 / 6 * np.abs(third).max()
+    third = (s[k + 2] - 3 * s[k + 1] + 3 * s[k] - s[k - 1]) / h**3
+    trunc = h**2 / 6 * np.abs(third).max()
     assert trunc < 1e-5
     tol = 2 * trunc + 1e-6
     resid = np.abs(fd - sdot[k]).max()

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from law_oracle import INPUT_NAMES, configs, controller, evaluate
 
 from ffsm.models import jit
-from law_oracle import configs, controller, evaluate, INPUT_NAMES
 
 ORACLE = Path(__file__).resolve().parents[1] / "data" / "law-oracle.npz"
 FLAGS = ("bound_crossed", "guarded")
@@ -26,8 +26,9 @@ def _compare(name, key, want, got):
     """Bytes in numpy mode (and for the flags); rounding (1e-12 of the output's norm, floor 1)
     when compiled."""
     if not jit.ENABLED or key in FLAGS:
-        assert want.shape == got.shape and np.array_equal(want.view(np.uint64), got.view(np.uint64)), \
+        assert want.shape == got.shape and np.array_equal(want.view(np.uint64), got.view(np.uint64)), (
             f"{name} {key}: not the oracle's bytes"
+        )
         return
     assert np.array_equal(np.isnan(want), np.isnan(got)), f"{name} {key}: NaN pattern"
     ok = ~np.isnan(want)

@@ -5,12 +5,11 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from test_sliding_surface import hand_surface  # the scalar transcription of eqs. (13)-(15)
 
 from ffsm.models import ReducedDynamics, initial_state, make_nominal_plant
 from ffsm.systems.params import PPCParams
 from ffsm.systems.ppc_controller import FixedTimePPCController
-
-from test_sliding_surface import hand_surface  # the scalar transcription of eqs. (13)-(15)
 
 GAMMA4 = [1.2, 2.5, 3.0, 2.2, 2.0, 1.8, 2.2]
 
@@ -26,9 +25,9 @@ def hand_law(x, qd, dqd, ddqd, rho, chat, Omega, *, ppc=True, comp=True, with_N=
     K2 = [0.8, 1.2, 1.2, 1.0, 0.8, 1.0, 1.2]
     ns = math.sqrt(sum(si * si for si in s))
     sigma2 = 9 / 7 / 2 * (1 + (1 if ns > 1 else -1 if ns < 1 else 0))
-    G = 1 + 0.3 - 0.3 * math.exp(-5 * ns ** 3)
+    G = 1 + 0.3 - 0.3 * math.exp(-5 * ns**3)
     Theta = [1.0, sum(a * a for a in q), sum(a * a for a in v) ** 2]
-    adapt = sum(c * t for c, t in zip(chat, Theta)) / (2 * 0.4 ** 2)
+    adapt = sum(c * t for c, t in zip(chat, Theta)) / (2 * 0.4**2)
     acc_eq, acc_r, acc_s = [], [], []
     for i in range(7):
         sg = math.copysign(1, e1[i]) if e1[i] else 0
@@ -45,8 +44,9 @@ def hand_law(x, qd, dqd, ddqd, rho, chat, Omega, *, ppc=True, comp=True, with_N=
     u_eq = c0 + H0 @ np.array(acc_eq)
     u_r = -H0 @ np.array(acc_r)
     u_s = -H0 @ np.array(acc_s)
-    return dict(u_eq=u_eq, u_r=u_r, u_s=u_s, u_c=u_eq + u_r + u_s, s=np.array(s), sigma2=sigma2,
-                Theta=np.array(Theta), ns=ns)
+    return dict(
+        u_eq=u_eq, u_r=u_r, u_s=u_s, u_c=u_eq + u_r + u_s, s=np.array(s), sigma2=sigma2, Theta=np.array(Theta), ns=ns
+    )
 
 
 def fixed_context(ctrl, x, qd, dqd, ddqd, rho, delta_c=np.zeros(7), xc=None):
@@ -78,8 +78,19 @@ def test_ports_and_feedthrough():
     assert names == ["x", "q_d", "qdot_d", "qddot_d", "rho", "delta_c"]
     assert [c.get_input_port(i).size() for i in range(6)] == [27, 7, 7, 7, 7, 7]
     outs = {c.get_output_port(i).get_name(): c.get_output_port(i).size() for i in range(c.num_output_ports())}
-    assert outs == {"u_c": 7, "s": 7, "e1": 7, "z": 7, "u_eq": 7, "u_r": 7, "u_s": 7, "chat": 3,
-                    "Omega": 7, "bound_crossed": 1, "log": 59}
+    assert outs == {
+        "u_c": 7,
+        "s": 7,
+        "e1": 7,
+        "z": 7,
+        "u_eq": 7,
+        "u_r": 7,
+        "u_s": 7,
+        "chat": 3,
+        "Omega": 7,
+        "bound_crossed": 1,
+        "log": 59,
+    }
     dc = c.GetInputPort("delta_c").get_index()
     for j in range(c.num_output_ports()):
         assert not c.HasDirectFeedthrough(dc, j)  # no algebraic loop through saturation
@@ -87,8 +98,9 @@ def test_ports_and_feedthrough():
     assert c.num_continuous_states() == 10
 
 
-@pytest.mark.parametrize("kind", ["small errors", "sigma1 and sigma2 branches", "AFSMTC", "no compensator",
-                                  "u_eq without N"])
+@pytest.mark.parametrize(
+    "kind", ["small errors", "sigma1 and sigma2 branches", "AFSMTC", "no compensator", "u_eq without N"]
+)
 def test_law_against_hand(rng, kind):
     opts = dict(ppc=kind != "AFSMTC", comp=kind != "no compensator", with_N=kind != "u_eq without N")
     params = PPCParams(ppc_term=opts["ppc"], compensator=opts["comp"], ueq_with_N=opts["with_N"])
@@ -141,8 +153,9 @@ def test_law_reused_for_identical_inputs_and_state_only(rng):
     c.GetOutputPort("u_c").Eval(other)
     assert (c.evaluations - n0, c.reused - r0) == (0, 2)
     for changed in (np.r_[0.3, np.zeros(9)], None):
-        ctx2 = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1) if changed is not None else np.full(7, 0.1 * (1 + 1e-12)),
-                             xc=changed)
+        ctx2 = fixed_context(
+            c, x, qd, dqd, ddqd, np.full(7, 0.1) if changed is not None else np.full(7, 0.1 * (1 + 1e-12)), xc=changed
+        )
         assert not np.array_equal(c.GetOutputPort("u_c").Eval(ctx2), u)
     assert (c.evaluations - n0, c.reused - r0) == (2, 2)
 
@@ -154,15 +167,15 @@ def test_step_start_law_kept_across_a_rejected_attempt(rng):
     x, qd, dqd, ddqd = a_point(rng)
     ctx = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1))
     x0 = ctx.get_continuous_state_vector().CopyToVector()
-    u0 = c.GetOutputPort("u_c").Eval(ctx).copy()            # the monitor at the step's start
+    u0 = c.GetOutputPort("u_c").Eval(ctx).copy()  # the monitor at the step's start
     ctx.SetContinuousState(x0)
-    c.GetOutputPort("u_c").Eval(ctx)                         # stage 1: reused, the anchor
+    c.GetOutputPort("u_c").Eval(ctx)  # stage 1: reused, the anchor
     n0, r0 = c.evaluations, c.reused
-    for k in (1, 2):                                         # stages 2 and 3: other states
+    for k in (1, 2):  # stages 2 and 3: other states
         ctx.SetContinuousState(x0 + 1e-3 * k)
         c.GetOutputPort("u_c").Eval(ctx)
     assert (c.evaluations - n0, c.reused - r0) == (2, 0)
-    ctx.SetContinuousState(x0)                               # rejected: the retry's stage 1
+    ctx.SetContinuousState(x0)  # rejected: the retry's stage 1
     assert_allclose(c.GetOutputPort("u_c").Eval(ctx), u0, rtol=0, atol=0)
     assert (c.evaluations - n0, c.reused - r0) == (2, 1)
 
@@ -176,7 +189,7 @@ def test_a_kind_that_refills_one_law_object_keeps_no_stale_law():
     from ffsm.systems.controller_base import JointSpaceController
 
     class Refill(JointSpaceController):
-        Params = PPCParams   # unused
+        Params = PPCParams  # unused
         OUTPUTS = {"u_c": 7}
 
         def __init__(self, params=None, **kw):
@@ -184,7 +197,7 @@ def test_a_kind_that_refills_one_law_object_keeps_no_stale_law():
             super().__init__(**kw)
 
         def compute(self, x, q_d, qdot_d, qddot_d, rho, xc):
-            self.law.u_c[:] = x[7]   # refilled in place
+            self.law.u_c[:] = x[7]  # refilled in place
             return self.law
 
     c = Refill(nominal=NOMINAL)
@@ -193,13 +206,14 @@ def test_a_kind_that_refills_one_law_object_keeps_no_stale_law():
     ctx = fixed_context(c, x, qd, dqd, ddqd, np.full(7, 0.1))
     u = c.GetInputPort("x")
     assert c.GetOutputPort("u_c").Eval(ctx)[0] == x[7]
-    u.FixValue(ctx, x)                                 # same inputs again: reused, the anchor
+    u.FixValue(ctx, x)  # same inputs again: reused, the anchor
     c.GetOutputPort("u_c").Eval(ctx)
-    x2 = x.copy(); x2[7] += 1.0
+    x2 = x.copy()
+    x2[7] += 1.0
     u.FixValue(ctx, x2)
     assert c.GetOutputPort("u_c").Eval(ctx)[0] == x2[7]
     n0 = c.evaluations
-    u.FixValue(ctx, x)                                 # back to the first state
+    u.FixValue(ctx, x)  # back to the first state
     assert c.GetOutputPort("u_c").Eval(ctx)[0] == x[7] and c.evaluations == n0 + 1
 
 
@@ -210,17 +224,18 @@ def test_law_reuse_changes_no_result(monkeypatch):
     from ffsm.diagrams import load_scenario, simulate
     from ffsm.systems.controller_base import JointSpaceController
 
-    scenario = lambda: load_scenario("halfpeak-proposed", {"horizon": "0.3"})
+    def scenario():
+        return load_scenario("halfpeak-proposed", {"horizon": "0.3"})
+
     r = simulate(scenario(), None, plots=False)
     sim = r.metrics["simulator"]
     assert sim["step_shrinkages"] > 50
     assert sim["law_evaluations"] == 3 * sim["steps"] + 2 * sim["step_shrinkages"] + 1
     assert sim["law_reused"] == sim["steps"] + sim["step_shrinkages"]
 
-    def always(self, context, value):   # the law recomputed at every fill
+    def always(self, context, value):  # the law recomputed at every fill
         xc = context.get_continuous_state_vector().CopyToVector()
-        inputs = tuple(p.Eval(context) for p in (self._x, self._q_d, self._qdot_d, self._qddot_d,
-                                                 self._rho)) + (xc,)
+        inputs = tuple(p.Eval(context) for p in (self._x, self._q_d, self._qdot_d, self._qddot_d, self._rho)) + (xc,)
         self.evaluations += 1
         value.set_value(self._finish(self.compute(*inputs), inputs))
 
@@ -251,12 +266,11 @@ def omega_dot_by_hand(Omega, s, H0, dc, sigma2):
     nO = math.sqrt(sum(o * o for o in Omega))
     Bdc = np.linalg.solve(H0, dc)
     l1 = abs(sum(a * b for a, b in zip(s, Bdc)))
-    gain = (l1 + 0.5 * 0.15 * sum(d * d for d in dc)) / nO ** 2
+    gain = (l1 + 0.5 * 0.15 * sum(d * d for d in dc)) / nO**2
     out = []
     for o, d in zip(Omega, dc):
         sg = math.copysign(1, o) if o else 0
-        out.append(-1.0 * abs(o) ** (1 + sigma2) * sg - 0.5 * abs(o) ** (9 / 13) * sg - 2.2 * o
-                   - gain * o + 0.15 * d)
+        out.append(-1.0 * abs(o) ** (1 + sigma2) * sg - 0.5 * abs(o) ** (9 / 13) * sg - 2.2 * o - gain * o + 0.15 * d)
     return np.array(out)
 
 
@@ -269,8 +283,9 @@ def test_omega_eq32_outside_and_inside_dead_zone(rng):
     s = c.GetOutputPort("s").Eval(ctx)
     H0, _ = ReducedDynamics(*NOMINAL)(x)
     sigma2 = 9 / 7 if np.linalg.norm(s) > 1 else 0.0
-    assert_allclose(c.EvalTimeDerivatives(ctx).CopyToVector()[3:], omega_dot_by_hand(Omega, s, H0, dc, sigma2),
-                    rtol=1e-11)
+    assert_allclose(
+        c.EvalTimeDerivatives(ctx).CopyToVector()[3:], omega_dot_by_hand(Omega, s, H0, dc, sigma2), rtol=1e-11
+    )
     # the output u_s sees Ω (eq. 29) but not δc
     assert_allclose(c.GetOutputPort("u_s").Eval(ctx), -H0 @ (0.1 * Omega + 0.5 * s), rtol=1e-12)
     inside = Omega / np.linalg.norm(Omega) * 0.9e-4  # ‖Ω‖ < Ω0 = 1e-4
@@ -291,8 +306,10 @@ def test_omega_sigma2_from_option(rng, source):
     H0_of = ReducedDynamics(*NOMINAL)
     dc = np.array([-0.1, 0, 0, 0.05, 0, 0, 0.02])  # small: the δc gain would hide σ2's term
     direction = np.array([0.3, -0.2, 0.1, 0.0, 0.05, -0.4, 0.2])
-    points = [(a_point(rng), np.full(7, 0.1), 1.5),  # ‖s‖ < 1, ‖Ω‖ = 1.5
-              (a_point(rng, scale_v=1.5, e1=[0.9, -0.6, 0.3, 0.2, -0.5, 0.1, 0.4]), np.full(7, 2.0), 0.5)]
+    points = [
+        (a_point(rng), np.full(7, 0.1), 1.5),  # ‖s‖ < 1, ‖Ω‖ = 1.5
+        (a_point(rng, scale_v=1.5, e1=[0.9, -0.6, 0.3, 0.2, -0.5, 0.1, 0.4]), np.full(7, 2.0), 0.5),
+    ]
     for (x, qd, dqd, ddqd), rho, norm_Omega in points:
         Omega = direction / np.linalg.norm(direction) * norm_Omega
         ctx = fixed_context(c, x, qd, dqd, ddqd, rho, delta_c=dc, xc=np.r_[0, 0, 0, Omega])
@@ -323,8 +340,8 @@ def test_barrier_clamped_past_the_bound(rng):
     c = FixedTimePPCController(params, nominal=NOMINAL)
     x, qd, dqd, ddqd = a_point(rng)
     e1 = x[7:14] - qd
-    rho_in = np.abs(e1) / (1 - 1e-6)       # |z| = 1 − margin exactly
-    rho_out = np.abs(e1) / 1.5             # |z| = 1.5: past the bound
+    rho_in = np.abs(e1) / (1 - 1e-6)  # |z| = 1 − margin exactly
+    rho_out = np.abs(e1) / 1.5  # |z| = 1.5: past the bound
     a = fixed_context(c, x, qd, dqd, ddqd, rho_in)
     b = fixed_context(c, x, qd, dqd, ddqd, rho_out)
     ur_in, ur_out = c.GetOutputPort("u_r").Eval(a), c.GetOutputPort("u_r").Eval(b)
@@ -333,7 +350,7 @@ def test_barrier_clamped_past_the_bound(rng):
     assert c.GetOutputPort("bound_crossed").Eval(b)[0] == 1.0
     assert c.GetOutputPort("bound_crossed").Eval(a)[0] == 0.0
     # the barrier term is z tan(πz/2) ≥ 0: it opposes s (Remark 6)
-    z = (1 - 1e-6)
+    z = 1 - 1e-6
     assert z * math.tan(math.pi * z / 2) == pytest.approx(2 / math.pi / 1e-6, rel=1e-5)
 
 
@@ -345,11 +362,16 @@ def test_closed_loop_obeys_eq33():
     from ffsm.diagrams.simulate import simulate
 
     def run(with_N):
-        s = scenario_from_dict({
-            "name": "eq33", "horizon": 0.05, "model": {"nominal_mass_scale": 1.0},
-            "disturbance": {"enabled": False},
-            "controller": {"proposed": {"ueq_with_N": with_N, "Omega_init": [0.01, -0.02, 0.03, 0, 0, 0.01, 0]}},
-            "simulator_config": {"accuracy": 1e-8, "max_step_size": 1e-3}})
+        s = scenario_from_dict(
+            {
+                "name": "eq33",
+                "horizon": 0.05,
+                "model": {"nominal_mass_scale": 1.0},
+                "disturbance": {"enabled": False},
+                "controller": {"proposed": {"ueq_with_N": with_N, "Omega_init": [0.01, -0.02, 0.03, 0, 0, 0.01, 0]}},
+                "simulator_config": {"accuracy": 1e-8, "max_step_size": 1e-3},
+            }
+        )
         return simulate(s, handle_sigint=False).logs
 
     def residual(L):
@@ -359,13 +381,16 @@ def test_closed_loop_obeys_eq33():
         k = slice(1, -1)
         ns = np.linalg.norm(s[k], axis=1, keepdims=True)
         sig2 = np.where(ns > 1, 9 / 7, 0.0)
-        G = 1.3 - 0.3 * np.exp(-5 * ns ** 3)
+        G = 1.3 - 0.3 * np.exp(-5 * ns**3)
         Theta = np.stack([np.ones(len(ns)), np.sum(q[k] ** 2, 1), np.sum(v[k] ** 2, 1) ** 2], 1)
         adapt = np.sum(L["chat"][k] * Theta, 1, keepdims=True) / (2 * 0.16)
         sk = s[k]
-        rhs = (-G * (0.8 * np.abs(sk) ** (1 + sig2) * np.sign(sk) + 0.5 * np.abs(sk) ** (9 / 13) * np.sign(sk)
-                     + 0.5 * sk)
-               - np.array(GAMMA4) * z[k] * np.tan(np.pi * z[k] / 2) * sk - (adapt + 0.5) * sk - 0.1 * L["Omega"][k])
+        rhs = (
+            -G * (0.8 * np.abs(sk) ** (1 + sig2) * np.sign(sk) + 0.5 * np.abs(sk) ** (9 / 13) * np.sign(sk) + 0.5 * sk)
+            - np.array(GAMMA4) * z[k] * np.tan(np.pi * z[k] / 2) * sk
+            - (adapt + 0.5) * sk
+            - 0.1 * L["Omega"][k]
+        )
         return np.max(np.abs(sdot - rhs)) / np.max(np.abs(rhs))
 
     # 0.05 s at accuracy 1e-8 is the shortest, cheapest run that separates the two readings
@@ -374,13 +399,33 @@ def test_closed_loop_obeys_eq33():
     assert residual(run(False)) > 2e-3
 
 
-@pytest.mark.parametrize("field,value", [
-    ("p", 12), ("q", 14), ("m1", 5), ("n1", -7), ("eps0", 0.0), ("eps_N", -1.0), ("K1", [1.0] * 6),
-    ("K2", [1.0, 1, 1, 1, 1, 1, 0]), ("gamma1", 0.0), ("alpha1", 1.0), ("beta1", 1.0), ("k", 0),
-    ("Gamma4", [1.0] * 8), ("eta", [1.0, 1.0]), ("zeta", [0.01, 0.01, -0.01]), ("b4", 0.0),
-    ("Omega0", 0.0), ("chat_init", [-1.0, 0, 0]), ("Omega_init", [0.0] * 3), ("gamma5", float("nan")),
-    ("omega_sigma2_from", "x"), ("barrier_margin", 0.0),
-])
+@pytest.mark.parametrize(
+    "field,value",
+    [
+        ("p", 12),
+        ("q", 14),
+        ("m1", 5),
+        ("n1", -7),
+        ("eps0", 0.0),
+        ("eps_N", -1.0),
+        ("K1", [1.0] * 6),
+        ("K2", [1.0, 1, 1, 1, 1, 1, 0]),
+        ("gamma1", 0.0),
+        ("alpha1", 1.0),
+        ("beta1", 1.0),
+        ("k", 0),
+        ("Gamma4", [1.0] * 8),
+        ("eta", [1.0, 1.0]),
+        ("zeta", [0.01, 0.01, -0.01]),
+        ("b4", 0.0),
+        ("Omega0", 0.0),
+        ("chat_init", [-1.0, 0, 0]),
+        ("Omega_init", [0.0] * 3),
+        ("gamma5", float("nan")),
+        ("omega_sigma2_from", "x"),
+        ("barrier_margin", 0.0),
+    ],
+)
 def test_invalid_parameters_named(field, value):
     with pytest.raises(ValueError, match=rf"controller\.{field}"):
         FixedTimePPCController(PPCParams(**{field: value}), nominal=NOMINAL)
@@ -410,7 +455,7 @@ def test_barrier_treatment_per_joint_inside_and_past_the_bound(rng, margin):
     assert_allclose(barrier, expected, rtol=1e-8, atol=1e-12)
     out = 4
     gain = GAMMA4[out] * (1 - margin) * math.tan(math.pi * (1 - margin) / 2)
-    assert barrier[out] == pytest.approx(gain * s[out], rel=1e-8)   # same sign as s: pushes s (and e1) back
+    assert barrier[out] == pytest.approx(gain * s[out], rel=1e-8)  # same sign as s: pushes s (and e1) back
     assert gain == pytest.approx(GAMMA4[out] * 2 / (math.pi * margin), rel=2e-3)
     # the joints inside do not see the margin at all
     inside = [0, 1, 2, 3, 5, 6]
@@ -440,12 +485,15 @@ def test_omega_from_outside_the_dead_zone_shrinks_to_it_and_freezes():
     the closed loop under the half-peak torque limits (saturated from the start; without the
     barrier term, which only makes the run slower), from ‖Ω(0)‖ = 1.6e-4, for 0.4 s."""
     from ffsm.diagrams import load_scenario, simulate
-    sc = load_scenario("halfpeak-proposed", {"horizon": 0.4, "controller.proposed.Omega_init": str([6e-5] * 7),
-                                             "controller.proposed.ppc_term": "false"})
+
+    sc = load_scenario(
+        "halfpeak-proposed",
+        {"horizon": 0.4, "controller.proposed.Omega_init": str([6e-5] * 7), "controller.proposed.ppc_term": "false"},
+    )
     logs = simulate(sc, None, plots=False, handle_sigint=False).logs
     norms = np.linalg.norm(logs["Omega"], axis=1)
     assert norms[0] == pytest.approx(6e-5 * math.sqrt(7))
-    assert np.all(np.diff(norms) <= 1e-15)                      # never grows
-    assert np.mean(logs["delta_c"] != 0) > 0.05                # δc acts: the limits bind
+    assert np.all(np.diff(norms) <= 1e-15)  # never grows
+    assert np.mean(logs["delta_c"] != 0) > 0.05  # δc acts: the limits bind
     frozen = norms[-100:]
-    assert np.all(frozen == frozen[-1]) and 0.9e-4 <= frozen[-1] <= 1e-4   # frozen at the dead-zone radius
+    assert np.all(frozen == frozen[-1]) and 0.9e-4 <= frozen[-1] <= 1e-4  # frozen at the dead-zone radius

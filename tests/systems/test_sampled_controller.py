@@ -26,13 +26,13 @@ def test_held_command_changes_only_at_samples_and_equals_the_law_there():
         if k[j] >= 1 and same_hold:
             assert np.array_equal(u[j], u[j + 1]), t[j]
     changes = [k[j + 1] for j in range(len(t) - 1) if not np.array_equal(u[j], u[j + 1])]
-    assert changes and all((c - 1) % 4 == 0 for c in changes)   # first new value one log sample after kT
-    assert r.metrics["simulator"]["samples"] == 25                # t = 0, 4, ..., 96 ms
-    assert r.metrics["simulator"]["law_evaluations"] == 25 + 1    # + the initialization event
+    assert changes and all((c - 1) % 4 == 0 for c in changes)  # first new value one log sample after kT
+    assert r.metrics["simulator"]["samples"] == 25  # t = 0, 4, ..., 96 ms
+    assert r.metrics["simulator"]["law_evaluations"] == 25 + 1  # + the initialization event
     # the command at samples k = 5 (20 ms) and 12 (48 ms): the continuous law at the logged state
     ctrl = FixedTimePPCController(nominal=None)
     for ks in (5, 12):
-        i = int(np.flatnonzero(k == 4 * ks)[0])   # the state at t = kT (published before the update)
+        i = int(np.flatnonzero(k == 4 * ks)[0])  # the state at t = kT (published before the update)
         x = r.logs["x"][i]
         ctx = ctrl.CreateDefaultContext()
         for name, key in (("x", "x"), ("q_d", "qd"), ("qdot_d", "dqd"), ("qddot_d", "ddqd"), ("rho", "rho")):
@@ -43,8 +43,9 @@ def test_held_command_changes_only_at_samples_and_equals_the_law_there():
 
 
 def test_initial_command_is_the_law_at_the_initial_state_and_delay_shifts_the_hold():
-    sc = load_scenario("saturated-ftsmc", {"horizon": 0.02, "controller.sample_period": 4e-3,
-                                           "controller.compute_delay": 2e-3})
+    sc = load_scenario(
+        "saturated-ftsmc", {"horizon": 0.02, "controller.sample_period": 4e-3, "controller.compute_delay": 2e-3}
+    )
     r = simulate(sc, None, plots=False, handle_sigint=False)
     ctrl = FTSMCController(sc.controller.ftsmc)
     ctx = ctrl.CreateDefaultContext()
@@ -55,7 +56,7 @@ def test_initial_command_is_the_law_at_the_initial_state_and_delay_shifts_the_ho
     k = np.rint(r.logs["t"] / 1e-3).astype(int)
     u = r.logs["u_c"]
     changes = [int(k[j + 1]) for j in range(len(k) - 1) if not np.array_equal(u[j], u[j + 1])]
-    assert changes and all(c % 4 == 3 for c in changes), changes   # applied from kT + 2 ms, logged 1 ms later
+    assert changes and all(c % 4 == 3 for c in changes), changes  # applied from kT + 2 ms, logged 1 ms later
     assert r.metrics["simulator"]["law_evaluations"] == r.metrics["simulator"]["samples"] + 1 == 6
 
 
@@ -67,7 +68,7 @@ def test_no_algebraic_loop_and_delta_c_reaches_only_derivatives():
         for j in range(c.num_input_ports()):
             if c.get_input_port(j).get_name() == "delta_c":
                 assert not c.HasDirectFeedthrough(j, i)
-        if c.get_output_port(i).get_name() not in (*c.LIVE_OUTPUTS, "log"):   # log stacks e1, z
+        if c.get_output_port(i).get_name() not in (*c.LIVE_OUTPUTS, "log"):  # log stacks e1, z
             # held outputs do not feed through from x either: a hold breaks every loop
             assert not c.HasDirectFeedthrough(0, i), c.get_output_port(i).get_name()
     ctx = diagram.CreateDefaultContext()
@@ -75,22 +76,38 @@ def test_no_algebraic_loop_and_delta_c_reaches_only_derivatives():
     diagram.EvalTimeDerivatives(ctx)  # evaluates without a loop error
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--set", "controller.sample_period=0"], "controller.sample_period: must be > 0"),
-    (["--set", "controller.sample_period=.nan"], "controller.sample_period: must be a finite number"),
-    (["--set", "controller.sample_period=.inf"], "controller.sample_period: must be a finite number"),
-    (["--set", "controller.sample_period=-1e-3"], "controller.sample_period: must be > 0"),
-    (["--set", "controller.sample_period=20", "--horizon", "1"], "controller.sample_period: must be <= horizon"),
-    (["--set", "controller.sample_period=1e-3", "--set", "controller.compute_delay=2e-3"],
-     "controller.compute_delay: must lie in [0, sample_period"),
-    (["--set", "controller.compute_delay=1e-3"], "controller.compute_delay: must be 0 unless"),
-    (["--set", "controller.adaptation=discrete"], "controller.adaptation: must be null unless"),
-    (["--set", "controller.adaptation=continuous"], "controller.adaptation: must be null unless"),
-    (["--set", "controller.sample_period=1e-3", "--set", "controller.adaptation=euler"],
-     "controller.adaptation: must be one of discrete, continuous"),
-    (["--set", "controller.sample_period=1e-3", "--set", "controller.adaptation=discrete",
-      "--set", "controller.compute_delay=1.5e-3"], "controller.compute_delay: must lie in [0, sample_period"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--set", "controller.sample_period=0"], "controller.sample_period: must be > 0"),
+        (["--set", "controller.sample_period=.nan"], "controller.sample_period: must be a finite number"),
+        (["--set", "controller.sample_period=.inf"], "controller.sample_period: must be a finite number"),
+        (["--set", "controller.sample_period=-1e-3"], "controller.sample_period: must be > 0"),
+        (["--set", "controller.sample_period=20", "--horizon", "1"], "controller.sample_period: must be <= horizon"),
+        (
+            ["--set", "controller.sample_period=1e-3", "--set", "controller.compute_delay=2e-3"],
+            "controller.compute_delay: must lie in [0, sample_period",
+        ),
+        (["--set", "controller.compute_delay=1e-3"], "controller.compute_delay: must be 0 unless"),
+        (["--set", "controller.adaptation=discrete"], "controller.adaptation: must be null unless"),
+        (["--set", "controller.adaptation=continuous"], "controller.adaptation: must be null unless"),
+        (
+            ["--set", "controller.sample_period=1e-3", "--set", "controller.adaptation=euler"],
+            "controller.adaptation: must be one of discrete, continuous",
+        ),
+        (
+            [
+                "--set",
+                "controller.sample_period=1e-3",
+                "--set",
+                "controller.adaptation=discrete",
+                "--set",
+                "controller.compute_delay=1.5e-3",
+            ],
+            "controller.compute_delay: must lie in [0, sample_period",
+        ),
+    ],
+)
 def test_bad_period_or_delay_is_bad_input(tmp_path, capsys, args, message):
     """Through the command's main (a real subprocess of the same path: tests/diagrams/test_cli.py)."""
     code = main(["run", "saturated-ftsmc", "--out", str(tmp_path / "o"), *args])

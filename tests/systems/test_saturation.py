@@ -56,8 +56,7 @@ def test_autodiff():
     assert u[1].value() == 1.0 and u[1].derivatives()[0] == 1.0
 
 
-@pytest.mark.parametrize("u_max", [[1.0] * 6, [0.0] + [1.0] * 6, [-1.0] * 7, [float("inf")] * 7,
-                                   [float("nan")] * 7])
+@pytest.mark.parametrize("u_max", [[1.0] * 6, [0.0] + [1.0] * 6, [-1.0] * 7, [float("inf")] * 7, [float("nan")] * 7])
 def test_invalid(u_max):
     with pytest.raises(ValueError, match="u_max"):
         ActuatorSaturation(u_max, n=7)

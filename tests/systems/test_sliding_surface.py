@@ -7,8 +7,14 @@ import pytest
 from numpy.testing import assert_allclose
 
 from ffsm.systems.params import SurfaceParams
-from ffsm.systems.sliding_surface import (SurfaceConstants, remark2_T1, remark2_T2,
-                                          settling_time_bound, sliding_time_one_joint, surface)
+from ffsm.systems.sliding_surface import (
+    SurfaceConstants,
+    remark2_T1,
+    remark2_T2,
+    settling_time_bound,
+    sliding_time_one_joint,
+    surface,
+)
 
 P = SurfaceParams()  # Table 2
 K1 = [1.5, 1.8, 1.5, 1.6, 1.8, 1.8, 1.2]
@@ -19,9 +25,9 @@ def hand_surface(e1, e2, m1=9, n1=7, p=11, q=13, eps0=1e-3, s_m=5, s_n=2, s_r=3)
     """Scalar transcription of eqs. (13)-(15) and (25), one joint at a time."""
     r = math.sqrt(sum(v * v for v in e1))
     sigma1 = m1 / (2 * n1) * (1 + (1 if r > 1 else (-1 if r < 1 else 0)))
-    N = 1 + 2 * s_m * math.atan(s_n * r ** s_r) / math.pi
+    N = 1 + 2 * s_m * math.atan(s_n * r**s_r) / math.pi
     dot = sum(a * b for a, b in zip(e1, e2))
-    Ndot = 2 * s_m / math.pi * s_n * s_r * r ** (s_r - 1) * (dot / r) / (1 + (s_n * r ** s_r) ** 2) if r else 0.0
+    Ndot = 2 * s_m / math.pi * s_n * s_r * r ** (s_r - 1) * (dot / r) / (1 + (s_n * r**s_r) ** 2) if r else 0.0
     a = p / q
     l1 = (2 - a) * eps0 ** (a - 1)
     l2 = (a - 1) * eps0 ** (a - 2)
@@ -60,7 +66,7 @@ def test_surface_against_hand(case):
 def test_numbers_by_hand():
     c = SurfaceConstants(P)
     a = 11 / 13
-    assert c.l1 == pytest.approx((2 - a) * 0.001 ** (a - 1))   # ≈ 3.3395
+    assert c.l1 == pytest.approx((2 - a) * 0.001 ** (a - 1))  # ≈ 3.3395
     assert c.l1 == pytest.approx(3.33954, rel=1e-5)
     assert c.l2 == pytest.approx(-(2 / 13) * 0.001 ** (a - 2))  # ≈ −445.27
     assert c.l2 == pytest.approx(-445.272, rel=1e-5)
@@ -68,7 +74,7 @@ def test_numbers_by_hand():
     srf = surface(c, np.array([2.0, 0, 0, 0, 0, 0, 0]), np.zeros(7))
     assert srf.sigma1 == pytest.approx(9 / 7)
     assert srf.N == pytest.approx(1 + 10 / math.pi * math.atan(16))
-    assert srf.s[0] == pytest.approx(srf.N * (1.5 * 2 ** (16 / 7) + 0.8 * 2 ** a))
+    assert srf.s[0] == pytest.approx(srf.N * (1.5 * 2 ** (16 / 7) + 0.8 * 2**a))
 
 
 def test_Ndot_guard_at_zero_error():
@@ -94,7 +100,8 @@ def test_continuity_across_eps0(sign):
     # and the two branches really differ in form: inside, s_ρ is the quadratic
     inside = sign * 0.5e-3
     assert surface(c, np.r_[0, 0, inside, 0, 0, 0, 0], e2).s_rho[2] == pytest.approx(
-        c.l1 * inside + c.l2 * inside * abs(inside))
+        c.l1 * inside + c.l2 * inside * abs(inside)
+    )
 
 
 def test_settling_time_bounds_by_hand():
@@ -112,6 +119,7 @@ def test_settling_time_bounds_by_hand():
 
 # ------------------------------------------------------------- Lemma 4 along s = 0
 
+
 def reach_time(params, e0, e_end=1e-9):
     """Integrates ė_i = −N(‖e‖)(K1i sig^(1+σ1)(e_i) + K2i sig^(p/q)(e_i)) (s = 0, eq. 17)
     with adaptive RK45 in log-error coordinates; returns the time max|e_i| reaches e_end."""
@@ -122,15 +130,19 @@ def reach_time(params, e0, e_end=1e-9):
     def f(e):
         r = np.linalg.norm(e)
         s1 = c.half_m * (1 + np.sign(r - 1))
-        N = 1 + 2 * params.s_m / math.pi * math.atan(params.s_n * r ** params.s_r)
+        N = 1 + 2 * params.s_m / math.pi * math.atan(params.s_n * r**params.s_r)
         return -N * (K1 * np.abs(e) ** (1 + s1) * np.sign(e) + K2 * np.abs(e) ** a * np.sign(e))
 
     e, t, h = np.array(e0, float), 0.0, 1e-4
     while np.max(np.abs(e)) > e_end:
         # RK4 with step doubling; step limited so no component overshoots zero
         def rk4(x, dt):
-            k1 = f(x); k2 = f(x + dt / 2 * k1); k3 = f(x + dt / 2 * k2); k4 = f(x + dt * k3)
+            k1 = f(x)
+            k2 = f(x + dt / 2 * k1)
+            k3 = f(x + dt / 2 * k2)
+            k4 = f(x + dt * k3)
             return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
         full = rk4(e, h)
         half = rk4(rk4(e, h / 2), h / 2)
         scale = np.maximum(np.abs(e), e_end)

@@ -63,7 +63,7 @@ def test_the_plan_reproduces_the_path_and_keeps_zero_momentum(plans, null_space)
         com = plant.CalcCenterOfMassPositionInWorld(ctx)
         com0 = com if com0 is None else com0
         assert np.linalg.norm(com - com0) < 1e-8
-        scale = np.abs(plant.CalcMassMatrix(ctx)[6:, 6:] @ v[6:]).max()   # the joints' own momentum
+        scale = np.abs(plant.CalcMassMatrix(ctx)[6:, 6:] @ v[6:]).max()  # the joints' own momentum
         assert np.abs(_momentum(plant, ctx, v)).max() <= 1e-4 * max(scale, 1e-3)
 
 
@@ -77,16 +77,18 @@ def test_qddot_d_is_the_derivative_of_qdot_d_and_qdot_d_the_planned_rates(plans)
     # at the knots, q̇_d of the spline is the rate the RMRC law gave (the spline's own error, O(Δ³))
     qd_spline = np.array([d1.value(t).ravel() for t in plan.t])
     assert np.abs(qd_spline - plan.qdot).max() < 1e-6
-    assert np.abs(plan.qdot).max() > 0.05                    # the arm does move
+    assert np.abs(plan.qdot).max() > 0.05  # the arm does move
     assert_allclose(plan.joints.value(2.0).ravel(), plan.q[-1, 7:], atol=1e-14)
 
 
 def test_the_reaction_null_space_holds_the_base_still(plans):
     """Measured on the shipped path: the base turns 2.98e-3 rad under the pseudo-inverse and
     7.6e-6 rad in the reaction null space (390x less); the path is followed by both."""
+
     def turn(plan):
         q = plan.q[:, :4]
         return float(np.max(2 * np.arccos(np.clip(np.abs(q @ q[0]), 0.0, 1.0))))
+
     mv, ba = turn(plans["minimum_velocity"][0]), turn(plans["base_attitude"][0])
     assert 2e-3 < mv < 4e-3
     assert ba < mv / 300
@@ -101,8 +103,14 @@ def test_an_orientation_path_and_a_nonzero_momentum():
     rows of J* are near singular (smallest singular value 5.4e-3, a wrist); here 8.6e-2, the best
     of 1,500 random configurations."""
     base_velocity = [0.01, -0.02, 0.015, 0.01, 0.0, -0.01]
-    scenario = load_scenario(SHIPPED, {"horizon": 0.6, "initial.base_velocity": str(base_velocity),
-                                       "initial.q": "[-0.99, 0.15, -0.87, -0.08, 0.62, -0.24, 1.29]"})
+    scenario = load_scenario(
+        SHIPPED,
+        {
+            "horizon": 0.6,
+            "initial.base_velocity": str(base_velocity),
+            "initial.q": "[-0.99, 0.15, -0.87, -0.08, 0.62, -0.24, 1.29]",
+        },
+    )
     plant, robot = build_plant(scenario.model.url)
     x0 = scenario.initial_state()
     ctx = plant.CreateDefaultContext()
@@ -113,7 +121,7 @@ def test_an_orientation_path_and_a_nonzero_momentum():
     path = scenario.trajectory.paths[0]
     path.times, path.positions = [0.0, 0.5], [(p0 + [0.02, -0.01, 0.01]).tolist()]
     path.orientations = [(rpy0 + [0.05, -0.03, 0.04]).tolist()]
-    h0 = _momentum(plant, ctx, x0[robot.nq:])
+    h0 = _momentum(plant, ctx, x0[robot.nq :])
     plan = plan_task_space(scenario.trajectory, plant, robot, x0, 0.0, 0.6)
     assert plan.failure is None
     (task,) = plan.tasks
@@ -124,7 +132,7 @@ def test_an_orientation_path_and_a_nonzero_momentum():
         R_d = RotationMatrix(RollPitchYaw(task.rpy.value(min(t, 0.5)).ravel()))
         assert R_d.inverse().multiply(X.rotation()).ToAngleAxis().angle() <= 1e-6
         assert_allclose(_momentum(plant, ctx, v), h0, rtol=0, atol=1e-4 * np.abs(h0).max())
-    assert np.abs(h0).max() > 1.0          # a momentum the drift term had to carry
+    assert np.abs(h0).max() > 1.0  # a momentum the drift term had to carry
 
 
 def test_a_path_from_a_file_is_the_same_path(tmp_path):
@@ -135,11 +143,16 @@ def test_a_path_from_a_file_is_the_same_path(tmp_path):
     p0 = task.position.value(0.0).ravel()
     rows = [[0.0, *(p0 + 4e-4)], [1.0, -0.779, -0.328, 2.334], [2.0, -0.879, -0.228, 2.434]]
     (tmp_path / "data").mkdir()
-    (tmp_path / "data" / "path.csv").write_text("t,x,y,z\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in rows))
-    (tmp_path / "s.yaml").write_text("base: task-space-proposed\ntrajectory:\n  paths:\n"
-                                     "    - {body: B7, point: [0.0, 0.0, 0.6], file: data/path.csv}\n")
+    (tmp_path / "data" / "path.csv").write_text(
+        "t,x,y,z\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in rows)
+    )
+    (tmp_path / "s.yaml").write_text(
+        "base: task-space-proposed\ntrajectory:\n  paths:\n"
+        "    - {body: B7, point: [0.0, 0.0, 0.6], file: data/path.csv}\n"
+    )
     (from_file,) = load_scenario(str(tmp_path / "s.yaml")).task_space_paths()
     for t in np.linspace(0.0, 2.5, 26):
         for k in range(3):
-            assert_allclose(from_file.position.EvalDerivative(t, k), task.position.EvalDerivative(t, k),
-                            rtol=0, atol=1e-12)
+            assert_allclose(
+                from_file.position.EvalDerivative(t, k), task.position.EvalDerivative(t, k), rtol=0, atol=1e-12
+            )

@@ -12,18 +12,32 @@ from ffsm.systems.trajectory import DesiredTrajectory, ExponentialTrajectory
 def paper_qd(t):
     """Section 4, typed from the paper ("s0.17" read as 0.17)."""
     E = math.exp
-    return np.array([0.15 - 0.14 * E(-t) + 0.07 * E(-2 * t), 1.05 + 0.1 * E(-t) - 0.05 * E(-2 * t),
-                     0.17 + 0.1 * E(-2 * t) - 0.2 * E(-t), 0.48 - 0.1 * E(-3 * t) + 0.3 * E(-t),
-                     0.8 - 0.05 * E(-2 * t) + 0.1 * E(-t), -0.2 + 0.2 * E(-t) - 0.1 * E(-2 * t),
-                     0.7 + 0.25 * E(-2 * t) - 0.5 * E(-t)])
+    return np.array(
+        [
+            0.15 - 0.14 * E(-t) + 0.07 * E(-2 * t),
+            1.05 + 0.1 * E(-t) - 0.05 * E(-2 * t),
+            0.17 + 0.1 * E(-2 * t) - 0.2 * E(-t),
+            0.48 - 0.1 * E(-3 * t) + 0.3 * E(-t),
+            0.8 - 0.05 * E(-2 * t) + 0.1 * E(-t),
+            -0.2 + 0.2 * E(-t) - 0.1 * E(-2 * t),
+            0.7 + 0.25 * E(-2 * t) - 0.5 * E(-t),
+        ]
+    )
 
 
 def paper_qd_dot(t):
     E = math.exp
-    return np.array([0.14 * E(-t) - 0.14 * E(-2 * t), -0.1 * E(-t) + 0.1 * E(-2 * t),
-                     -0.2 * E(-2 * t) + 0.2 * E(-t), 0.3 * E(-3 * t) - 0.3 * E(-t),
-                     0.1 * E(-2 * t) - 0.1 * E(-t), -0.2 * E(-t) + 0.2 * E(-2 * t),
-                     -0.5 * E(-2 * t) + 0.5 * E(-t)])
+    return np.array(
+        [
+            0.14 * E(-t) - 0.14 * E(-2 * t),
+            -0.1 * E(-t) + 0.1 * E(-2 * t),
+            -0.2 * E(-2 * t) + 0.2 * E(-t),
+            0.3 * E(-3 * t) - 0.3 * E(-t),
+            0.1 * E(-2 * t) - 0.1 * E(-t),
+            -0.2 * E(-t) + 0.2 * E(-2 * t),
+            -0.5 * E(-2 * t) + 0.5 * E(-t),
+        ]
+    )
 
 
 def eval_ports(system, t):
@@ -85,22 +99,27 @@ def test_drake_trajectory_option():
     assert_allclose(qdd, pp.EvalDerivative(1.5, 2)[:, 0])
 
 
-@pytest.mark.parametrize("field,value,msg", [
-    ("offset", [0.0] * 6, "trajectory.offset"),
-    ("rate", [1.0, float("nan"), 3.0], "trajectory.rate"),
-    ("amplitude", [[0.0, 0.0]] * 7, "trajectory.amplitude"),
-])
+@pytest.mark.parametrize(
+    "field,value,msg",
+    [
+        ("offset", [0.0] * 6, "trajectory.offset"),
+        ("rate", [1.0, float("nan"), 3.0], "trajectory.rate"),
+        ("amplitude", [[0.0, 0.0]] * 7, "trajectory.amplitude"),
+    ],
+)
 def test_invalid_params(field, value, msg):
     p = ExponentialTrajectory()
     setattr(p, field, value)
     with pytest.raises(ValueError, match=msg.replace(".", r"\.")):
-        DesiredTrajectory(p, n=7)   # the paper's 7 joints
+        DesiredTrajectory(p, n=7)  # the paper's 7 joints
 
 
 # ------------------------------------------------------------------ trajectory.kind: waypoints | file
 
+
 def _waypoints(**kw):
     from ffsm.systems.trajectory import TrajectoryConfig
+
     return TrajectoryConfig(kind="waypoints", **kw).validate()
 
 
@@ -112,8 +131,7 @@ def test_two_waypoints_are_the_rest_to_rest_cubic():
     system = DesiredTrajectory(cfg)
     for t in (0.0, 0.3, 1.0, 1.7, 2.0):
         tau, dq = t / T, q1 - q0
-        want = (q0 + dq * (3 * tau ** 2 - 2 * tau ** 3), dq * (6 * tau - 6 * tau ** 2) / T,
-                dq * (6 - 12 * tau) / T ** 2)
+        want = (q0 + dq * (3 * tau**2 - 2 * tau**3), dq * (6 * tau - 6 * tau**2) / T, dq * (6 - 12 * tau) / T**2)
         for got, w in zip(eval_ports(system, t), want):
             assert_allclose(got, w, atol=1e-12)
         for got, w in zip(cfg.evaluate(t), want):
@@ -152,13 +170,16 @@ def test_file_trajectories_equal_the_waypoints(tmp_path):
     """An .npz (t, q) and a .csv (header, 8 columns) of the same samples give the spline of the
     waypoints, through the scenario loader (a relative path is relative to the scenario file)."""
     from ffsm.diagrams import load_scenario
+
     t = np.array([0.0, 1.0, 2.5, 4.0])
     q0 = np.array([0.0, 1.04719755, 0.0, 0.78539816, 0.78539816, 0.0, 0.52359878])
     q = q0 + 0.05 * np.outer(np.sin(t), np.ones(7))
     np.savez(tmp_path / "traj.npz", t=t, q=q)
-    (tmp_path / "traj.csv").write_text("t,q1,q2,q3,q4,q5,q6,q7\n" + "\n".join(",".join(repr(float(v)) for v in
-                                                                                       (ti, *qi))
-                                                                              for ti, qi in zip(t, q)) + "\n")
+    (tmp_path / "traj.csv").write_text(
+        "t,q1,q2,q3,q4,q5,q6,q7\n"
+        + "\n".join(",".join(repr(float(v)) for v in (ti, *qi)) for ti, qi in zip(t, q))
+        + "\n"
+    )
     ref = _waypoints(times=list(t), positions=q.tolist())
     for name in ("traj.npz", "traj.csv"):
         (tmp_path / "s.yaml").write_text(f"base: healthy-proposed\ntrajectory: {{kind: file, file: {name}}}\n")
@@ -169,24 +190,38 @@ def test_file_trajectories_equal_the_waypoints(tmp_path):
                 assert_allclose(got, want, atol=1e-14)
 
 
-@pytest.mark.parametrize("content, message", [
-    ("t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n", "trajectory.file: the .csv needs 8 columns"),
-    ("0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0\n", "trajectory.file: times must increase strictly"),
-    ("0,0,0,0,0,0,0,0\n1,0,0,nan,0,0,0,0\n", "trajectory.file: holds a NaN"),
-    ("0,0,0,0,0,0,0,0\n1,0,zero,0,0,0,0,0\n", "trajectory.file: every row of the .csv after its header"),
-    ("0,0,0,0,0,0,0,0\n", "trajectory.file: must give at least 2 samples"),
-    ("npz-without-q", "trajectory.file: the .npz has no array q"),
-])
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        ("t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n", "trajectory.file: the .csv needs 8 columns"),
+        ("0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0\n", "trajectory.file: times must increase strictly"),
+        ("0,0,0,0,0,0,0,0\n1,0,0,nan,0,0,0,0\n", "trajectory.file: holds a NaN"),
+        ("0,0,0,0,0,0,0,0\n1,0,zero,0,0,0,0,0\n", "trajectory.file: every row of the .csv after its header"),
+        ("0,0,0,0,0,0,0,0\n", "trajectory.file: must give at least 2 samples"),
+        ("npz-without-q", "trajectory.file: the .npz has no array q"),
+    ],
+)
 def test_bad_trajectory_files_exit_2_naming_the_field(tmp_path, capsys, content, message):
     from ffsm.diagrams.cli import main
+
     if content == "npz-without-q":
         path = tmp_path / "bad.npz"
         np.savez(path, t=np.arange(3.0))
     else:
         path = tmp_path / "bad.csv"
         path.write_text(content)
-    code = main(["run", "healthy-proposed", "--out", str(tmp_path / "o"), "--set", "trajectory.kind=file",
-                 "--set", f"trajectory.file={path}"])
+    code = main(
+        [
+            "run",
+            "healthy-proposed",
+            "--out",
+            str(tmp_path / "o"),
+            "--set",
+            "trajectory.kind=file",
+            "--set",
+            f"trajectory.file={path}",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert not (tmp_path / "o").exists()
@@ -195,10 +230,24 @@ def test_bad_trajectory_files_exit_2_naming_the_field(tmp_path, capsys, content,
 def test_waypoints_start_checked_against_rho0(tmp_path, capsys):
     """The initial error must lie inside ρ(0) for the proposed controller (its barrier)."""
     from ffsm.diagrams.cli import main
+
     far = [[0.5, 1.05, 0.0, 0.79, 0.79, 0.0, 0.52], [0.5, 1.05, 0.0, 0.79, 0.79, 0.0, 0.52]]
-    code = main(["run", "healthy-proposed", "--horizon", "0.01", "--out", str(tmp_path / "o"),
-                 "--set", "trajectory.kind=waypoints", "--set", "trajectory.times=[0, 1]",
-                 "--set", f"trajectory.positions={far}"])
+    code = main(
+        [
+            "run",
+            "healthy-proposed",
+            "--horizon",
+            "0.01",
+            "--out",
+            str(tmp_path / "o"),
+            "--set",
+            "trajectory.kind=waypoints",
+            "--set",
+            "trajectory.times=[0, 1]",
+            "--set",
+            f"trajectory.positions={far}",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and "initial.q" in err and err.count("\n") == 1, err
     assert not (tmp_path / "o").exists()
