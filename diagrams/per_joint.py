@@ -37,7 +37,7 @@ import dataclasses as dc
 import functools
 import hashlib
 
-from ffsm.models.robot import MODEL_DIR
+from ffsm.models.model_files import MODEL_DIR
 from ffsm.systems.params import ParameterError, dataclass_fields, per_joint_fields
 
 PAPER_N = 7

@@ -23,8 +23,9 @@ from ffsm.diagrams import per_joint
 from ffsm.diagrams.model_config import ArmConfig, BusConfig, EndEffector, ModelConfig, MountConfig  # noqa: F401
 from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from ffsm.models.limits import model_effort_limits
+from ffsm.models.model_files import is_url
 from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0, initial_state
-from ffsm.models.robot import RobotModel, build_plant, is_url, load_robot
+from ffsm.models.robot import RobotModel, build_plant, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
 from ffsm.systems.params import (

@@ -34,7 +34,8 @@ import numpy as np
 
 from ffsm.models.dynamics import reduced_dynamics
 from ffsm.models.errors import ParameterError
-from ffsm.models.robot import RobotModel, add_robot, build_plant, model_file, model_source
+from ffsm.models.model_files import model_file
+from ffsm.models.robot import RobotModel, add_robot, build_plant, model_source
 
 PIN_RTOL = 1e-8
 SPD_RTOL = 1e-9

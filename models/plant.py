@@ -19,7 +19,8 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
 
-from ffsm.models.robot import MODEL_DIR, PACKAGE_NAME, RobotModel, add_model, build_plant, load_robot
+from ffsm.models.model_files import MODEL_DIR, PACKAGE_NAME, add_model
+from ffsm.models.robot import RobotModel, build_plant, load_robot
 
 MODEL_URL = f"package://{PACKAGE_NAME}/space_manipulator.urdf"
 #: The paper's robot: 7 revolute joints J1-J7 on bodies B0 (base) - B7.
