@@ -281,12 +281,12 @@ def cmd_check_model(args) -> int:
         if not sep or not name or not folder:
             raise ParameterError("--package", "must be NAME=FOLDER", item)
         packages[name] = str(Path(folder).resolve())
+    from ffsm.diagrams.scenario import model_config, shipped_scenarios
     from ffsm.models.robot import model_source
 
-    if Path(args.model).suffix in (".yaml", ".yml"):  # a scenario file: its model block
-        from ffsm.diagrams.scenario import model_config
-
-        config = model_config(args.model)
+    shipped = not Path(args.model).exists() and args.model in shipped_scenarios()
+    if shipped or Path(args.model).suffix in (".yaml", ".yml"):  # a scenario (file or shipped name): its model block
+        config = model_config(shipped_scenarios()[args.model] if shipped else args.model)
         config.packages = {**config.packages, **packages}
         config.strict = config.strict or args.strict
         source = config.source()
@@ -393,7 +393,7 @@ def make_parser() -> argparse.ArgumentParser:
         "model",
         metavar="MODEL",
         help="a URDF, SDFormat or MJCF file, a package:// or file:// URI, or a "
-        "scenario file (.yaml: its model block, e.g. a bus with arms)",
+        "scenario (a .yaml file or a shipped scenario's name: its model block, e.g. a bus with arms)",
     )
     p.add_argument(
         "--strict",

@@ -84,7 +84,11 @@ def paper_sha256() -> str:
 
 def is_paper_arm(robot) -> bool:
     """Whether ``robot`` (a ``RobotModel``) is the paper's arm: its file has the bytes of the
-    shipped ``space_manipulator.urdf`` (module docstring)."""
+    shipped ``space_manipulator.urdf`` (module docstring), as it is (not composed on a bus, no
+    joint locked)."""
+    source = robot.source
+    if source is not None and (source.arms or source.lock):
+        return False
     return robot.file_sha256 is not None and robot.file_sha256 == paper_sha256()
 
 

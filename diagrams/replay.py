@@ -24,7 +24,6 @@ and its end-effector path are those of the magnified base. The page's title stat
 
 from __future__ import annotations
 
-import dataclasses as dc
 import math
 import os
 import re
@@ -97,7 +96,7 @@ def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
     point on B7 for its model, else the origin of every body without a child."""
     if model.end_effectors:
         return [(e.body, tuple(e.point)) for e in model.end_effectors]
-    if not robot.composed and is_paper_arm(robot):
+    if is_paper_arm(robot):
         return [PAPER_END_EFFECTOR]
     return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -149,15 +148,13 @@ def _diagram(model: ModelConfig, meshcat):
     from pydrake.systems.rendering import MultibodyPositionToGeometryPose
     from pydrake.visualization import AddFrameTriadIllustration
 
-    from ffsm.models.robot import add_robot
+    from ffsm.models.robot import add_drawn_robot
 
     builder = DiagramBuilder()
     scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
     plant = MultibodyPlant(0.0)
     plant.RegisterAsSourceForSceneGraph(scene_graph)
-    # the pre-pass drops collision geometry (SceneGraph's convex hulls take no STL mesh), strict or not:
-    # the replay draws visual geometry only
-    instances, prefixes, _ = add_robot(plant, dc.replace(model.source(), strict=False))
+    instances, prefixes, _ = add_drawn_robot(plant, model.source())
     plant.Finalize()
     # long enough to reach out of the base body, whose centre starts at the World origin
     AddFrameTriadIllustration(scene_graph=scene_graph, body=plant.world_body(), name="World", length=1.6, radius=0.012)

@@ -133,7 +133,7 @@ class Scenario:
         if self.model.end_effectors:
             return [(e.body, tuple(e.point)) for e in self.model.end_effectors]
         robot = self.robot()
-        if not robot.composed and per_joint.is_paper_arm(robot):
+        if per_joint.is_paper_arm(robot):
             return [PAPER_END_EFFECTOR]
         return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
@@ -231,7 +231,7 @@ class Scenario:
         """The task_space paths checked on the model at the initial state (``trajectory.paths``;
         ``ffsm.systems.task_space.resolve_tasks``)."""
         if plant is None:
-            plant = build_plant(self.model.url, self.model.packages)[0]
+            plant = build_plant(source=self.model.source())[0]
         return resolve_tasks(self.trajectory, plant, self.robot(), self.initial_state())
 
     def controller_params(self, kind=None):
@@ -379,7 +379,7 @@ def model_config(path: str | Path) -> ModelConfig:
     for unknown keys, without the rest of the scenario (``ffsm check-model SCENARIO``)."""
     raw = load_raw(Path(path) if Path(path).is_file() else path)
     model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
-    check_raw("model.", model, ModelConfig)
+    check_raw("model", model, ModelConfig)
     try:
         return yaml_load_typed(schema=ModelConfig, data=yaml_dump(model))
     except Exception as err:
@@ -467,7 +467,7 @@ def _robot_of(raw: dict) -> RobotModel | None:
     model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
     if any(k in model for k in ("bus", "arms", "lock", "strict")):
         try:
-            check_raw("model.", model, ModelConfig)
+            check_raw("model", model, ModelConfig)
             config = yaml_load_typed(schema=ModelConfig, data=yaml_dump(model))
         except Exception:
             return None

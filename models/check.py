@@ -32,10 +32,11 @@ import math
 
 import numpy as np
 
+from ffsm.models.compose import mount_name
 from ffsm.models.dynamics import reduced_dynamics
 from ffsm.models.errors import ParameterError
 from ffsm.models.model_files import model_file
-from ffsm.models.robot import RobotModel, add_robot, build_plant, model_source
+from ffsm.models.robot import RobotModel, add_drawn_robot, build_plant, model_source
 
 PIN_RTOL = 1e-8
 SPD_RTOL = 1e-9
@@ -228,7 +229,7 @@ def _pin_composed(robot: RobotModel, plant):
         root, pin.Inertia(M.get_mass(), np.zeros(3), M.CalcRotationalInertia().CopyToFullMatrix3()), pin.SE3.Identity()
     )
     frame = model.addBodyFrame(bus.name, root, pin.SE3.Identity(), 0)
-    for arm in source.arms:
+    for k, arm in enumerate(source.arms):
         path = model_file(arm.url, source.packages)
         arm_model = _pin_file(path, False) if path is not None and path.is_file() else None
         if arm_model is None:
@@ -236,7 +237,7 @@ def _pin_composed(robot: RobotModel, plant):
         mount = next(
             plant.get_joint(i)
             for i in plant.GetJointIndices()
-            if plant.get_joint(i).name() == f"{arm.prefix}mount" and plant.get_joint(i).num_velocities() == 0
+            if plant.get_joint(i).name() == mount_name(k) and plant.get_joint(i).num_velocities() == 0
         )
         arm_root = mount.child_body().name()
         data = arm_model.createData()
@@ -426,7 +427,7 @@ def check_geometry(robot: RobotModel) -> dict:
     plant, scene_graph = MultibodyPlant(0.0), SceneGraph()
     plant.RegisterAsSourceForSceneGraph(scene_graph)
     try:
-        add_robot(plant, robot.source or model_source(robot.url, robot.packages))
+        add_drawn_robot(plant, robot.source or model_source(robot.url, robot.packages))
     except ParameterError as err:
         why = str(err).split(": cannot load the model: ", 1)[-1].rsplit(" (got ", 1)[0]
         if "unknown package" in why:

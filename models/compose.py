@@ -102,7 +102,13 @@ def _pose(arm: ArmSpec, field: str) -> RigidTransform:
     return RigidTransform(RollPitchYaw(*map(float, arm.rpy)), np.asarray(arm.xyz, float))
 
 
-def mount_arm(plant, instances, bus_body, arm: ArmSpec, field: str, report) -> None:
+def mount_name(k: int) -> str:
+    """The name of arm ``k``'s mount on the bus (its frame and its weld): by the arm's place in
+    ``model.arms``, so that arms without prefixes do not collide."""
+    return f"arm{k}_mount"
+
+
+def mount_arm(plant, instances, bus_body, arm: ArmSpec, field: str, report, index: int = 0) -> None:
     """Replaces the arm's weld to the world by a weld of its root to the bus at the mount."""
     world = plant.world_body().index()
     inst = set(instances)
@@ -131,8 +137,8 @@ def mount_arm(plant, instances, bus_body, arm: ArmSpec, field: str, report) -> N
                 field, f"has {len(roots)} root bodies ({', '.join(b.name() for b in roots)}): an arm has one", arm.url
             )
         root = roots[0]
-    frame = plant.AddFrame(FixedOffsetFrame(f"{arm.prefix}mount", bus_body.body_frame(), _pose(arm, field)))
-    plant.AddJoint(WeldJoint(f"{arm.prefix}mount", frame, root.body_frame(), RigidTransform()))
+    frame = plant.AddFrame(FixedOffsetFrame(mount_name(index), bus_body.body_frame(), _pose(arm, field)))
+    plant.AddJoint(WeldJoint(mount_name(index), frame, root.body_frame(), RigidTransform()))
 
 
 def _locked_pose(joint, value: float) -> RigidTransform:

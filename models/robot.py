@@ -271,6 +271,16 @@ def add_robot(
                 "model.bus" if source.bus is None else "model.arms",
                 "a composed spacecraft needs a bus (model.bus) and at least one arm (model.arms)",
             )
+        seen = {}
+        for k, arm in enumerate(source.arms):  # two copies of one file need names of their own
+            if (arm.url, arm.prefix) in seen:
+                raise ParameterError(
+                    f"model.arms[{k}].prefix",
+                    f"is model.arms[{seen[arm.url, arm.prefix]}]'s too, on the same file: two copies of one arm "
+                    "need prefixes of their own (their joints and bodies are named with them)",
+                    arm.prefix,
+                )
+            seen[arm.url, arm.prefix] = k
         bus_instance, bus_body = add_bus(plant, source.bus)
         prefixes[bus_instance] = ""
         for k, arm in enumerate(source.arms):
@@ -290,7 +300,7 @@ def add_robot(
             )
             prefixes.update(_prefixes(plant, instances, arm.prefix))
             _no_couplings(plant, field, arm.url)
-            mount_arm(plant, instances, bus_body, arm, f"model.arms[{k}]", report)
+            mount_arm(plant, instances, bus_body, arm, f"model.arms[{k}]", report, k)
     else:
         instances = add_model(
             plant, source.url, source.packages, strict=drake_strict, locked=locked, report=report if lenient else None
@@ -307,6 +317,13 @@ def add_robot(
         }
         lock_joints(plant, joints, dict(source.lock), report)
     return list(prefixes), prefixes, report
+
+
+def add_drawn_robot(plant: MultibodyPlant, source: ModelSource) -> tuple[list, dict, ModelReport]:
+    """``add_robot`` for drawing (the replay, check-model's geometry check): always through the
+    pre-pass, which drops collision geometry (SceneGraph's convex hulls take no STL mesh), even
+    for a strict model; the drawing needs visual geometry only."""
+    return add_robot(plant, dc.replace(source, strict=False))
 
 
 def _build(source: ModelSource, gravity, *, drake_strict: bool):

@@ -193,6 +193,13 @@ def check_raw(path: str, value, t) -> None:
                 raise ParameterError(f"{path}.{key}".lstrip("."), "unknown key; allowed: " + ", ".join(fields))
             check_raw(f"{path}.{key}".lstrip("."), sub, fields[key])
         return
+    if origin is dict:
+        value_type = typing.get_args(t)[1]
+        if not isinstance(value, dict):
+            raise ParameterError(path, "must be a mapping (name: value)", value)
+        for key, sub in value.items():
+            check_raw(f"{path}.{key}", sub, value_type)
+        return
     if origin is list:
         (item,) = typing.get_args(t)
         if not isinstance(value, list):

@@ -186,7 +186,7 @@ def resolve_tasks(config: TrajectoryConfig, plant, robot, x0, prefix: str = "tra
         at = f"{prefix}paths[{i}]."
         if path.body not in bodies:
             raise ParameterError(at + "body", "must name a body of the model: " + ", ".join(bodies), path.body)
-        body = plant.GetBodyByName(path.body)
+        body = robot.body(plant, path.body)  # the robot's name (an arm's prefix, SDFormat's scope)
         point = np.asarray(path.point, float)
         t, P, R = path.samples(at)
         p0, R0 = pose_of(plant, ctx, body, point)

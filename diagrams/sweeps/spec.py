@@ -410,7 +410,7 @@ def case_id(scenario: Scenario) -> str:
     model.pop("end_effectors", None)
     if not model.get("packages"):
         model.pop("packages", None)
-    if model.get("url", MODEL_URL) != MODEL_URL:
+    if model.get("url", MODEL_URL) != MODEL_URL or scenario.robot().composed:  # the arm files' bytes too
         model["file_sha256"] = scenario.robot().file_sha256
     for key, values in list(raw.get("bound", {}).items()):
         if isinstance(values, list) and values and all(v == values[0] for v in values):
