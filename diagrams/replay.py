@@ -12,9 +12,10 @@ point 0.6 m along B7's z; any other model: the origin of each body without a chi
 each arm), over every log sample, as a line; a ``task_space`` run's planned end-effector
 paths (``ee_planned``, at true scale) as green lines beside them; the camera frames every body
 over the run. The
-model is the run's own (``model.url`` with its ``model.packages``): its visual geometry,
-meshes included. A URDF or SDFormat model whose collision meshes Drake's SceneGraph cannot take
-(STL: no convex hull) is drawn from its visual geometry only (``ffsm.models.visual``).
+model is the run's own (``model.url`` or its bus and arms, with its ``model.packages``): its
+visual geometry, meshes included, parsed through the pre-pass whatever ``model.strict`` says
+(``ffsm.models.robot.add_drawn_robot``: collision geometry dropped, so STL collision meshes,
+which Drake's SceneGraph cannot take, do not stop the drawing).
 
 The floating base drifts by millimetres and milliradians. ``base_scale`` k magnifies the
 base's displacement and rotation about its initial pose (p0 + k (p − p0), and the rotation

@@ -75,7 +75,7 @@ def model_effort_limits(robot, field: str = "actuators.u_max") -> list[float]:
             + ", ".join(repr(j) for j in none)
             + " of the model "
             + ("have" if many else "has")
-            + " none (a URDF <limit effort>, an MJCF actuator's forcerange or ctrlrange); give u_max "
+            + " none (a URDF <limit effort>, an MJCF <motor>'s forcerange or ctrlrange); give u_max "
             "as numbers (N·m, N; one per joint, or one for every joint)",
         )
     return [float(j.effort_limit) for j in robot.joints]
