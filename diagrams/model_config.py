@@ -4,8 +4,9 @@ packages, locked joints, parsing mode and the end effectors the replay draws."""
 
 import dataclasses as dc
 
+from ffsm.diagrams.per_joint import is_paper_arm
 from ffsm.models.compose import ArmSpec, BusSpec
-from ffsm.models.plant import MODEL_URL
+from ffsm.models.plant import MODEL_URL, PAPER_END_EFFECTOR
 from ffsm.models.robot import ModelSource, model_source
 from ffsm.systems.params import ParameterError
 
@@ -95,3 +96,13 @@ class ModelConfig:
         return model_source(
             "" if composed else self.url, self.packages, strict=self.strict, lock=self.lock, bus=bus, arms=arms
         )
+
+
+def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
+    """(body, point) of each end effector drawn: ``model.end_effectors``, else the paper's
+    point on B7 for its model, else the origin of every body without a child."""
+    if model.end_effectors:
+        return [(e.body, tuple(e.point)) for e in model.end_effectors]
+    if is_paper_arm(robot):
+        return [PAPER_END_EFFECTOR]
+    return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]

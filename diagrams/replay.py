@@ -34,10 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from ffsm.diagrams.files import UMASK, check_writable
-from ffsm.diagrams.per_joint import is_paper_arm
-from ffsm.diagrams.scenario import EndEffector, ModelConfig, load_raw
-from ffsm.diagrams.yamlio import yaml_dump, yaml_load_typed
-from ffsm.models.plant import MODEL_URL, PAPER_END_EFFECTOR
+from ffsm.diagrams.model_config import ModelConfig, end_effectors
+from ffsm.diagrams.scenario import load_raw, model_config
 from ffsm.models.robot import load_robot
 from ffsm.systems.params import ParameterError
 
@@ -73,33 +71,8 @@ def _load(run) -> tuple[dict, ModelConfig, str, Path | None]:
     ):
         raise ParameterError("RUN_DIR", "log.npz holds no plant state x (13 + 2n per sample)", str(run))
     raw = load_raw(folder / "scenario.yaml")
-    model = raw.get("model") if isinstance(raw.get("model"), dict) else {}
-    url = model.get("url") or MODEL_URL
-    if not isinstance(url, str):
-        raise ParameterError("model.url", "must be a string", url)
-    packages = model.get("packages") or {}
-    effectors = [
-        EndEffector(e.get("body", ""), list(e.get("point", [0.0, 0.0, 0.0])))
-        for e in model.get("end_effectors") or []
-        if isinstance(e, dict)
-    ]
-    config = ModelConfig(url=url, packages=dict(packages), end_effectors=effectors)
-    if any(k in model for k in ("bus", "arms", "lock", "strict")):  # a composed robot, locked joints
-        typed = yaml_load_typed(
-            schema=ModelConfig, data=yaml_dump({k: model[k] for k in ("bus", "arms", "lock", "strict") if k in model})
-        )
-        config.bus, config.arms, config.lock, config.strict = typed.bus, typed.arms, typed.lock, typed.strict
+    config = model_config(folder / "scenario.yaml")  # the model block alone: the rest need not load
     return logs, config, str(raw.get("name", folder.name)), folder
-
-
-def end_effectors(model: ModelConfig, robot) -> list[tuple[str, tuple]]:
-    """(body, point) of each end effector drawn: ``model.end_effectors``, else the paper's
-    point on B7 for its model, else the origin of every body without a child."""
-    if model.end_effectors:
-        return [(e.body, tuple(e.point)) for e in model.end_effectors]
-    if is_paper_arm(robot):
-        return [PAPER_END_EFFECTOR]
-    return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
 
 
 def check_fps(fps) -> float:

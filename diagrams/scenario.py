@@ -20,11 +20,18 @@ from pydrake.common.yaml import yaml_load as drake_yaml_load
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ffsm.diagrams import per_joint
-from ffsm.diagrams.model_config import ArmConfig, BusConfig, EndEffector, ModelConfig, MountConfig  # noqa: F401
+from ffsm.diagrams.model_config import (  # noqa: F401 (re-exported: the scenario's dataclasses)
+    ArmConfig,
+    BusConfig,
+    EndEffector,
+    ModelConfig,
+    MountConfig,
+    end_effectors,
+)
 from ffsm.diagrams.yamlio import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from ffsm.models.limits import model_effort_limits
 from ffsm.models.model_files import is_url
-from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_END_EFFECTOR, PAPER_Q0, initial_state
+from ffsm.models.plant import BASE_POSE0, MODEL_URL, PAPER_Q0, initial_state
 from ffsm.models.robot import RobotModel, build_plant, load_robot
 from ffsm.systems.baselines import ANFTSMCParams, FTSMCParams
 from ffsm.systems.bound import rho as bound_rho
@@ -129,13 +136,8 @@ class Scenario:
         return load_robot(source=self.model.source())
 
     def end_effectors(self) -> list[tuple[str, tuple]]:
-        """(body, point) of each end effector the replay draws (``model.end_effectors``)."""
-        if self.model.end_effectors:
-            return [(e.body, tuple(e.point)) for e in self.model.end_effectors]
-        robot = self.robot()
-        if per_joint.is_paper_arm(robot):
-            return [PAPER_END_EFFECTOR]
-        return [(body, (0.0, 0.0, 0.0)) for body in robot.leaves]
+        """(body, point) of each end effector the replay draws (``model_config.end_effectors``)."""
+        return end_effectors(self.model, self.robot())
 
     def validate(self) -> "Scenario":
         if not isinstance(self.name, str) or not self.name.replace("-", "").replace("_", "").isalnum():
