@@ -23,7 +23,8 @@ DUAL = {
 def run(tmp_path_factory):
     """The shipped scenario to 1 s (plan and closed loop: 2.5 s of CPU), not the 2 s of the
     issue: its worst part, right after 0.5 s, where the end-effector error rides the joints'
-    shrinking bound (at 2 s, `ffsm run task-space-proposed --horizon 2`: 0.95 mm after 0.5 s)."""
+    shrinking bound (at 2 s, `ffsm run task-space-proposed --horizon 2`: 0.76 mm after 0.5 s, 0.91 mm
+    before)."""
     out = tmp_path_factory.mktemp("task-space") / "run"
     return simulate(load_scenario("task-space-proposed", {"horizon": 1.0}), out, plots=False)
 
