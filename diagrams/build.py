@@ -82,6 +82,12 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
             sample_period=scenario.controller.sample_period,
             compute_delay=scenario.controller.compute_delay,
             **({"adaptation": scenario.controller.adaptation} if scenario.controller.adaptation is not None else {}),
+            # only where the robot's names are not the plant's (a kind of ffsm 0.2 takes no such argument)
+            **(
+                {"joint_names": list(robot.joint_names)}
+                if any(j.local and j.local != j.name for j in robot.joints)
+                else {}
+            ),
         )
     )
     plan = None
@@ -97,7 +103,6 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
         traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(trajectory=plan.joints, n=n))
     else:
         traj = builder.AddNamedSystem("trajectory", DesiredTrajectory(scenario.trajectory, n=n))
-    controller.joint_names = list(robot.joint_names)  # the robot's names: an arm's prefix, SDFormat's scope
     bound = builder.AddNamedSystem("bound", PerformanceBound(scenario.bound, n))
     sat = builder.AddNamedSystem("saturation", ActuatorSaturation(scenario.actuators.u_max, n=n))
     dist = builder.AddNamedSystem("disturbance", Disturbance(scenario.disturbance, n=n))

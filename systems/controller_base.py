@@ -65,7 +65,8 @@ class JointSpaceController(LeafSystem):
       equation that does not read δc (e.g. Ω̇ inside its dead zone).
 
     Its constructor is ``Kind(params, *, nominal, sample_period, compute_delay)`` (and
-    ``adaptation`` when the scenario sets it), the keywords passed on to this ``__init__``;
+    ``adaptation`` when the scenario sets it, ``joint_names`` when the robot's names are not
+    the plant's: a composed robot's prefixed names), the keywords passed on to this ``__init__``;
     ``sample_period`` makes any kind a sampled-data controller without code of its own (its
     states discrete, stepped by ``discrete_update``, unless ``adaptation="continuous"``).
     After ``super().__init__(**kwargs)`` the kind knows ``self.n`` and ``self.joint_names``
@@ -140,6 +141,7 @@ class JointSpaceController(LeafSystem):
         sample_period: float | None = None,
         compute_delay: float = 0.0,
         adaptation: str | None = None,
+        joint_names=None,
     ):
         super().__init__()
         #: "discrete" or "continuous" when sampled (discrete unless given), None when continuous
@@ -157,7 +159,10 @@ class JointSpaceController(LeafSystem):
             (plant.get_joint(i) for i in plant.GetJointIndices() if plant.get_joint(i).num_velocities() == 1),
             key=lambda j: j.velocity_start(),
         )
-        self.joint_names = [j.name() for j in joints]
+        # the robot's names (an arm's prefix, SDFormat's scope) when given, else the plant's
+        self.joint_names = list(joint_names) if joint_names is not None else [j.name() for j in joints]
+        if len(self.joint_names) != n:
+            raise ValueError(f"joint_names: {len(self.joint_names)} names for {n} joints")
         nq = plant.num_positions()
         self._jq, self._jv = slice(nq - n, nq), slice(nq + 6, nq + 6 + n)  # joint positions, rates in x
         self.OUTPUTS = {name: n if size == "n" else size for name, size in type(self).OUTPUTS.items()}
