@@ -26,9 +26,15 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 
-MODEL_TESTS = ["tests/models/test_robot_models.py", "tests/models/test_check_model_inputs.py"]
+MODEL_TESTS = [
+    "tests/models/test_robot_models.py",
+    "tests/models/test_check_model_inputs.py",
+    "tests/models/test_stock_arms.py",
+    "tests/models/test_composed_surfaces.py",
+]
 SUITES = {
     "models/robot.py": MODEL_TESTS,
+    "models/model_files.py": MODEL_TESTS,
     "models/check.py": MODEL_TESTS,
     "diagrams/per_joint.py": [
         "tests/diagrams/test_per_joint_defaults.py",
@@ -53,7 +59,9 @@ SUITES = {
     ],
 }
 
-#: (id, file, the line's text as it is, as the bug makes it, what the bug does); P1, P2, C3, C4,
+#: (id, file, the line's text as it is, as the bug makes it, what the bug does); the text must
+#: occur exactly once in the file (else the mutant is stale), so where one line's text recurs
+#: (T1, K4) it takes the lines around it along, the bug still on one line. P1, P2, C3, C4,
 #: L1, T1 and X1 are the survivors of the issue's probe (its items 1-6 and 8; item 7, FFSM_JIT's
 #: default, is models/jit.py's and decided by tests/diagrams/test_bad_input.py in a subprocess)
 MUTANTS = [
@@ -108,12 +116,12 @@ MUTANTS = [
         'JOINT_TYPES = {"revolute": "rad", "prismatic": "rad"}',
         "a prismatic joint in rad",
     ),
-    ("R9", "models/robot.py", "        parser.SetStrictParsing()", "        pass", "lenient parsing"),
+    ("R9", "models/model_files.py", "        parser.SetStrictParsing()", "        pass", "lenient parsing"),
     (
         "R10",
         "models/robot.py",
-        "if b.name not in children and b.name != base.name())",
-        "if b.name in children and b.name != base.name())",
+        "if b.name not in children and b.name != name(base))",
+        "if b.name in children and b.name != name(base))",
         "the end of each arm: the wrong bodies",
     ),
     (
@@ -151,14 +159,14 @@ MUTANTS = [
     (
         "C6",
         "models/check.py",
-        "qp[j.idx_q], qp[j.idx_q + 1] = math.cos(qk), math.sin(qk)",
-        "qp[j.idx_q], qp[j.idx_q + 1] = math.sin(qk), math.cos(qk)",
+        "value if k == 1 else (math.cos(value), math.sin(value))",
+        "value if k == 1 else (math.sin(value), math.cos(value))",
         "a continuous joint as (sin, cos)",
     ),
     (
         "C7",
         "models/check.py",
-        "continuous = sum(j.nq == 2 and j.nv == 1 for j in joints)",
+        "continuous = sum(model.joints[model.getJointId(name)].nq == 2 for name in robot.joint_names)",
         "continuous = 0",
         "continuous joints not counted",
     ),
@@ -172,8 +180,8 @@ MUTANTS = [
     (
         "C9",
         "models/check.py",
-        "vp[:3], vp[3:6] = R.T @ x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]",
-        "vp[:3], vp[3:6] = x[nq + 3:nq + 6], R.T @ x[nq:nq + 3]",
+        "vp[:3], vp[3:6] = R.T @ x[nq + 3 : nq + 6], R.T @ x[nq : nq + 3]",
+        "vp[:3], vp[3:6] = x[nq + 3 : nq + 6], R.T @ x[nq : nq + 3]",
         "the base velocity in the world frame",
     ),
     (
@@ -207,16 +215,16 @@ MUTANTS = [
     (
         "C14",
         "models/check.py",
-        "x[7:7 + n] = rng.uniform(-1.0, 1.0, n) * span",
-        "x[7:7 + n] = 0.0 * span",
+        "x[7 : 7 + n] = rng.uniform(-1.0, 1.0, n) * span",
+        "x[7 : 7 + n] = 0.0 * span",
         "every random configuration at q = 0",
     ),
     # ---- the per-joint rules (diagrams/per_joint.py)
     (
         "P1",
         "diagrams/per_joint.py",
-        "other = n != PAPER_N",
-        "other = n < PAPER_N",
+        "other = not (n == PAPER_N if paper is None else paper)",
+        "other = not (n >= PAPER_N if paper is None else paper)",
         "issue item 1: a model of more than 7 joints gets the paper's defaults",
     ),
     (
@@ -257,8 +265,8 @@ MUTANTS = [
     (
         "P7",
         "diagrams/per_joint.py",
-        'if _get(raw, "disturbance.enabled") is True:',
-        'if _get(raw, "disturbance.enabled") is False:',
+        "if len(absent) == 2 and enabled is not True:",
+        "if len(absent) == 2 and enabled is not False:",
         "an enabled disturbance without amplitudes allowed",
     ),
     (
@@ -271,8 +279,8 @@ MUTANTS = [
     (
         "P9",
         "diagrams/per_joint.py",
-        "if len(default) == n or len(default) == 1:",
-        "if len(default) == n:",
+        "if len(default) == 1:  # one for every joint",
+        "if len(default) == n == 1:  # one for every joint",
         "a one-entry default not expanded",
     ),
     (
@@ -330,8 +338,8 @@ MUTANTS = [
     (
         "T1",
         "diagrams/paper/treatment.py",
-        '     lambda r: z_excess(r, "max_abs_z_max"), True),',
-        '     lambda r: z_excess(r, "max_abs_z_max"), False),',
+        'lambda r: z_excess(r, "max_abs_z_max"),\n        True,',
+        'lambda r: z_excess(r, "max_abs_z_max"),\n        False,',
         "issue item 6: claim (c)'s direction inverted",
     ),
     (
@@ -374,8 +382,8 @@ MUTANTS = [
     (
         "K2",
         "diagrams/paper/claims.py",
-        "if not (P[m][i] < F[m][i] and P[m][i] < A[m][i])]",
-        "if not (P[m][i] < F[m][i] or P[m][i] < A[m][i])]",
+        "if not (P[m][i] < F[m][i] and P[m][i] < A[m][i])",
+        "if not (P[m][i] < F[m][i] or P[m][i] < A[m][i])",
         "(d): lower than one baseline suffices",
     ),
     (
@@ -388,8 +396,8 @@ MUTANTS = [
     (
         "K4",
         "diagrams/paper/claims.py",
-        'rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", not over,',
-        'rows.append(("(f) torque commands feasible (peak |u_c| ≤ u_max)", bool(over),',
+        '"(f) torque commands feasible (peak |u_c| ≤ u_max)",\n                not over,',
+        '"(f) torque commands feasible (peak |u_c| ≤ u_max)",\n                bool(over),',
         "claim (f) inverted",
     ),
     # ---- the reproduction (diagrams/paper/reproduce.py)
@@ -403,7 +411,7 @@ MUTANTS = [
     (
         "X2",
         "diagrams/paper/reproduce.py",
-        'check_writable(out / "runs", field="--out")   # every run writes under it',
+        'check_writable(out / "runs", field="--out")  # every run writes under it',
         "pass",
         "DIR/runs a file found only by the runs",
     ),
@@ -469,7 +477,7 @@ def main(argv=None) -> int:
     chosen = [m for m in MUTANTS if not args.only or m[0] in args.only]
     if args.list:
         for mid, path, old, new, what in chosen:
-            print(f"{mid:4s} {path}: {what}\n     - {old.strip()}\n     + {new.strip()}")
+            print(f"{mid:4s} {path}: {what}\n     - {' '.join(old.split())}\n     + {' '.join(new.split())}")
         return 0
     dirty = sorted({path for _, path, *_ in chosen if git("diff", "--quiet", "HEAD", "--", path).returncode != 0})
     if dirty:
