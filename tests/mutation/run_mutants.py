@@ -81,6 +81,8 @@ MUTANTS = [
         "any joint type is allowed",
     ),
     ("R3", "models/robot.py", "if len(floating) > 1:", "if len(floating) > 2:", "two floating bodies allowed"),
+    # equivalent: Drake's actuation matrix holds 0 or 1 (a gear ratio is the JointActuator's, for
+    # the reflected inertia only: an MJCF motor of gear 2.5 gives B = 1), so B != 1 never holds
     (
         "R4",
         "models/robot.py",
@@ -88,6 +90,8 @@ MUTANTS = [
         "if len(cols) > 1:",
         "an actuator of gear ratio other than 1 allowed",
     ),
+    # equivalent: a JointActuator drives one one-dof joint (one 1 in its column of B); once every
+    # joint has exactly one column (raise_problems above), the n columns differ
     (
         "R5",
         "models/robot.py",
@@ -102,6 +106,8 @@ MUTANTS = [
         "mass < 0 or (mass < 0 and not welded):",
         "a massless moving body allowed",
     ),
+    # equivalent (unreachable): Drake's URDF, SDFormat and MJCF parsers refuse such an inertia,
+    # strict or not, and compose.py a bus's, before this check runs
     (
         "R7",
         "models/robot.py",
@@ -170,6 +176,8 @@ MUTANTS = [
         "continuous = 0",
         "continuous joints not counted",
     ),
+    # equivalent: in zero gravity a turn of the whole system (the base's orientation wrong, its
+    # velocity in its own frame right) changes neither H* nor the joint accelerations
     (
         "C8",
         "models/check.py",
@@ -177,6 +185,8 @@ MUTANTS = [
         "qp[:3], qp[3:6], qp[6] = x[4:7], x[0:3], x[3]",
         "the quaternion read as (x, y, z, w)",
     ),
+    # equivalent: the error is a uniform translational velocity of the whole system (Galilean
+    # invariance), which changes neither H* nor the joint accelerations
     (
         "C9",
         "models/check.py",
@@ -220,6 +230,8 @@ MUTANTS = [
         "every random configuration at q = 0",
     ),
     # ---- the per-joint rules (diagrams/per_joint.py)
+    # equivalent in the program: prepare's one caller (scenario.py) passes paper= (is_paper_arm),
+    # and n decides only when paper is None
     (
         "P1",
         "diagrams/per_joint.py",
