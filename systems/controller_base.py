@@ -226,11 +226,9 @@ class JointSpaceController(LeafSystem):
         self.sampled = SampledMode(self, sample_period, self.compute_delay, self.adaptation, initial_state)
         self.log_layout = self.sampled.layout  # e1 and z: rebuilt from the logged x, q_d, ρ
 
-    # ------------------------------------------------------------------ sampled mode
-    def _compute_from(self, context, xc):
-        """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
-        t0 = _clock()
-        inputs = (
+    def _inputs(self, context, xc) -> tuple:
+        """The law's arguments at ``context``: x, q_d, q̇_d, q̈_d, ρ and the states ``xc``."""
+        return (
             self._x.Eval(context),
             self._q_d.Eval(context),
             self._qdot_d.Eval(context),
@@ -238,6 +236,12 @@ class JointSpaceController(LeafSystem):
             self._rho.Eval(context),
             xc,
         )
+
+    # ------------------------------------------------------------------ sampled mode
+    def _compute_from(self, context, xc):
+        """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
+        t0 = _clock()
+        inputs = self._inputs(context, xc)
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)
         self.law_wall_s += _clock() - t0
@@ -310,14 +314,7 @@ class JointSpaceController(LeafSystem):
         one, which becomes the anchor), and after a rejected attempt the retry starts from
         the same state again (a hit on the anchor; the attempt's stages came in between)."""
         xc = context.get_continuous_state_vector().CopyToVector() if self._nx else _EMPTY
-        inputs = (
-            self._x.Eval(context),
-            self._q_d.Eval(context),
-            self._qdot_d.Eval(context),
-            self._qddot_d.Eval(context),
-            self._rho.Eval(context),
-            xc,
-        )
+        inputs = self._inputs(context, xc)
         key = np.concatenate(inputs).tobytes()  # bit for bit (NaN equals its own bits)
         for kept in (self._last, self._anchor):
             if kept is not None and key == kept[0]:
