@@ -82,7 +82,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ffsm.systems.controller_base import JointSpaceController
-from ffsm.systems.kernels import anftsmc_law, ftsmc_law
+from ffsm.systems.kernels import ANFTSMCGains, FTSMCGains, RhoSwitch, anftsmc_law, ftsmc_law
 from ffsm.systems.params import (
     PER_JOINT,
     ParameterError,
@@ -209,21 +209,23 @@ class FTSMCController(JointSpaceController):
         self._a = p.q1 / p.p1
         self._neg_alpha_gamma = -self._alpha1 * self._gamma  # Φ's leading factor (−α1i γ)
         # the kernel's constants (ffsm.systems.kernels.ftsmc_law)
-        self._k = tuple(
-            float(c)
-            for c in (
-                self._gamma,
-                self._a,
-                p.p1 / p.q1,
-                p.m2 / p.n2,
-                p.p2 / p.q2,
-                p.alpha2,
-                p.beta2,
-                p.c1,
-                p.c2,
-                p.c3,
-                p.tau,
-                p.boundary_layer,
+        self._k = FTSMCGains(
+            *(
+                float(c)
+                for c in (
+                    self._gamma,
+                    self._a,
+                    p.p1 / p.q1,
+                    p.m2 / p.n2,
+                    p.p2 / p.q2,
+                    p.alpha2,
+                    p.beta2,
+                    p.c1,
+                    p.c2,
+                    p.c3,
+                    p.tau,
+                    p.boundary_layer,
+                )
             )
         )
         self._abs_2ma = p.u2_form == "abs_2ma"
@@ -262,10 +264,12 @@ class ANFTSMCController(JointSpaceController):
         self.params = p = p.validate(n=self.n)
         self._Ka = joint_vector("controller.anftsmc.Ka", p.Ka, self.n)
         self._Kb = joint_vector("controller.anftsmc.Kb", p.Kb, self.n)
-        self._rho_sw = tuple(float(c) for c in rho_switch_constants(p.p1 / p.q1, p.eps0))  # s_ρ's (a, ε0, l1, l2)
+        self._rho_sw = RhoSwitch(
+            *(float(c) for c in rho_switch_constants(p.p1 / p.q1, p.eps0))
+        )  # s_ρ's (a, ε0, l1, l2)
         cap = math.inf if p.switch_gain_cap is None else float(p.switch_gain_cap)
         # the kernel's constants (ffsm.systems.kernels.anftsmc_law)
-        self._k = (
+        self._k = ANFTSMCGains(
             0.5 * (p.m1 / p.n1 - 1.0),
             0.5 * (p.m2 / p.n2 - 1.0),
             p.p2 / p.q2,

@@ -1,4 +1,4 @@
-"""The control laws' arithmetic, as kernels: functions of arrays, numbers and tuples only.
+"""The control laws' arithmetic, as kernels: functions of arrays, numbers and named tuples only.
 
 Compiled by numba when ``ffsm[fast]`` is installed, else run as Python on numpy (the same
 source; ``ffsm.models.jit``); eq. (3)'s Schur complement is
@@ -16,10 +16,100 @@ kept finite instead), the reductions, products and selections of ``ffsm.models.j
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from ffsm.models.jit import dot, kernel, matvec, padded, solve_spd, vfmin, vmax, vmin, where, where_as, where_sa
+
+# ---------------------------------------------------------------- the kernels' constants
+# Named tuples (numba compiles them as tuples with named fields): one per group of a law's
+# constants, built by the law's LeafSystem from its validated parameter dataclass.
+
+
+class SurfaceConsts(NamedTuple):
+    """The NFTSS's constants, eqs. (13)-(15) (``ffsm.systems.sliding_surface.SurfaceConstants``)."""
+
+    half_m: float  # σ1's half exponent m1/(2 n1)
+    a: float  # p/q
+    eps0: float  # ε0 of eq. (14)
+    l1: float  # eq. (15)
+    l2: float  # eq. (15)
+    s_m: float  # N(e1)'s constants
+    s_n: float
+    s_r: float
+
+
+class RhoSwitch(NamedTuple):
+    """s_ρ's constants of eqs. (14)-(15) (``ffsm.systems.sliding_surface.rho_switch_constants``)."""
+
+    a: float  # p/q
+    eps0: float
+    l1: float
+    l2: float
+
+
+class PPCGains(NamedTuple):
+    """The proposed law's constants, eqs. (28)-(30) (``PPCParams``)."""
+
+    alpha1: float
+    beta1: float
+    gamma1: float
+    gamma2: float
+    gamma3: float
+    gamma5: float
+    chi: float
+    v1: float
+    k: float
+    inv2eps2: float  # 1/(2 ε_N²)
+    barrier_margin: float  # z is clamped to ±(1 − barrier_margin) inside tan(πz/2)
+
+
+class PPCOptions(NamedTuple):
+    """The proposed law's switches (``PPCParams``)."""
+
+    ppc_term: bool
+    compensator: bool
+    ueq_with_N: bool
+
+
+class OmegaGains(NamedTuple):
+    """b1-b4 of eq. (32)."""
+
+    b1: float
+    b2: float
+    b3: float
+    b4: float
+
+
+class FTSMCGains(NamedTuple):
+    """FTSMC's constants, eqs. (56)-(57) (``FTSMCParams``)."""
+
+    gamma: float  # m1/n1 − p1/q1
+    a: float  # q1/p1
+    p_over_q: float  # p1/q1
+    r_m: float  # m2/n2
+    r_p: float  # p2/q2
+    alpha2: float
+    beta2: float
+    c1: float
+    c2: float
+    c3: float
+    tau: float
+    layer: float  # boundary layer
+
+
+class ANFTSMCGains(NamedTuple):
+    """ANFTSMC's constants, eq. (58) (``ANFTSMCParams``)."""
+
+    half_k1: float  # k1's half exponent (m1/n1 − 1)/2
+    half_k2: float  # k2's, (m2/n2 − 1)/2
+    r_p: float  # p2/q2
+    alpha2: float
+    beta2: float
+    epsilon: float
+    cap: float  # switch_gain_cap (inf: none)
+
 
 # ---------------------------------------------------------------- the NFTSS, eqs. (13)-(15), (25)
 
@@ -55,9 +145,9 @@ def s_rho_terms(e1, abs_e, sig_a, e2, s_bar, a, eps0, l1, l2):
 def nftss(e1, e2, K1, K2, c):
     """The NFTSS at (e1, e2): (s of eq. 13, N, Ṅ, σ1, W, A, s_ρ, ṡ_ρ) with
     W = K1 sig^(1+σ1)(e1) + K2 s_ρ(e1) and A = (1+σ1) K1 diag(|e1|^σ1) e2 + K2 ṡ_ρ(e1).
-    ``c`` = (σ1's half exponent m1/2n1, a = p/q, ε0, l1, l2, s_m, s_n, s_r).
+    ``c``: the ``SurfaceConsts``.
     Ṅ = (2 s_m/π) s_n s_r r^(s_r−2) (e1·e2) / (1 + (s_n r^s_r)²), r = ‖e1‖, is 0 at r = 0."""
-    half_m, a, eps0, l1, l2, s_m, s_n, s_r = c
+    half_m, a, eps0, l1, l2, s_m, s_n, s_r = c.half_m, c.a, c.eps0, c.l1, c.l2, c.s_m, c.s_n, c.s_r
     r = np.sqrt(dot(e1, e1))  # numpy scalar uncompiled: an overflow gives inf, not an exception
     sigma1 = switch_power(r, half_m)
     u = s_n * r**s_r
@@ -93,11 +183,12 @@ def nftss(e1, e2, K1, K2, c):
 def ppc_law(q, v, e1, e2, z, qddot_d, xc, H0, c0, K1, K2, Gamma4, surface, k, options):
     """u_c = u_eq + u_r + u_s (eqs. 26-30) and its parts.
 
-    ``surface``: the NFTSS constants of ``nftss``; ``k`` = (α1, β1, γ1, γ2, γ3, γ5, χ, v1,
-    k, 1/(2ε_N²), 1 − barrier_margin); ``options`` = (ppc_term, compensator, ueq_with_N).
+    ``surface``: the ``SurfaceConsts`` of ``nftss``; ``k``: the ``PPCGains``; ``options``: the
+    ``PPCOptions``.
     Returns (u_c, s, u_eq, u_r, u_s, Θ, ‖s‖, σ2, ĉm's drive Θ‖s‖²/(2ε_N²) of eq. 31)."""
-    alpha1, beta1, gamma1, gamma2, gamma3, gamma5, chi, v1, kk, inv2eps2, zmax = k
-    ppc_term, compensator, ueq_with_N = options
+    alpha1, beta1, gamma1, gamma2, gamma3, gamma5 = k.alpha1, k.beta1, k.gamma1, k.gamma2, k.gamma3, k.gamma5
+    chi, v1, kk, inv2eps2 = k.chi, k.v1, k.k, k.inv2eps2
+    ppc_term, compensator, ueq_with_N = options.ppc_term, options.compensator, options.ueq_with_N
     s, N, Ndot, sigma1, W, A, s_rho, s_rho_dot = nftss(e1, e2, K1, K2, surface)
     ns = np.sqrt(dot(s, s))  # numpy scalar uncompiled: overflow in a trial stage gives inf
     sigma2 = switch_power(ns, 0.5 * alpha1)
@@ -111,7 +202,8 @@ def ppc_law(q, v, e1, e2, z, qddot_d, xc, H0, c0, K1, K2, Gamma4, surface, k, op
     high = abs_s ** (1.0 + sigma2) * sgn_s if sigma2 else s  # sig^(1+σ2)(s); σ2 = 0 inside ‖s‖ < 1
     acc_r = G * (gamma1 * high + gamma2 * (abs_s**beta1 * sgn_s) + gamma3 * s) + (dot(chat, Theta) * inv2eps2) * s
     if ppc_term:  # Γ4 diag(z tan(πz/2)) s with z clamped to ±(1 − margin) inside tan
-        zc = z if vmax(np.abs(z)) <= zmax else np.minimum(np.maximum(z, -zmax), zmax)
+        clamp = 1.0 - k.barrier_margin
+        zc = z if vmax(np.abs(z)) <= clamp else np.minimum(np.maximum(z, -clamp), clamp)
         acc_r = acc_r + Gamma4 * (zc * np.tan(0.5 * math.pi * zc)) * s
     u_r = -matvec(H0, acc_r)
     u_s = -matvec(H0, gamma5 * Omega + 0.5 * s) if compensator else np.zeros(s.shape[0])
@@ -137,8 +229,8 @@ def sig(x, power):
 @kernel
 def omega_rate(Omega, s, sigma2, H0, delta_c, b, beta1):
     """Ω̇ of eq. (32) outside its dead zone: −b1 sig^(1+σ2)(Ω) − b2 sig^β1(Ω) − b3 Ω
-    − (|sᵀ B δc| + ½ b4 ‖δc‖²)/‖Ω‖² Ω + b4 δc, B = H0⁻¹; ``b`` = (b1, b2, b3, b4)."""
-    b1, b2, b3, b4 = b
+    − (|sᵀ B δc| + ½ b4 ‖δc‖²)/‖Ω‖² Ω + b4 δc, B = H0⁻¹; ``b``: the ``OmegaGains``."""
+    b1, b2, b3, b4 = b.b1, b.b2, b.b3, b.b4
     nO = math.sqrt(dot(Omega, Omega))
     B_delta = solve_spd(H0, delta_c.reshape((delta_c.shape[0], 1)))[:, 0]
     gain = (abs(dot(s, B_delta)) + 0.5 * b4 * dot(delta_c, delta_c)) / nO**2
@@ -171,9 +263,9 @@ def ftsmc_u2_factor(sigma, e2, a, tau, abs_2ma):
 
 @kernel
 def ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, alpha1, beta1, neg_alpha_gamma, k, abs_2ma):
-    """FTSMC's u_c = u1 + u2 + u3 (eq. 56) and (s, u1, u2, u3). ``k`` = (γ, a = q1/p1,
-    p1/q1, m2/n2, p2/q2, α2, β2, c1, c2, c3, τ, boundary layer)."""
-    gamma, a, p_over_q, r_m, r_p, alpha2, beta2, c1, c2, c3, tau, layer = k
+    """FTSMC's u_c = u1 + u2 + u3 (eq. 56) and (s, u1, u2, u3). ``k``: the ``FTSMCGains``."""
+    gamma, a, p_over_q, r_m, r_p, alpha2, beta2 = k.gamma, k.a, k.p_over_q, k.r_m, k.r_p, k.alpha2, k.beta2
+    c1, c2, c3, tau, layer = k.c1, k.c2, k.c3, k.tau, k.layer
     abs_e = np.abs(e1)
     sigma = 1.0 / (alpha1 * abs_e**gamma + beta1)
     if vmin(abs_e) > 0.0:  # the usual case (no joint exactly on its target)
@@ -202,10 +294,18 @@ def ftsmc_law(q, v, e1, e2, qddot_d, H0, c0, alpha1, beta1, neg_alpha_gamma, k, 
 @kernel
 def anftsmc_law(q, v, e1, e2, qddot_d, xc, H0, c0, Ka, Kb, rho_sw, k):
     """ANFTSMC's u_c = u1 + u2 + u3 (eq. 58) and (s, u1, u2, u3, the adaptive laws'
-    regressor [1, ‖q‖, ‖q̇‖²] sᵀtanh(s/ε')). ``rho_sw`` = (a, ε0, l1, l2) of s_ρ; ``k`` =
-    (k1's half exponent, k2's, p2/q2, α2, β2, ε, switch_gain_cap (inf: none))."""
-    a, eps0, l1, l2 = rho_sw
-    half_k1, half_k2, r_p, alpha2, beta2, epsilon, cap = k
+    regressor [1, ‖q‖, ‖q̇‖²] sᵀtanh(s/ε')). ``rho_sw``: s_ρ's ``RhoSwitch``; ``k``: the
+    ``ANFTSMCGains``."""
+    a, eps0, l1, l2 = rho_sw.a, rho_sw.eps0, rho_sw.l1, rho_sw.l2
+    half_k1, half_k2, r_p, alpha2, beta2, epsilon, cap = (
+        k.half_k1,
+        k.half_k2,
+        k.r_p,
+        k.alpha2,
+        k.beta2,
+        k.epsilon,
+        k.cap,
+    )
     abs_e, sgn_e = np.abs(e1), np.sign(e1)
     k1 = 1.0 + switch_power(math.sqrt(dot(e1, e1)), half_k1)
     sig_a = abs_e**a * sgn_e

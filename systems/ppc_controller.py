@@ -34,7 +34,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ffsm.systems.controller_base import JointSpaceController
-from ffsm.systems.kernels import omega_rate, ppc_law, ppc_state_rate, switch_power
+from ffsm.systems.kernels import OmegaGains, PPCGains, PPCOptions, omega_rate, ppc_law, ppc_state_rate, switch_power
 from ffsm.systems.params import PPCParams, joint_vector
 from ffsm.systems.registry import register
 from ffsm.systems.sliding_surface import SurfaceConstants
@@ -72,24 +72,13 @@ class FixedTimePPCController(JointSpaceController):
         self._eta = np.array(params.eta, float)
         self._zeta = np.array(params.zeta, float)
         p = params  # the kernel's constants (ffsm.systems.kernels.ppc_law)
-        self._k = tuple(
-            float(c)
-            for c in (
-                p.alpha1,
-                p.beta1,
-                p.gamma1,
-                p.gamma2,
-                p.gamma3,
-                p.gamma5,
-                p.chi,
-                p.v1,
-                p.k,
-                1.0 / (2.0 * p.eps_N**2),
-                1.0 - p.barrier_margin,
-            )
+        self._k = PPCGains(
+            *(float(c) for c in (p.alpha1, p.beta1, p.gamma1, p.gamma2, p.gamma3, p.gamma5, p.chi, p.v1, p.k)),
+            inv2eps2=float(1.0 / (2.0 * p.eps_N**2)),
+            barrier_margin=float(p.barrier_margin),
         )
-        self._options = (bool(p.ppc_term), bool(p.compensator), bool(p.ueq_with_N))
-        self._b = (float(p.b1), float(p.b2), float(p.b3), float(p.b4))
+        self._options = PPCOptions(bool(p.ppc_term), bool(p.compensator), bool(p.ueq_with_N))
+        self._b = OmegaGains(float(p.b1), float(p.b2), float(p.b3), float(p.b4))
         self._Omega0 = float(p.Omega0)
         self.set_name("ppc_controller")
 
@@ -132,7 +121,7 @@ class FixedTimePPCController(JointSpaceController):
 
     def state_derivative(self, law, xc, delta_c):
         """[ĉ̇m (eq. 31), Ω̇ (eq. 32)]; Ω̇ = 0 inside the dead zone (the usual case: Ω(0) = 0)."""
-        out, inside = ppc_state_rate(law.chat_drive, xc, self._eta, self._zeta, self._Omega0, self._options[1])
+        out, inside = ppc_state_rate(law.chat_drive, xc, self._eta, self._zeta, self._Omega0, self._options.compensator)
         if not inside:
             out[3:] = self.omega_derivative(law, xc[3:], delta_c)
         return out

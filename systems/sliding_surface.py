@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ffsm.systems.kernels import nftss, s_rho_terms, sig, switch_power  # noqa: F401 (re-exported)
+from ffsm.systems.kernels import SurfaceConsts, nftss, s_rho_terms, sig, switch_power  # noqa: F401 (re-exported)
 from ffsm.systems.params import SurfaceParams, joint_vector
 
 
@@ -25,7 +25,7 @@ def rho_switch_constants(a: float, eps0: float) -> tuple[float, float, float, fl
 
 class SurfaceConstants:
     """Validated constants of eqs. (13)-(15), with l1, l2 precomputed; ``packed`` is the
-    tuple the kernel ``nftss`` takes."""
+    ``SurfaceConsts`` the kernel ``nftss`` takes."""
 
     def __init__(self, params: SurfaceParams, prefix: str = "controller.", n: int | None = None):
         params.validate(prefix, n)
@@ -36,7 +36,7 @@ class SurfaceConstants:
         self.K1 = joint_vector(prefix + "K1", params.K1, n)
         self.K2 = joint_vector(prefix + "K2", params.K2, n)
         self.s_m, self.s_n, self.s_r = float(params.s_m), float(params.s_n), float(params.s_r)
-        self.packed = (
+        self.packed = SurfaceConsts(
             float(self.half_m),
             float(self.a),
             self.eps0,
