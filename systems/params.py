@@ -433,9 +433,16 @@ class ActuatorParams:
     # N·m (N); null: healthy; `model`: the model file's effort limits (read when the scenario loads)
     u_max: list[float] | None = dc.field(default=None, metadata=PER_JOINT)
 
+    def limits(self, prefix: str = "actuators.", n: int | None = None) -> np.ndarray | None:
+        """u_max as n positive finite numbers (None when healthy); a bad value raises
+        ParameterError naming ``prefix`` + ``u_max``. The one rule for u_max: ``validate``
+        and ``ActuatorSaturation`` call it."""
+        if self.u_max is None:
+            return None
+        return joint_vector(prefix + "u_max", self.u_max, n_joints(n, self.u_max), rule="positive")
+
     def validate(self, prefix: str = "actuators.", n: int | None = None) -> "ActuatorParams":
-        if self.u_max is not None:
-            joint_vector(prefix + "u_max", self.u_max, n_joints(n, self.u_max), rule="positive")
+        self.limits(prefix, n)
         return self
 
 

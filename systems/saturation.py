@@ -8,7 +8,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ffsm.systems.params import ParameterError, joint_vector
+from ffsm.systems.params import ActuatorParams, ParameterError
 
 
 @TemplateSystem.define("ActuatorSaturation_", scope=sys.modules[__name__])  # no stack walk
@@ -30,7 +30,7 @@ def ActuatorSaturation_(T):
             else:
                 if n is None:
                     n = len(np.atleast_1d(u_max))
-                u_max = joint_vector("u_max", u_max if np.ndim(u_max) else float(u_max), n, rule="positive")
+                u_max = ActuatorParams(u_max if np.ndim(u_max) else float(u_max)).limits(prefix="", n=n)
             self._n = int(n)
             self._u_max = None if u_max is None else np.asarray(u_max, float)
             self._u_min = None if u_max is None else -self._u_max
