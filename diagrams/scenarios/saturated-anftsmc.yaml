@@ -1,9 +1,8 @@
 # Section 4.2.2: ANFTSMC (eq. 58, Table 3) under the paper's torque limits.
 description: "4.2.2 ANFTSMC (Zhang et al. 2018), paper torque limits"
+base: saturated-proposed  # its actuators: the paper's torque limits
 controller:
   kind: anftsmc
-actuators:
-  u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
 # Integrator: runge_kutta3, max step 2 ms, accuracy 1e-5 (the proposed controller needs
 # 1e-6): `ffsm bench --check-accuracy` shows this run agreeing with one at 1e-6 (max
 # |de1|/rho 6.9e-5, same verdict, IAE/ITAE/EC to 3 digits). Measured: 10,001 steps, no

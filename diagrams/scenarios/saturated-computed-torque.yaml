@@ -3,13 +3,12 @@
 # limits and disturbance. Not in the paper: a plain model-based baseline beside Section 4.2.2.
 # The kind is found through the entry point `computed-torque` of ffsm's own pyproject.toml.
 description: "computed-torque PD (extension-point example), paper torque limits"
+base: saturated-proposed  # its actuators: the paper's torque limits
 controller:
   kind: computed-torque
   params:
     Kp: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0]   # omega = 10 rad/s
     Kd: [20.0, 20.0, 20.0, 20.0, 20.0, 20.0, 20.0]          # zeta = 1
-actuators:
-  u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
 simulator_config:
   integration_scheme: runge_kutta3
   accuracy: 1.0e-5

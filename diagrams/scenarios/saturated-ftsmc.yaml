@@ -1,9 +1,8 @@
 # Section 4.2.2: FTSMC (eqs. 56-57, Table 3) under the paper's torque limits.
 description: "4.2.2 FTSMC (Zuo 2015), paper torque limits"
+base: saturated-proposed  # its actuators: the paper's torque limits
 controller:
   kind: ftsmc
-actuators:
-  u_max: [60.0, 50.0, 35.0, 25.0, 25.0, 20.0, 30.0]
 # FTSMC reading (systems/baselines.py): u2 in its fixed-time form (u2_form: fixed_time), tau 0.3
 # (the smallest of the ftsmc-tau study at which every FTSMC run completes and agrees with a run
 # at 10x tighter accuracy), boundary layer 1e-3.
