@@ -114,6 +114,24 @@ def _joint_values(row, name) -> np.ndarray:
     return np.array(vals, float)
 
 
+#: the columns a case has in the rate tables (``rate``, ``adaptation``), after its own
+RATE_COLUMNS = ["IAE ratio", "max |z| after 1 s", "time outside (s)", "final |e1| (rad)", "peak |u| (N·m)", "stable"]
+
+
+def _rate_cells(r, ratio) -> list:
+    """A case's ``RATE_COLUMNS``: its IAE ratio, the measures of its run, and whether it ran
+    stable (else the cause in full and its time)."""
+    stable = "yes" if r["status"] == "ok" else f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"
+    return [
+        _fmt(ratio),
+        _fmt(r.get("max_abs_z_after_1s_max")),
+        _fmt(r.get("time_outside_s")),
+        _fmt(r.get("final_abs_e1_max")),
+        _fmt(r.get("peak_abs_u_max")),
+        stable,
+    ]
+
+
 def rate(df, spec, folder: Path | None = None) -> list[str]:
     """Sampled-data rate study: IAE relative to each variant's continuous run."""
     key = "controller.sample_period"
@@ -136,24 +154,10 @@ def rate(df, spec, folder: Path | None = None) -> list[str]:
         for r in sorted(recs, key=lambda r: -np.inf if r in cont else -float(r[key])):
             T = r.get(key)
             rate_hz = "continuous" if r in cont else f"{1 / T:g} Hz"
-            if r["status"] == "ok":
-                iae = _joint_values(r, "IAE_sum1ms")
-                ratio = float(np.max(iae / iae0)) if iae0 is not None else None
-                stable = "yes"
-            else:
-                ratio, stable = None, f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"  # the cause in full
-            rows.append(
-                [
-                    variant,
-                    rate_hz,
-                    _fmt(ratio),
-                    _fmt(r.get("max_abs_z_after_1s_max")),
-                    _fmt(r.get("time_outside_s")),
-                    _fmt(r.get("final_abs_e1_max")),
-                    _fmt(r.get("peak_abs_u_max")),
-                    stable,
-                ]
-            )
+            ratio = None
+            if r["status"] == "ok" and iae0 is not None:
+                ratio = float(np.max(_joint_values(r, "IAE_sum1ms") / iae0))
+            rows.append([variant, rate_hz, *_rate_cells(r, ratio)])
             if r not in cont:
                 pts.append((1 / T, ratio, r.get("max_abs_z_after_1s_max"), r["status"] == "ok"))
         curves[variant] = sorted(pts, reverse=True)
@@ -169,16 +173,7 @@ def rate(df, spec, folder: Path | None = None) -> list[str]:
             ]
         )
     L += _table(
-        [
-            "variant",
-            "rate",
-            "IAE ratio",
-            "max |z| after 1 s",
-            "time outside (s)",
-            "final |e1| (rad)",
-            "peak |u| (N·m)",
-            "stable",
-        ],
+        ["variant", "rate", *RATE_COLUMNS],
         rows,
     ) + [""]
     L += ["### Answer: the rate each variant needs", ""]
@@ -256,34 +251,18 @@ def adaptation(df, spec, folder: Path | None = None) -> list[str]:
         ratio = None
         if T is not None and r["status"] == "ok" and ref is not None and ref["status"] == "ok":
             ratio = float(np.max(_joint_values(r, "IAE_sum1ms") / _joint_values(ref, "IAE_sum1ms")))
-        stable = "yes" if r["status"] == "ok" else f"no: {r.get('cause')} at t = {_fmt(r.get('t_fail'))} s"
         rows.append(
             [
                 ref_name or name,
                 "continuous" if T is None else f"{1 / T:g} Hz",
                 "—" if T is None else body.get(adapt) or "discrete",
-                _fmt(ratio),
-                _fmt(r.get("max_abs_z_after_1s_max")),
-                _fmt(r.get("time_outside_s")),
-                _fmt(r.get("final_abs_e1_max")),
-                _fmt(r.get("peak_abs_u_max")),
-                stable,
+                *_rate_cells(r, ratio),
             ]
         )
     return (
         L
         + _table(
-            [
-                "controller",
-                "rate",
-                "adaptation",
-                "IAE ratio",
-                "max |z| after 1 s",
-                "time outside (s)",
-                "final |e1| (rad)",
-                "peak |u| (N·m)",
-                "stable",
-            ],
+            ["controller", "rate", "adaptation", *RATE_COLUMNS],
             rows,
         )
         + [""]
