@@ -14,7 +14,7 @@ import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain
+from pydrake.systems.primitives import Adder, LogVectorOutput, MatrixGain, Multiplexer
 
 from ffsm.models.plant import set_mass_scale
 from ffsm.models.robot import build_plant
@@ -29,7 +29,8 @@ from ffsm.systems.trajectory import DesiredTrajectory
 
 @dc.dataclass
 class Handles:
-    """Named systems of a built diagram; ``loggers`` maps a log name to its VectorLogSink."""
+    """Named systems of a built diagram; ``logger`` is the one VectorLogSink, its rows by log
+    name in ``log_rows`` (see ``build_diagram``)."""
 
     plant: object
     controller: JointSpaceController
@@ -37,7 +38,8 @@ class Handles:
     bound: object
     saturation: object
     disturbance: object
-    loggers: dict
+    logger: object
+    log_rows: dict
     robot: object = None  # the model's RobotModel (joints, bodies, actuators)
     plan: object = None  # a task_space trajectory's Plan (ffsm.systems.task_space), else None
 
@@ -63,9 +65,9 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
     Returns
     -------
     diagram : pydrake.systems.framework.Diagram
-        The plant, trajectory, bound, disturbance, saturation and controller, with loggers.
+        The plant, trajectory, bound, disturbance, saturation and controller, with the logger.
     handles : Handles
-        The named systems (``plant``, ``controller``, ``loggers``, ``robot``, a task_space
+        The named systems (``plant``, ``controller``, ``logger``, ``robot``, a task_space
         trajectory's ``plan``, …), to read
         ports and contexts; ``collect_logs(handles, root_context)`` gives the logs after a run.
     """
@@ -123,7 +125,12 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
         builder.Connect(adder.get_output_port(), to_actuators.get_input_port())
         builder.Connect(to_actuators.get_output_port(), plant.get_actuation_input_port())
 
-    period = scenario.log_period
+    # One logger: the logged signals stacked by a Multiplexer (one publish per log sample, in
+    # C++). delta_c and d are not logged but rebuilt after the run by the blocks' own rules
+    # (collect_logs): by eq. (10) from the logged u_c, and d(t) at the logged times, the same
+    # numbers as the ports (no Python call per log sample). The controller's outputs (all but
+    # bound_crossed, derivable from z and checked by the monitor) come through its one stacked
+    # ``log`` port.
     ports = {
         "x": plant.get_state_output_port(),
         "qd": traj.GetOutputPort("q_d"),
@@ -131,44 +138,39 @@ def build_diagram(scenario) -> tuple[Diagram, Handles]:
         "ddqd": traj.GetOutputPort("qddot_d"),
         "rho": bound.GetOutputPort("rho"),
         "u": sat.GetOutputPort("u"),
-        "delta_c": sat.GetOutputPort("delta_c"),
-        "d": dist.GetOutputPort("d"),
+        "controller": controller.GetOutputPort("log"),
     }
-    loggers = {}
-    for name, port in ports.items():
-        logger = LogVectorOutput(port, builder, period)
-        logger.set_name(f"log_{name}")
-        loggers[name] = logger
-    # the controller's outputs (all but bound_crossed, derivable from z and checked by the
-    # monitor every step) through one stacked port and one logger: one Python call per
-    # sample instead of one per output
-    logger = LogVectorOutput(controller.GetOutputPort("log"), builder, period)
-    logger.set_name("log_controller")
-    loggers["controller"] = logger
+    mux = builder.AddNamedSystem("logged_signals", Multiplexer([port.size() for port in ports.values()]))
+    rows, start = {}, 0
+    for i, (name, port) in enumerate(ports.items()):
+        builder.Connect(port, mux.get_input_port(i))
+        rows[name] = slice(start, start + port.size())
+        start += port.size()
+    logger = LogVectorOutput(mux.get_output_port(), builder, scenario.log_period)
+    logger.set_name("log")
     diagram = builder.Build()
     diagram.set_name(scenario.name)
-    return diagram, Handles(plant, controller, traj, bound, sat, dist, loggers, robot, plan)
+    return diagram, Handles(plant, controller, traj, bound, sat, dist, logger, rows, robot, plan)
 
 
 def collect_logs(handles: Handles, root) -> dict:
-    """The logged signals of a run by name (``t`` and each log; the controller's stacked log
-    split into its outputs), cut to the shortest log."""
-    logs = {}
-    for name, logger in handles.loggers.items():
-        log = logger.FindLog(root)
-        if "t" not in logs:
-            logs["t"] = np.array(log.sample_times())
-        data = np.array(log.data()).T
-        if name == "controller":
-            ctrl = handles.controller
-            # sampled: e1 and z are not in the stacked log but rebuilt from x, q_d and ρ
-            live = {} if ctrl.sampled is None else ctrl.sampled.live_log(logs["x"], logs["qd"], logs["rho"])
-            for key in ctrl.OUTPUTS:  # no name taken twice: RESERVED_OUTPUTS
-                if key in ctrl.log_layout:
-                    logs[key] = data[:, ctrl.log_layout[key]]
-                elif key in live:
-                    logs[key] = live[key]
-        else:
-            logs[name] = data
-    n = min(len(v) for v in logs.values())
-    return {k: v[:n] for k, v in logs.items()}
+    """The logged signals of a run by name: ``t``, the plant's and the sources' signals, ``u``,
+    ``delta_c`` and ``d`` (rebuilt: ``build_diagram``), then the controller's outputs (its
+    stacked log split; sampled, e1 and z rebuilt from the logged x, q_d and ρ). Each is
+    time-major."""
+    log = handles.logger.FindLog(root)
+    data = np.array(log.data())  # (rows, samples): each signal's rows, transposed, as one logger's own log
+    logs = {"t": np.array(log.sample_times())}
+    for name in ("x", "qd", "dqd", "ddqd", "rho", "u"):
+        logs[name] = data[handles.log_rows[name]].T
+    ctrl = handles.controller
+    outputs = data[handles.log_rows["controller"]].T
+    logs["delta_c"] = handles.saturation.delta_c(outputs[:, ctrl.log_layout["u_c"]])
+    logs["d"] = np.asfortranarray(handles.disturbance.values(logs["t"]))
+    live = {} if ctrl.sampled is None else ctrl.sampled.live_log(logs["x"], logs["qd"], logs["rho"])
+    for key in ctrl.OUTPUTS:  # no name taken twice: RESERVED_OUTPUTS
+        if key in ctrl.log_layout:
+            logs[key] = outputs[:, ctrl.log_layout[key]]
+        elif key in live:
+            logs[key] = live[key]
+    return logs

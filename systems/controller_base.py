@@ -35,7 +35,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from ffsm.models.dynamics import ReducedDynamics
 from ffsm.models.plant import MODEL_URL, make_nominal_plant
 from ffsm.systems.params import check_sampling, positive
-from ffsm.systems.sampled import Held, SampledMode  # noqa: F401 (Held re-exported)
+from ffsm.systems.sampled import SampledMode
 
 _EMPTY = np.zeros(0)
 # a law's bound_crossed (read-only: every law shares one of the two)
@@ -242,6 +242,7 @@ class JointSpaceController(LeafSystem):
         """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
         t0 = _clock()
         inputs = self._inputs(context, xc)
+        self.sampled_x = inputs[0]  # the sampled plant state, for the sample's checks
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)
         self.law_wall_s += _clock() - t0
@@ -329,6 +330,21 @@ class JointSpaceController(LeafSystem):
             self._anchor = None  # a kind that refills one object: the kept law was overwritten
         self._last = (key, law)
         value.set_value(law)
+
+    def warm_up(self, context) -> None:
+        """Computes the law and its states' rates once at ``context`` (δc zero) and keeps
+        nothing, counts nothing: the compiled kernels are loaded (``ffsm.models.jit``, about
+        0.8 s per process) before a timed run starts. An error here is left to the run."""
+        if self.sampled is not None:
+            xc = self.sampled.states(context)
+        else:
+            xc = context.get_continuous_state_vector().CopyToVector() if self._nx else _EMPTY
+        try:
+            law = self.compute(*self._inputs(context, xc))
+            if self._nx:
+                self.state_derivative(law, xc, lambda: np.zeros(self.n))
+        except Exception:  # the run computes the same law and reports its failure
+            pass
 
     def law(self, context):
         """The law (all outputs and intermediates) at ``context``: the cached one when

@@ -36,9 +36,15 @@ def Disturbance_(T):
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, params=other._params, n=other._n, converter=converter)
 
+        def values(self, t):
+            """d(t) (n), or d at each of the times ``t`` (an ndarray: len(t) × n), the same
+            numbers either way."""
+            if not isinstance(t, np.ndarray):  # np.sum(·, axis=1) is this reduce, without its wrapper (runs per stage)
+                return np.add.reduce(self._a * np.sin(self._w * t), 1)
+            return np.add.reduce(self._a * np.sin(self._w * np.asarray(t)[:, None, None]), 2)
+
         def _calc(self, context, out):
-            # np.sum(·, axis=1) is this reduce, without its Python wrapper (runs per stage)
-            out.SetFromVector(np.add.reduce(self._a * np.sin(self._w * context.get_time()), 1))
+            out.SetFromVector(self.values(context.get_time()))
 
     return Impl
 

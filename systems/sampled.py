@@ -2,7 +2,7 @@
 the sampling, the hold, the compute delay, the discrete adaptation and the stacked log around
 a kind's law (``compute``) and states (``state_derivative``), for every kind alike.
 
-Per sample t_k = kT (a periodic unrestricted update; an initialization event computes the
+Per sample t_k = kT (a periodic discrete update; an initialization event computes the
 law at the initial state, so the command held over [0, T) is not zero):
 
 1. ``adaptation: discrete`` (the default): the kind's states are discrete states, stepped
@@ -17,7 +17,13 @@ law at the initial state, so the command held over [0, T) is not zero):
 3. The command is a discrete state (the hold): ``u_c`` is its state output port, so between
    samples nothing of the controller runs in Python. With ``compute_delay`` d ∈ (0, T], a
    second periodic event at t_k + d applies the command computed at t_k (the previous one
-   until then).
+   until then). The laws themselves (every intermediate, for ``discrete_update`` and the
+   held outputs) stay Python objects, kept by the block under a sample number that a
+   discrete state holds (applied, latest, whether the latest is the initialization's), so
+   that every event is a discrete update: Drake copies no Python state at a sample and
+   does not redetermine witness functions after it, as it does after an unrestricted
+   update. The last ``KEEP`` laws are kept: a context copied more than ``KEEP`` samples
+   before another one advanced cannot resume (its held law is gone; it says so).
 4. The monitor's checks (``monitor``: a callable set by the simulator) run on the sample.
 5. The log: every output but e1, z (rebuilt from the logged x, q_d, ρ by ``live_log``) and
    ``bound_crossed``, stacked into one discrete state written at the events and logged
@@ -37,37 +43,26 @@ dead zone) and has none. A kind overrides ``discrete_update`` for its own discre
 
 from __future__ import annotations
 
+from operator import attrgetter
+
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, DiscreteStateIndex, EventStatus
 
 from ffsm.systems.params import ADAPTATIONS  # noqa: F401 (controller.adaptation's values)
 
 _concatenate = np.concatenate
-
-
-class Held(tuple):
-    """(applied law, latest computed law, whether that one is the initialization's) of the
-    sampled mode: the abstract state. The laws are never changed once made, so a copy is the
-    same object: Drake copies abstract state (``copy.deepcopy`` of a Python value) whenever it
-    clones a State for an event, which otherwise deep-copied both laws' arrays at every sample."""
-
-    def __new__(cls, applied, pending, initial=False):
-        return super().__new__(cls, (applied, pending, initial))
-
-    def __copy__(self):
-        return self
-
-    def __deepcopy__(self, memo):
-        return self
+_NONE = -1.0  # no law held yet (a context whose initialization event has not run)
 
 
 class SampledMode:
     """The sampled-data block of controller ``ctrl`` (a ``JointSpaceController``): declares on
-    it the held laws (abstract state), the command and log (discrete states, with their state
-    output ports), the kind's states (discrete or continuous, ``adaptation``), the events and
-    the outputs. ``ctrl.compute`` and ``ctrl.state_derivative`` are the kind's law and states;
+    it the held laws' numbers, the command and log (discrete states, with their state output
+    ports), the kind's states (discrete or continuous, ``adaptation``), the events and the
+    outputs. ``ctrl.compute`` and ``ctrl.state_derivative`` are the kind's law and states;
     nothing here knows a kind."""
+
+    #: how many of the latest laws are kept (by sample number) for the contexts that hold them
+    KEEP = 1024
 
     def __init__(self, ctrl, period: float, delay: float, adaptation: str, initial_state):
         self.ctrl, self.period, self.delay, self.adaptation = ctrl, float(period), float(delay), adaptation
@@ -75,12 +70,13 @@ class SampledMode:
         #: the simulator's check at each sample: monitor(t, x, u_c, z, guarded) -> failure cause or None
         self.monitor = None
         n, nx = ctrl.n, ctrl._nx
-        self._held = ctrl.DeclareAbstractState(AbstractValue.Make(Held(None, None)))
-        self._held_i = int(self._held)
+        self._laws, self._next_id = {}, 0  # sample number -> law, the last KEEP
         self._states_i = None
         if nx and self.discrete:
             self._states_i = int(ctrl.DeclareDiscreteState(BasicVector(np.asarray(initial_state, float))))
         self._command_i = int(ctrl.DeclareDiscreteState(n))
+        #: the held laws' numbers: (applied, latest computed, 1 when that one is the initialization's)
+        self._ids_i = int(ctrl.DeclareDiscreteState(BasicVector([_NONE, _NONE, 0.0])))
         #: the stacked log: every output but the live ones (rebuilt by ``live_log``), OUTPUTS order
         self.layout, start = {}, 0
         for name, size in ctrl.OUTPUTS.items():
@@ -91,16 +87,18 @@ class SampledMode:
         self._log_i = int(ctrl.DeclareDiscreteState(start))
         self._state_parts = [(self.layout[name], sl) for name, sl in ctrl.STATE_OUTPUTS.items()]
         self._held_parts = [(self.layout[name], name) for name in self.layout if name not in ctrl.STATE_OUTPUTS]
-        #: the log's parts in order: (True, a held output's name) or (False, a slice of the states)
-        self._log_parts = [
-            (False, ctrl.STATE_OUTPUTS[name]) if name in ctrl.STATE_OUTPUTS else (True, name) for name in self.layout
+        #: the log's parts: the held outputs read in one call, then the states' slices put in place
+        names = [name for _, name in self._held_parts]
+        self._log_get = attrgetter(*names) if len(names) > 1 else (lambda law, a=attrgetter(*names): (a(law),))
+        self._log_states = [
+            (i, ctrl.STATE_OUTPUTS[name]) for i, name in enumerate(self.layout) if name in ctrl.STATE_OUTPUTS
         ]
-        ctrl.DeclareInitializationUnrestrictedUpdateEvent(self._on_init)
-        ctrl.DeclarePeriodicUnrestrictedUpdateEvent(self.period, 0.0, self._on_sample)
+        ctrl.DeclareInitializationDiscreteUpdateEvent(self._on_init)
+        ctrl.DeclarePeriodicDiscreteUpdateEvent(self.period, 0.0, self._on_sample)
         if self.delay > 0:
-            ctrl.DeclarePeriodicUnrestrictedUpdateEvent(self.period, self.delay, self._on_apply)
+            ctrl.DeclarePeriodicDiscreteUpdateEvent(self.period, self.delay, self._on_apply)
 
-        held_ticket = {ctrl.abstract_state_ticket(self._held)}
+        held_ticket = {ctrl.discrete_state_ticket(DiscreteStateIndex(self._ids_i))}
         error_inputs = {p.ticket() for p in (ctrl._x, ctrl._q_d, ctrl._qdot_d, ctrl._rho)}
         for name, size in ctrl.OUTPUTS.items():
             if name == "u_c":
@@ -136,66 +134,91 @@ class SampledMode:
             return context.get_discrete_state(self._states_i).CopyToVector()
         return context.get_continuous_state_vector().CopyToVector()
 
+    # ------------------------------------------------------------------ the held laws
+    def _keep(self, law) -> float:
+        """``law`` kept under the next sample number (returned), the oldest beyond KEEP let go."""
+        i = self._next_id
+        self._next_id = i + 1
+        self._laws[i] = law
+        self._laws.pop(i - self.KEEP, None)
+        return float(i)
+
+    def _law(self, i):
+        try:
+            return self._laws[int(i)]
+        except KeyError:
+            raise RuntimeError(
+                f"{self.ctrl.get_name()}: the law this context holds (sample {int(i)}) is no longer kept "
+                f"(the last {self.KEEP} are): a context copied more than {self.KEEP} samples before "
+                "another one advanced cannot resume"
+            ) from None
+
+    def held_law(self, context, which: int = 0):
+        """The applied (0) or latest computed (1) law; computed on the spot (not stored) in a
+        context whose initialization event has not run."""
+        i = context.get_discrete_state(self._ids_i).get_value()[which]
+        return self._law(i) if i >= 0 else self.ctrl._compute_from(context, self.states(context))
+
     # ------------------------------------------------------------------ events
-    def _write(self, state, applied, xc):
+    def _write(self, discrete_state, applied, xc):
         """The command and the stacked log after an event: ``applied``'s outputs, states ``xc``."""
         ctrl = self.ctrl
         if not ctrl._sizes_checked:
             ctrl._check_sizes(applied, self._held_parts)
-        dv = state.get_mutable_discrete_state()
-        dv.get_mutable_vector(self._command_i).SetFromVector(applied.u_c)
-        dv.get_mutable_vector(self._log_i).SetFromVector(
-            _concatenate([getattr(applied, part) if held else xc[part] for held, part in self._log_parts])
-        )
+        discrete_state.get_mutable_vector(self._command_i).SetFromVector(applied.u_c)
+        parts = list(self._log_get(applied))
+        for i, sl in self._log_states:
+            parts.insert(i, xc[sl])
+        discrete_state.get_mutable_vector(self._log_i).SetFromVector(_concatenate(parts))
 
-    def _on_init(self, context, state):
+    def _on_init(self, context, discrete_state):
         xc = self.states(context)
         before = self.ctrl.law_wall_s  # the first law loads the compiled kernels: not a sample's cost
         law = self.ctrl._compute_from(context, xc)
         self.ctrl.law_wall_s = before
-        state.get_mutable_abstract_state(self._held_i).set_value(Held(law, law, True))
-        self._write(state, law, xc)
+        i = self._keep(law)
+        discrete_state.get_mutable_vector(self._ids_i).SetFromVector([i, i, 1.0])
+        self._write(discrete_state, law, xc)
 
-    def _on_sample(self, context, state):
+    def _on_sample(self, context, discrete_state):
         # reads the applied law from the context (before this time's updates): an apply event
-        # at the same instant (delay = T) writes the applied slot from it
+        # at the same instant (delay = T) writes the applied number from it
         ctrl = self.ctrl
         ctrl.samples += 1
-        applied, pending, initial = context.get_abstract_state(self._held_i).get_value()
+        applied, pending, initial = context.get_discrete_state(self._ids_i).get_value()
         xc = self.states(context)
-        if self.discrete and ctrl._nx and pending is not None and not initial:
-            xc = np.asarray(ctrl.discrete_update(pending, xc, lambda: ctrl._delta_c.Eval(context), self.period), float)
-            state.get_mutable_discrete_state(self._states_i).SetFromVector(xc)
+        if self._states_i is not None and pending >= 0 and not initial:
+            xc = np.asarray(
+                ctrl.discrete_update(self._law(pending), xc, lambda: ctrl._delta_c.Eval(context), self.period), float
+            )
+            discrete_state.get_mutable_vector(self._states_i).SetFromVector(xc)
         law = ctrl._compute_from(context, xc)
-        if self.delay == 0 or applied is None:
-            applied = law
-        state.get_mutable_abstract_state(self._held_i).set_value(Held(applied, law))
-        self._write(state, applied, xc)
+        latest = self._keep(law)
+        if self.delay == 0 or applied < 0:
+            applied, held = latest, law
+        else:
+            held = self._law(applied)
+        discrete_state.get_mutable_vector(self._ids_i).SetFromVector([applied, latest, 0.0])
+        self._write(discrete_state, held, xc)
         if self.monitor is not None:
-            cause = self.monitor(context.get_time(), ctrl._x.Eval(context), law.u_c, law.z, law.guarded)
+            cause = self.monitor(context.get_time(), ctrl.sampled_x, law.u_c, law.z, law.guarded)
             if cause is not None:
                 return EventStatus.ReachedTermination(ctrl, cause)
         return EventStatus.Succeeded()
 
-    def _on_apply(self, context, state):
-        pending = context.get_abstract_state(self._held_i).get_value()[1]
-        held = state.get_mutable_abstract_state(self._held_i)
-        latest = held.get_value()
-        held.set_value(Held(pending, latest[1], latest[2]))
+    def _on_apply(self, context, discrete_state):
+        pending = context.get_discrete_state(self._ids_i).get_value()[1]
+        ids = discrete_state.get_mutable_vector(self._ids_i)
+        latest = ids.CopyToVector()  # the sample's, when it is at the same instant (d = T)
+        ids.SetFromVector([pending, latest[1], latest[2]])
         xc = (
-            state.get_discrete_state().get_vector(self._states_i).CopyToVector()
+            discrete_state.get_vector(self._states_i).CopyToVector()
             if self._states_i is not None
             else self.states(context)
         )
-        self._write(state, pending, xc)
+        self._write(discrete_state, self._law(pending), xc)
 
     # ------------------------------------------------------------------ reading the held law
-    def held_law(self, context, which: int = 0):
-        """The applied (0) or latest computed (1) law; computed on the spot (not stored) in a
-        context whose initialization event has not run."""
-        law = context.get_abstract_state(self._held_i).get_value()[which]
-        return law if law is not None else self.ctrl._compute_from(context, self.states(context))
-
     def _held_output_calc(self, name):
         def calc(context, out):
             out.SetFromVector(getattr(self.held_law(context), name))

@@ -52,12 +52,15 @@ def ActuatorSaturation_(T):
             # np.clip's result, without its Python wrapper (this runs at every stage)
             return u_c if self._u_max is None else np.minimum(np.maximum(u_c, self._u_min), self._u_max)
 
+        def delta_c(self, u_c):
+            """δc = sat(u_c) − u_c (eq. 10) of a command, or of commands stacked on the last axis."""
+            return self._sat(u_c) - u_c
+
         def _calc_u(self, context, out):
             out.SetFromVector(self._sat(self._u_c.Eval(context)))
 
         def _calc_delta(self, context, out):
-            u_c = self._u_c.Eval(context)
-            out.SetFromVector(self._sat(u_c) - u_c)
+            out.SetFromVector(self.delta_c(self._u_c.Eval(context)))
 
     return Impl
 

@@ -145,3 +145,52 @@ def test_window_restarts_at_each_window_end(monkeypatch):
     reported = float(re.search(r"advanced only ([0-9.e+-]+) s", r.failure["cause"]).group(1))
     assert reported == pytest.approx(advances[k], rel=5e-3)
     assert 0.01 < r.failure["t"] < 0.025
+
+
+@pytest.mark.parametrize("above", [True, False])
+def test_sampled_runs_check_the_guard_at_each_sample(above):
+    """Sampled (no per-step monitor): the guard counts the integrator's steps at each sample.
+    T = 1 ms over fixed 0.5 ms steps: the first window of N = 10 steps closes at the sample at
+    5 ms, having advanced 5 ms; a min_advance just above stops there, just below runs on."""
+    advance = N * 0.5e-3
+    r = simulate(
+        load_scenario(
+            "saturated-proposed",
+            fixed_steps(
+                **{
+                    "simulator_config.max_step_size": 0.5e-3,
+                    "controller.sample_period": 1e-3,
+                    "horizon": 0.02,
+                    "stall_guard.steps": N,
+                    "stall_guard.min_advance_s": advance * (1 + 1e-6 if above else 1 - 1e-6),
+                }
+            ),
+        ),
+        plots=False,
+    )
+    if above:
+        assert not r.ok and "stall_guard" in r.failure["cause"]
+        assert r.failure["t"] == pytest.approx(advance, abs=1e-12) and r.metrics["simulator"]["steps"] == N
+    else:
+        assert r.ok and r.metrics["simulator"]["steps"] == 40
+
+
+def test_sampled_run_stops_on_sigint_at_the_next_sample():
+    """Ctrl-C during a sampled run (sent from the progress line, which runs at the first
+    sample): the next sample ends the run as interrupted, its log kept."""
+    import os
+    import signal
+
+    sent = []
+
+    def progress(t, horizon, wall):
+        if not sent:
+            sent.append(t)
+            os.kill(os.getpid(), signal.SIGINT)
+
+    sc = load_scenario("saturated-proposed", {"controller.sample_period": 1e-3, "horizon": 0.05})
+    r = simulate(sc, plots=False, progress=progress)
+    assert sent == [0.0]
+    assert not r.ok and r.failure["cause"] == "interrupted (SIGINT)" and r.failure.get("interrupted")
+    assert r.failure["t"] == pytest.approx(1e-3, abs=1e-12) and r.metrics["partial"] is True
+    assert len(r.logs["t"]) >= 1

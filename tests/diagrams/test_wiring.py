@@ -207,3 +207,32 @@ def test_short_run_against_independent_values(name):
     if state:
         assert_allclose(L[state][-1], xc[:3], rtol=1e-6, atol=1e-9)
         assert np.all(xc[:3] > 0)  # the estimates adapt
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [{}, {"controller.sample_period": 1e-3, "controller.compute_delay": 4e-4}],
+    ids=["continuous", "sampled-delayed"],
+)
+def test_rebuilt_delta_c_and_d_are_the_ports_at_each_log_time(overrides):
+    """δc and d are not logged but rebuilt after the run (collect_logs, by the blocks' own
+    functions): at every log time they are the saturation's and the disturbance's ports in
+    the running diagram bit for bit, with the saturation binding (δc ≠ 0)."""
+    sc = load_scenario("saturated-proposed", {"actuators.u_max": "[2.0, 2, 2, 2, 2, 2, 2]", **overrides})
+    diagram, h = build_diagram(sc)
+    sim = Simulator(diagram)
+    ApplySimulatorConfig(sc.simulator_config, sim)
+    root = sim.get_mutable_context()
+    h.plant.SetPositionsAndVelocities(h.plant.GetMyMutableContextFromRoot(root), sc.initial_state())
+    sat, dist = h.saturation.GetMyContextFromRoot(root), h.disturbance.GetMyContextFromRoot(root)
+    sim.Initialize()
+    seen = []
+    for k in range(1, 21):
+        sim.AdvanceTo(k * 1e-3)  # the 1 ms log sample at the end of this advance: the same context
+        delta_c = h.saturation.GetOutputPort("delta_c").Eval(sat)
+        seen.append((root.get_time(), delta_c, h.disturbance.GetOutputPort("d").Eval(dist)))
+    logs = collect_logs(h, root)
+    for t, delta_c, d in seen:
+        (row,) = np.flatnonzero(logs["t"] == t)
+        assert np.array_equal(logs["delta_c"][row], delta_c) and np.array_equal(logs["d"][row], d), t
+    assert np.count_nonzero(logs["delta_c"]) > 50

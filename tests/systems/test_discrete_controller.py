@@ -216,3 +216,34 @@ def test_user_kind_with_continuous_states_runs_sampled(monkeypatch):
     assert np.array_equal(xi[:2], np.zeros((2, 7)))
     assert_allclose(xi[2:], np.cumsum(T * e1, axis=0)[:-2], rtol=1e-12, atol=1e-18)
     assert np.abs(xi[-1]).max() > 1e-6
+
+
+def test_each_sample_is_one_discrete_update_and_no_unrestricted_one():
+    """The sample (and the initialization) are discrete updates: Drake counts one per sample
+    and no unrestricted update, so it copies no Python state and redetermines no witness."""
+    sim, root, h = _simulator("saturated-proposed", {"controller.sample_period": T})
+    sim.Initialize()
+    sim.AdvanceTo(0.0105)
+    c = h.controller
+    assert c.samples == 11  # t = 0, 1, ..., 10 ms
+    assert sim.get_num_unrestricted_updates() == 0
+    assert sim.get_num_discrete_updates() == c.samples + 1  # and the initialization's
+
+
+def test_a_context_left_behind_more_than_keep_samples_says_so():
+    """A context copied at one sample still reads its held law while the block keeps it, and
+    fails with a one-line message once more than KEEP newer samples have let it go."""
+    sim, root, h = _simulator("saturated-proposed", {"controller.sample_period": T})
+    c = h.controller
+    c.sampled.KEEP = 4
+    sim.Initialize()
+    sim.AdvanceTo(0.0025)
+    copy = root.Clone()
+    ctx = c.GetMyContextFromRoot(copy)
+    held = c.held_law(ctx)
+    assert np.array_equal(held.u_c, c.GetOutputPort("u_c").Eval(ctx))
+    sim.AdvanceTo(0.0035)  # one more sample: still kept
+    assert c.held_law(ctx) is held
+    sim.AdvanceTo(0.0105)
+    with pytest.raises(RuntimeError, match=r"sample 3\) is no longer kept \(the last 4 are\)"):
+        c.held_law(ctx)
