@@ -159,14 +159,19 @@ def collect_logs(handles: Handles, root) -> dict:
     stacked log split; sampled, e1 and z rebuilt from the logged x, q_d and ρ). Each is
     time-major."""
     log = handles.logger.FindLog(root)
-    data = np.array(log.data())  # (rows, samples): each signal's rows, transposed, as one logger's own log
+    data = log.data()  # (rows, samples)
+    rows = handles.log_rows
+
+    def signal(name):  # time-major and C-contiguous, as a logger of its own gives it
+        return np.array(data[rows[name]].T, order="C")
+
     logs = {"t": np.array(log.sample_times())}
     for name in ("x", "qd", "dqd", "ddqd", "rho", "u"):
-        logs[name] = data[handles.log_rows[name]].T
+        logs[name] = signal(name)
     ctrl = handles.controller
-    outputs = data[handles.log_rows["controller"]].T
+    outputs = signal("controller")
     logs["delta_c"] = handles.saturation.delta_c(outputs[:, ctrl.log_layout["u_c"]])
-    logs["d"] = np.asfortranarray(handles.disturbance.values(logs["t"]))
+    logs["d"] = handles.disturbance.values(logs["t"])
     live = {} if ctrl.sampled is None else ctrl.sampled.live_log(logs["x"], logs["qd"], logs["rho"])
     for key in ctrl.OUTPUTS:  # no name taken twice: RESERVED_OUTPUTS
         if key in ctrl.log_layout:

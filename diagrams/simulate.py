@@ -85,22 +85,22 @@ class _Watch:
         self._initialize_call = True
         self._contexts = None  # (root, plant context, controller context), found on the first call
         self._x_port = handles.plant.get_state_output_port()
-        #: sampled: every check runs in the sample's update (``at_sample``), and the simulator
-        #: gets no per-step monitor; the stall guard counts the integrator's steps there
+        #: sampled: the values are checked in the sample's update (``check``); the per-step
+        #: monitor keeps SIGINT, the stall guard and progress, which must see an integrator
+        #: that crawls between two samples (it may never reach the next one)
         self.at_samples = handles.controller.sampled is not None
-        self.integrator = None  # the simulator's integrator (sampled: its step count), set by simulate()
-        self._window_steps = 0
         if self.at_samples:
-            handles.controller.sampled.monitor = self.at_sample
+            handles.controller.sampled.monitor = self.check
 
     def __call__(self, root):
-        """The per-step monitor of a continuous controller (sampled, ``at_sample`` instead)."""
         # Drake calls the monitor once from Simulator.Initialize() (no step taken): not a step
         if self._initialize_call:
             self._initialize_call = False
         else:
             self.steps += 1
         t = root.get_time()
+        if self.at_samples:  # the values are checked at each sample (check): here only the step's
+            return self._step_checks(root, t)
         # one Simulator per _Watch (simulate()): the same root context at every step
         if self._contexts is None or self._contexts[0] is not root:
             self._contexts = (
@@ -146,41 +146,23 @@ class _Watch:
 
     def _step_checks(self, root, t):
         """Every accepted step: SIGINT, the stall guard, progress."""
-        cause = self._run_checks(t, self.steps, self.steps % self._guard.steps == 0 if self._guard.steps else False)
-        if cause is not None:
-            return self._terminate(root, cause, t)
-        return EventStatus.DidNothing()
-
-    def at_sample(self, t, x, u_c, z, guarded):
-        """Sampled: every check at a sample — the values' (``check``), then SIGINT, the stall
-        guard over the integrator's steps since the guard's last window, and progress; the
-        failure's cause, or None."""
-        cause = self.check(t, x, u_c, z, guarded)
-        if cause is None:
-            steps = self.integrator.get_num_steps_taken()
-            cause = self._run_checks(
-                t, steps, bool(self._guard.steps) and steps - self._window_steps >= self._guard.steps
-            )
-            if cause is not None:
-                self._fail(cause, t, x)
-        return cause
-
-    def _run_checks(self, t, steps, window_done):
-        """SIGINT, the stall guard (``window_done``: ``stall_guard.steps`` steps taken since the
-        window opened) and progress; the cause of ending the run, or None."""
         if self.interrupted:
-            return "interrupted (SIGINT)"
-        if window_done and steps:
-            advanced = t - self._window_t0
-            if advanced < self._guard.min_advance_s:
-                return f"integrator stalled: {self._guard.steps} steps advanced only {advanced:.3g} s (stall_guard)"
-            self._window_t0, self._window_steps = t, steps
+            return self._terminate(root, "interrupted (SIGINT)", t)
+        if self._guard.steps and self.steps and self.steps % self._guard.steps == 0:
+            if t - self._window_t0 < self._guard.min_advance_s:
+                return self._terminate(
+                    root,
+                    f"integrator stalled: {self._guard.steps} steps advanced only "
+                    f"{t - self._window_t0:.3g} s (stall_guard)",
+                    t,
+                )
+            self._window_t0 = t
         if self.progress is not None:
             wall = time.perf_counter() - self.wall0
             if wall >= self._next_report:
                 self._next_report = wall + 0.5
                 self.progress(t, self.scenario.horizon, wall)
-        return None
+        return EventStatus.DidNothing()
 
     def _terminate(self, root, cause, t):
         x = self._x_port.Eval(self.h.plant.GetMyContextFromRoot(root))
@@ -255,9 +237,7 @@ def simulate(
     plan = handles.plan  # a task_space path that cannot be followed: no closed loop, its plan is the result
     end = scenario.horizon if plan is None or plan.failure is None else float(scenario.simulator_config.start_time)
     watch = _Watch(diagram, handles, scenario, progress)
-    watch.integrator = simulator.get_integrator()
-    if not watch.at_samples:  # sampled: the checks run in the sample's update
-        simulator.set_monitor(watch)
+    simulator.set_monitor(watch)
 
     old_handler = None
     if handle_sigint and threading.current_thread() is threading.main_thread():

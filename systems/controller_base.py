@@ -334,7 +334,7 @@ class JointSpaceController(LeafSystem):
     def warm_up(self, context) -> None:
         """Computes the law and its states' rates once at ``context`` (δc zero) and keeps
         nothing, counts nothing: the compiled kernels are loaded (``ffsm.models.jit``, about
-        0.8 s per process) before a timed run starts. An error here is left to the run."""
+        0.5 s per process here) before a timed run starts. An error here is left to the run."""
         if self.sampled is not None:
             xc = self.sampled.states(context)
         else:

@@ -148,10 +148,11 @@ def test_window_restarts_at_each_window_end(monkeypatch):
 
 
 @pytest.mark.parametrize("above", [True, False])
-def test_sampled_runs_check_the_guard_at_each_sample(above):
-    """Sampled (no per-step monitor): the guard counts the integrator's steps at each sample.
-    T = 1 ms over fixed 0.5 ms steps: the first window of N = 10 steps closes at the sample at
-    5 ms, having advanced 5 ms; a min_advance just above stops there, just below runs on."""
+def test_sampled_runs_keep_the_guard_per_step_between_samples(above):
+    """Sampled, the guard still counts every integrator step, not only the samples: an
+    integrator that crawls between two samples may never reach the next one. T = 20 ms over
+    fixed 0.5 ms steps: the first window of N = 10 steps closes at 5 ms, between the samples
+    at 0 and 20 ms; a min_advance just above 5 ms stops the run there, just below runs on."""
     advance = N * 0.5e-3
     r = simulate(
         load_scenario(
@@ -159,8 +160,8 @@ def test_sampled_runs_check_the_guard_at_each_sample(above):
             fixed_steps(
                 **{
                     "simulator_config.max_step_size": 0.5e-3,
-                    "controller.sample_period": 1e-3,
-                    "horizon": 0.02,
+                    "controller.sample_period": 2e-2,
+                    "horizon": 0.04,
                     "stall_guard.steps": N,
                     "stall_guard.min_advance_s": advance * (1 + 1e-6 if above else 1 - 1e-6),
                 }
@@ -171,13 +172,14 @@ def test_sampled_runs_check_the_guard_at_each_sample(above):
     if above:
         assert not r.ok and "stall_guard" in r.failure["cause"]
         assert r.failure["t"] == pytest.approx(advance, abs=1e-12) and r.metrics["simulator"]["steps"] == N
+        assert r.metrics["simulator"]["samples"] == 1  # the one at t = 0
     else:
-        assert r.ok and r.metrics["simulator"]["steps"] == 40
+        assert r.ok and r.metrics["simulator"]["steps"] == 80
 
 
-def test_sampled_run_stops_on_sigint_at_the_next_sample():
-    """Ctrl-C during a sampled run (sent from the progress line, which runs at the first
-    sample): the next sample ends the run as interrupted, its log kept."""
+def test_sampled_run_stops_on_sigint_at_the_next_step():
+    """Ctrl-C during a sampled run (sent from the progress line at t = 0): the next
+    integrator step ends the run as interrupted, its log kept."""
     import os
     import signal
 
@@ -192,5 +194,6 @@ def test_sampled_run_stops_on_sigint_at_the_next_sample():
     r = simulate(sc, plots=False, progress=progress)
     assert sent == [0.0]
     assert not r.ok and r.failure["cause"] == "interrupted (SIGINT)" and r.failure.get("interrupted")
-    assert r.failure["t"] == pytest.approx(1e-3, abs=1e-12) and r.metrics["partial"] is True
+    # after the first step (0.2 ms, the integrator's first trial), before the sample at 1 ms
+    assert r.metrics["simulator"]["steps"] == 1 and 0.0 < r.failure["t"] < 1e-3 and r.metrics["partial"] is True
     assert len(r.logs["t"]) >= 1
