@@ -173,7 +173,7 @@ class SampledMode:
 
     def _on_init(self, context, discrete_state):
         xc = self.states(context)
-        before = self.ctrl.law_wall_s  # the first law loads the compiled kernels: not a sample's cost
+        before = self.ctrl.law_wall_s  # the initialization's law is not a sample's
         law = self.ctrl._compute_from(context, xc)
         self.ctrl.law_wall_s = before
         i = self._keep(law)
