@@ -242,7 +242,6 @@ class JointSpaceController(LeafSystem):
         """The law at the inputs of ``context`` and states ``xc``, counted; guarded u_c."""
         t0 = _clock()
         inputs = self._inputs(context, xc)
-        self.sampled_x = inputs[0]  # the sampled plant state, for the sample's checks
         self.evaluations += 1
         law = self._finish(self.compute(*inputs), inputs)
         self.law_wall_s += _clock() - t0

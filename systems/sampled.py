@@ -201,7 +201,7 @@ class SampledMode:
         discrete_state.get_mutable_vector(self._ids_i).SetFromVector([applied, latest, 0.0])
         self._write(discrete_state, held, xc)
         if self.monitor is not None:
-            cause = self.monitor(context.get_time(), ctrl.sampled_x, law.u_c, law.z, law.guarded)
+            cause = self.monitor(context.get_time(), ctrl._x.Eval(context), law.u_c, law.z, law.guarded)
             if cause is not None:
                 return EventStatus.ReachedTermination(ctrl, cause)
         return EventStatus.Succeeded()
